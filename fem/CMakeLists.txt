@@ -1,0 +1,7 @@
+# fem: the voxel finite-element solver (Eigen only). Never includes src/.
+add_library(chopper_fem STATIC
+  hex_element.cpp
+)
+add_library(chopper::fem ALIAS chopper_fem)
+target_include_directories(chopper_fem PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(chopper_fem PUBLIC Eigen3::Eigen PRIVATE chopper_warnings)

@@ -1,0 +1,23 @@
+# src: the Chopper core (input, resolution, pipeline, report). Talks to vdb_ops and fem through
+# their value types; includes no OpenVDB header.
+add_library(chopper_core STATIC
+  io/read_mesh.cpp
+  io/read_stl.cpp
+  io/read_obj.cpp
+  io/read_ply.cpp
+  io/read_off.cpp
+  io/mesh_writer.cpp
+  printer.cpp
+  progress.cpp
+  model_input.cpp
+  resolution.cpp
+  output_folder.cpp
+  report.cpp
+  pipeline.cpp
+)
+add_library(chopper::core ALIAS chopper_core)
+target_include_directories(chopper_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(chopper_core PRIVATE CHOPPER_VERSION="${PROJECT_VERSION}")
+target_link_libraries(chopper_core
+  PUBLIC chopper::vdb_ops chopper::fem
+  PRIVATE nlohmann_json::nlohmann_json chopper_warnings)

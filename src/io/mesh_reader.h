@@ -1,0 +1,33 @@
+/// @file mesh_reader.h
+/// @brief Readers for STL (ASCII/binary), OBJ, PLY (ASCII, binary LE/BE, faces and tristrips) and
+/// OFF that keep every face exactly as the file gives it: no welding, no dropped non-manifold or
+/// degenerate faces. Polygons are fan-triangulated. Errors are InputError naming the file.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "vdb_ops/triangle_mesh.h"
+
+namespace chopper {
+
+struct ReadOptions {
+  uint64_t max_file_bytes = 4ULL << 30;  ///< refuse larger files before reading them
+};
+
+struct ReadResult {
+  vdbops::TriangleMesh mesh;
+  std::string format;  ///< "stl-binary", "stl-ascii", "obj", "ply-ascii", ...
+};
+
+/// Reads @p path by its extension (or by content when the extension is unknown), checks that
+/// there is at least one triangle and that every coordinate is finite.
+ReadResult read_mesh(const std::string& path, const ReadOptions& options = {});
+
+// Per-format parsers over the whole file's bytes; @p name is used in error messages.
+ReadResult parse_stl(const std::string& bytes, const std::string& name);
+ReadResult parse_obj(const std::string& bytes, const std::string& name);
+ReadResult parse_ply(const std::string& bytes, const std::string& name);
+ReadResult parse_off(const std::string& bytes, const std::string& name);
+
+}  // namespace chopper

@@ -1,0 +1,73 @@
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sys/stat.h>
+
+#include "mesh_reader.h"
+#include "src/errors.h"
+
+namespace chopper {
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  const size_t dot = path.find_last_of('.');
+  const size_t slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot + 1);
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+std::string read_bytes(const std::string& path, const ReadOptions& options) {
+  struct stat st{};
+  if (stat(path.c_str(), &st) != 0)
+    throw InputError(path + ": cannot open: " + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw InputError(path + ": is a directory, not a mesh file");
+  if (!S_ISREG(st.st_mode)) throw InputError(path + ": is not a regular file");
+  if (uint64_t(st.st_size) > options.max_file_bytes)
+    throw InputError(path + ": file is " + std::to_string(uint64_t(st.st_size) >> 20) +
+                     " MiB, over the limit of " + std::to_string(options.max_file_bytes >> 20) +
+                     " MiB (--max-file-size)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno));
+  std::string bytes(size_t(st.st_size), '\0');
+  in.read(bytes.data(), std::streamsize(bytes.size()));
+  if (in.gcount() != std::streamsize(bytes.size()))
+    throw InputError(path + ": read error after " + std::to_string(in.gcount()) + " bytes");
+  return bytes;
+}
+
+}  // namespace
+
+ReadResult read_mesh(const std::string& path, const ReadOptions& options) {
+  const std::string bytes = read_bytes(path, options);
+  if (bytes.empty()) throw InputError(path + ": file is empty");
+  std::string ext = lower_extension(path);
+  if (ext != "stl" && ext != "obj" && ext != "ply" && ext != "off") {
+    // Unknown extension: sniff the content.
+    if (bytes.compare(0, 3, "ply") == 0) ext = "ply";
+    else if (bytes.compare(0, 3, "OFF") == 0 || bytes.compare(0, 4, "COFF") == 0) ext = "off";
+    else if (bytes.compare(0, 5, "solid") == 0 || bytes.size() >= 84) ext = "stl";
+    else ext = "obj";
+  }
+  ReadResult r = ext == "stl"   ? parse_stl(bytes, path)
+                 : ext == "obj" ? parse_obj(bytes, path)
+                 : ext == "ply" ? parse_ply(bytes, path)
+                                : parse_off(bytes, path);
+  if (r.mesh.triangles.empty()) throw InputError(path + ": no triangles in the file");
+  for (size_t i = 0; i < r.mesh.vertices.size(); ++i) {
+    if (!vdbops::is_finite(r.mesh.vertices[i]))
+      throw InputError(path + ": vertex " + std::to_string(i + 1) +
+                       " has a NaN or infinite coordinate");
+  }
+  const size_t nv = r.mesh.vertices.size();
+  for (size_t i = 0; i < r.mesh.triangles.size(); ++i)
+    for (uint32_t v : r.mesh.triangles[i])
+      if (v >= nv)
+        throw InputError(path + ": face " + std::to_string(i + 1) + " refers to vertex " +
+                         std::to_string(uint64_t(v) + 1) + " of " + std::to_string(nv));
+  return r;
+}
+
+}  // namespace chopper

@@ -1,0 +1,35 @@
+#include "model_input.h"
+
+#include <cmath>
+
+#include "errors.h"
+
+namespace chopper {
+
+LoadedModel load_model(const std::string& path, const LoadOptions& options) {
+  if (!(options.scale > 0) || !std::isfinite(options.scale))
+    throw InputError("--scale must be a positive number");
+  ReadResult read = read_mesh(path, options.read);
+  LoadedModel m;
+  m.path = path;
+  m.format = read.format;
+  m.mesh = std::move(read.mesh);
+  if (options.scale != 1.0)
+    for (auto& v : m.mesh.vertices) v *= options.scale;
+  m.box = vdbops::bounds(m.mesh);
+  // Coordinates beyond ~1e9 mm lose sub-millimetre precision in the single-precision grids.
+  const double far = std::max(vdbops::norm(m.box.lo), vdbops::norm(m.box.hi));
+  if (!(far < 1e12))
+    throw InputError(path + ": coordinates reach " + std::to_string(far) +
+                     " mm, too large to voxelise (check --units / --scale)");
+  m.topology = vdbops::analyze_topology(m.mesh);
+  if (m.topology.degenerate_faces == m.topology.triangles)
+    throw InputError(path + ": all " + std::to_string(m.topology.triangles) +
+                     " triangles are degenerate (zero area)");
+  const vdbops::Vec3 s = m.box.size();
+  if (std::min({s.x, s.y, s.z}) <= 0)
+    throw InputError(path + ": the model is flat (zero thickness along an axis), no volume to print");
+  return m;
+}
+
+}  // namespace chopper

@@ -1,0 +1,34 @@
+/// @file pipeline.h
+/// @brief The whole job: load → level set → parts → remesh → check → write, into a staged
+/// output folder. Each stage is a free function of values; run_pipeline composes them.
+#pragma once
+
+#include <string>
+
+#include "printer.h"
+#include "progress.h"
+#include "report.h"
+
+namespace chopper {
+
+struct RunOptions {
+  std::string input;
+  std::string output_dir;
+  PrinterBox printer;
+  std::string units = "mm";
+  double scale = 1.0;
+  double voxel_size = 0;        ///< 0 = automatic (see resolution.h)
+  double max_memory_bytes = 0;  ///< 0 = half the physical memory
+  double max_file_bytes = 4.0 * (1ULL << 30);
+  double interior_band_mm = 0;  ///< mm of true distance inside (0 = 3 voxels)
+  double adaptivity = 0;
+  bool rotate = true;           ///< parts may be turned to fit the printer
+  bool overwrite = false;
+  int threads = 0;
+};
+
+/// Runs the job and writes OUTDIR. @throws InputError for bad input, std::exception otherwise;
+/// nothing is left at OUTDIR on failure.
+RunReport run_pipeline(const RunOptions& options, Progress& progress);
+
+}  // namespace chopper

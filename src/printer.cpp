@@ -1,0 +1,67 @@
+#include "printer.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "errors.h"
+#include "io/text_scanner.h"
+
+namespace chopper {
+namespace {
+
+constexpr std::array<std::array<int, 3>, 6> kPermutations{
+    {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}}};
+
+}  // namespace
+
+PrinterBox parse_printer(const std::string& text, const std::string& option) {
+  PrinterBox p;
+  size_t start = 0;
+  for (int c = 0; c < 3; ++c) {
+    const size_t x = c < 2 ? text.find_first_of("xX*,", start) : text.size();
+    if (x == std::string::npos)
+      throw InputError(option + " '" + text + "': expected X x Y x Z in mm, e.g. 250x210x210");
+    double v = 0;
+    if (!parse_number(std::string_view(text).substr(start, x - start), v))
+      throw InputError(option + " '" + text + "': '" + text.substr(start, x - start) +
+                       "' is not a number");
+    if (!(v > 0) || !std::isfinite(v))
+      throw InputError(option + " '" + text + "': every side must be a positive size in mm");
+    if (v > 1e5) throw InputError(option + " '" + text + "': sides over 100 m are not a printer");
+    p.size[c] = v;
+    start = x + 1;
+  }
+  return p;
+}
+
+double unit_scale(const std::string& units) {
+  if (units == "mm") return 1.0;
+  if (units == "cm") return 10.0;
+  if (units == "m") return 1000.0;
+  if (units == "in" || units == "inch") return 25.4;
+  throw InputError("--units '" + units + "': expected mm, cm, m or in");
+}
+
+bool fits_printer(const vdbops::Vec3& extent, const PrinterBox& printer, bool rotate) {
+  for (const auto& perm : kPermutations) {
+    if (extent[perm[0]] <= printer.size.x && extent[perm[1]] <= printer.size.y &&
+        extent[perm[2]] <= printer.size.z)
+      return true;
+    if (!rotate) break;
+  }
+  return false;
+}
+
+double tiling_count(const vdbops::Vec3& extent, const PrinterBox& printer, bool rotate) {
+  double best = HUGE_VAL;
+  for (const auto& perm : kPermutations) {
+    double n = 1;
+    for (int k = 0; k < 3; ++k) n *= std::max(1.0, std::ceil(extent[perm[k]] / printer.size[k] - 1e-9));
+    best = std::min(best, n);
+    if (!rotate) break;
+  }
+  return best;
+}
+
+}  // namespace chopper

@@ -1,0 +1,29 @@
+/// @file printer.h
+/// @brief The print volume, units of input files, and the fit test of a box against the printer.
+#pragma once
+
+#include <string>
+
+#include "vdb_ops/geometry.h"
+
+namespace chopper {
+
+struct PrinterBox {
+  vdbops::Vec3 size;  ///< mm
+  double diagonal() const { return vdbops::norm(size); }
+};
+
+/// Parse "XxYxZ" (mm, e.g. "250x210x210"). @throws InputError naming @p option.
+PrinterBox parse_printer(const std::string& text, const std::string& option = "--printer");
+
+/// Millimetres per unit for "mm", "cm", "m", "in". @throws InputError.
+double unit_scale(const std::string& units);
+
+/// Does a box of @p extent fit the printer, trying the 6 axis permutations when @p rotate?
+bool fits_printer(const vdbops::Vec3& extent, const PrinterBox& printer, bool rotate);
+
+/// Number of printer boxes that tile @p extent in a regular grid (Θ of the paper), using the
+/// best axis permutation when @p rotate.
+double tiling_count(const vdbops::Vec3& extent, const PrinterBox& printer, bool rotate);
+
+}  // namespace chopper

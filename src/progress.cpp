@@ -1,0 +1,61 @@
+#include "progress.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <unistd.h>
+
+namespace chopper {
+
+Progress::Progress(bool quiet) : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0) {}
+
+Progress::~Progress() {
+  // Abandoned mid-stage (an error): end the bar's line so the error message stands alone.
+  if (!stage_.empty() && !quiet_ && tty_) std::fputc('\n', stderr);
+}
+
+void Progress::stage(const std::string& name) {
+  finish();
+  std::lock_guard<std::mutex> lock(mutex_);
+  stage_ = name;
+  start_ = std::chrono::steady_clock::now();
+  last_draw_ = {};
+  if (!quiet_ && tty_) draw(0);
+}
+
+void Progress::update(double fraction) {
+  if (quiet_ || !tty_) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_draw_ < std::chrono::milliseconds(100)) return;
+  last_draw_ = now;
+  draw(fraction);
+}
+
+void Progress::draw(double fraction) {
+  const int width = 30;
+  const int filled = int(std::clamp(fraction, 0.0, 1.0) * width);
+  const double secs =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  std::fprintf(stderr, "\r%-18s [%s%s] %3d%%  %.1f s", stage_.c_str(),
+               std::string(size_t(filled), '#').c_str(),
+               std::string(size_t(width - filled), '.').c_str(), int(fraction * 100 + 0.5), secs);
+  std::fflush(stderr);
+}
+
+void Progress::finish() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (stage_.empty()) return;
+  const double secs =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (!quiet_) {
+    if (tty_) {
+      draw(1.0);
+      std::fprintf(stderr, "\n");
+    } else {
+      std::fprintf(stderr, "%-18s done  %.1f s\n", stage_.c_str(), secs);
+    }
+  }
+  stage_.clear();
+}
+
+}  // namespace chopper

@@ -1,0 +1,32 @@
+/// @file progress.h
+/// @brief A one-line progress bar on stderr ("[stage] ####....  42%  3.1 s"), silent when quiet
+/// or when stderr is not a terminal (then one line per finished stage).
+#pragma once
+
+#include <chrono>
+#include <mutex>
+#include <string>
+
+namespace chopper {
+
+class Progress {
+ public:
+  explicit Progress(bool quiet);
+  /// Start a stage; finishes the previous one.
+  void stage(const std::string& name);
+  /// Fraction of the current stage done (0..1); thread-safe, rate-limited.
+  void update(double fraction);
+  /// Finish the current stage (prints its time).
+  void finish();
+  ~Progress();
+
+ private:
+  void draw(double fraction);
+  bool quiet_;
+  bool tty_;
+  std::string stage_;
+  std::chrono::steady_clock::time_point start_, last_draw_;
+  std::mutex mutex_;
+};
+
+}  // namespace chopper

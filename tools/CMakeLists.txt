@@ -1,0 +1,7 @@
+# tools: the executables. Each main is thin and maps module results onto exit codes.
+add_executable(chopper-vdb chopper-vdb/main.cpp)
+target_compile_definitions(chopper-vdb PRIVATE CHOPPER_VERSION="${PROJECT_VERSION}")
+target_link_libraries(chopper-vdb PRIVATE chopper::core Boost::program_options TBB::tbb chopper_warnings)
+
+add_executable(chopper-make-samples make-samples/main.cpp)
+target_link_libraries(chopper-make-samples PRIVATE chopper::core chopper_warnings)

@@ -1,0 +1,123 @@
+// chopper-vdb: cut a model that is too big for a 3D printer into printable parts.
+// A thin main: parse the command line into RunOptions, run the pipeline, map errors to exit
+// codes (0 ok, 2 bad usage or bad input, 1 anything else).
+#include <cstdio>
+#include <iostream>
+#include <tbb/global_control.h>
+
+#include <boost/program_options.hpp>
+
+#include "src/errors.h"
+#include "src/pipeline.h"
+
+namespace po = boost::program_options;
+
+namespace {
+
+constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2;
+
+double parse_bytes(const std::string& text) {
+  // "8G", "512M", "2000000000"
+  double v = 0;
+  size_t used = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    throw chopper::InputError("--max-memory '" + text + "': not a size (e.g. 8G, 512M)");
+  }
+  const std::string unit = text.substr(used);
+  const double mul = unit.empty() || unit == "B" ? 1
+                     : unit == "K" || unit == "KB" ? 1e3
+                     : unit == "M" || unit == "MB" ? 1e6
+                     : unit == "G" || unit == "GB" ? 1e9
+                                                   : -1;
+  if (mul < 0 || !(v > 0))
+    throw chopper::InputError("--max-memory '" + text + "': not a size (e.g. 8G, 512M)");
+  return v * mul;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  chopper::RunOptions opt;
+  std::string printer, max_memory, max_file;
+  bool quiet = false, no_rotate = false;
+  po::options_description visible(
+      "Usage: chopper-vdb INPUT --printer XxYxZ -o OUTDIR [options]\n\n"
+      "Cuts INPUT (STL, OBJ, PLY, OFF; broken meshes and scans welcome) into parts that fit the\n"
+      "printer and writes them, with report.json, into OUTDIR.\n\nOptions");
+  // clang-format off
+  visible.add_options()
+    ("help,h", "show this help")
+    ("version", "print the version")
+    ("printer,p", po::value(&printer), "print volume in mm, e.g. 250x210x210")
+    ("output,o", po::value(&opt.output_dir), "output folder (must not exist unless --force)")
+    ("units", po::value(&opt.units)->default_value("mm"), "units of INPUT: mm, cm, m, in")
+    ("scale", po::value(&opt.scale)->default_value(1.0), "extra scale factor applied to INPUT")
+    ("voxel-size", po::value(&opt.voxel_size)->default_value(0.0),
+       "level-set voxel size in mm (0 = automatic: max(0.3, longest side / 400))")
+    ("interior-band", po::value(&opt.interior_band_mm)->default_value(0.0),
+       "mm of true distance kept inside the surface (0 = 3 voxels)")
+    ("adaptivity", po::value(&opt.adaptivity)->default_value(0.0),
+       "remesh adaptivity 0..1 (0 = uniform, more = fewer triangles on flat areas)")
+    ("no-rotate", po::bool_switch(&no_rotate), "parts must fit the printer in model orientation")
+    ("max-memory", po::value(&max_memory), "memory budget for the level set, e.g. 8G (default: half the RAM)")
+    ("max-file-size", po::value(&max_file), "refuse input files larger than this (default 4G)")
+    ("threads,j", po::value(&opt.threads)->default_value(0), "worker threads (0 = all cores)")
+    ("force", po::bool_switch(&opt.overwrite), "replace OUTDIR if it exists")
+    ("quiet,q", po::bool_switch(&quiet), "no progress output");
+  // clang-format on
+  po::options_description all;
+  all.add(visible).add_options()("input", po::value(&opt.input));
+  po::positional_options_description pos;
+  pos.add("input", 1);
+
+  try {
+    po::variables_map vm;
+    po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
+    po::notify(vm);
+    if (vm.count("help")) {
+      std::cout << visible << '\n';
+      return kExitOk;
+    }
+    if (vm.count("version")) {
+      std::cout << "chopper-vdb " << CHOPPER_VERSION << '\n';
+      return kExitOk;
+    }
+    if (opt.input.empty()) throw chopper::InputError("no INPUT mesh given (see --help)");
+    if (printer.empty()) throw chopper::InputError("--printer XxYxZ is required (see --help)");
+    if (opt.output_dir.empty()) throw chopper::InputError("-o OUTDIR is required (see --help)");
+    opt.printer = chopper::parse_printer(printer);
+    opt.rotate = !no_rotate;
+    if (!max_memory.empty()) opt.max_memory_bytes = parse_bytes(max_memory);
+    if (!max_file.empty()) opt.max_file_bytes = parse_bytes(max_file);
+    if (opt.voxel_size < 0 || !std::isfinite(opt.voxel_size))
+      throw chopper::InputError("--voxel-size must be positive (or 0 for automatic)");
+    if (opt.threads < 0) throw chopper::InputError("--threads must be 0 or more");
+    if (!(opt.interior_band_mm >= 0)) throw chopper::InputError("--interior-band must be >= 0");
+    if (!(opt.adaptivity >= 0 && opt.adaptivity <= 1))
+      throw chopper::InputError("--adaptivity must be between 0 and 1");
+
+    std::unique_ptr<tbb::global_control> threads;
+    if (opt.threads > 0)
+      threads = std::make_unique<tbb::global_control>(
+          tbb::global_control::max_allowed_parallelism, size_t(opt.threads));
+
+    chopper::Progress progress(quiet);
+    const chopper::RunReport report = chopper::run_pipeline(opt, progress);
+    if (!quiet) {
+      std::fprintf(stderr, "%zu part%s written to %s (report.json)\n", report.parts.size(),
+                   report.parts.size() == 1 ? "" : "s", opt.output_dir.c_str());
+    }
+    return kExitOk;
+  } catch (const po::error& e) {
+    std::cerr << "chopper-vdb: " << e.what() << " (see --help)\n";
+    return kExitBadInput;
+  } catch (const chopper::InputError& e) {
+    std::cerr << "chopper-vdb: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "chopper-vdb: error: " << e.what() << '\n';
+    return kExitFailure;
+  }
+}

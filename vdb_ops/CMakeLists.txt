@@ -1,0 +1,13 @@
+# vdb_ops: every OpenVDB operation, behind the opaque SdfGrid. Never includes src/.
+add_library(chopper_vdb_ops STATIC
+  triangle_mesh.cpp
+  mesh_topology.cpp
+  winding_number.cpp
+  sdf_grid.cpp
+  mesh_to_sdf.cpp
+  sdf_to_mesh.cpp
+  sdf_from_function.cpp
+)
+add_library(chopper::vdb_ops ALIAS chopper_vdb_ops)
+target_include_directories(chopper_vdb_ops PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(chopper_vdb_ops PRIVATE OpenVDB::openvdb TBB::tbb chopper_warnings)

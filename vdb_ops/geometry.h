@@ -1,0 +1,94 @@
+/// @file geometry.h
+/// @brief Small value types shared by every module: 3-vectors and axis-aligned boxes.
+/// Units are whatever the caller's data is in (world millimetres everywhere in chopper-vdb).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace vdbops {
+
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+
+  constexpr Vec3() = default;
+  constexpr Vec3(double ax, double ay, double az) : x(ax), y(ay), z(az) {}
+
+  double& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
+  double operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
+
+  Vec3 operator+(const Vec3& o) const { return {x + o.x, y + o.y, z + o.z}; }
+  Vec3 operator-(const Vec3& o) const { return {x - o.x, y - o.y, z - o.z}; }
+  Vec3 operator-() const { return {-x, -y, -z}; }
+  Vec3 operator*(double s) const { return {x * s, y * s, z * s}; }
+  Vec3 operator/(double s) const { return {x / s, y / s, z / s}; }
+  Vec3& operator+=(const Vec3& o) {
+    x += o.x;
+    y += o.y;
+    z += o.z;
+    return *this;
+  }
+  Vec3& operator-=(const Vec3& o) {
+    x -= o.x;
+    y -= o.y;
+    z -= o.z;
+    return *this;
+  }
+  Vec3& operator*=(double s) {
+    x *= s;
+    y *= s;
+    z *= s;
+    return *this;
+  }
+  bool operator==(const Vec3& o) const { return x == o.x && y == o.y && z == o.z; }
+  bool operator!=(const Vec3& o) const { return !(*this == o); }
+};
+
+inline Vec3 operator*(double s, const Vec3& v) { return v * s; }
+inline double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline double norm(const Vec3& v) { return std::sqrt(dot(v, v)); }
+inline Vec3 normalized(const Vec3& v) {
+  const double n = norm(v);
+  return n > 0 ? v / n : Vec3{};
+}
+inline Vec3 cwise_min(const Vec3& a, const Vec3& b) {
+  return {std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)};
+}
+inline Vec3 cwise_max(const Vec3& a, const Vec3& b) {
+  return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)};
+}
+inline bool is_finite(const Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+/// Axis-aligned box; empty until a point is added.
+struct Box3 {
+  Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+          std::numeric_limits<double>::max()};
+  Vec3 hi{-std::numeric_limits<double>::max(), -std::numeric_limits<double>::max(),
+          -std::numeric_limits<double>::max()};
+
+  bool empty() const { return lo.x > hi.x || lo.y > hi.y || lo.z > hi.z; }
+  void add(const Vec3& p) {
+    lo = cwise_min(lo, p);
+    hi = cwise_max(hi, p);
+  }
+  void add(const Box3& b) {
+    if (b.empty()) return;
+    lo = cwise_min(lo, b.lo);
+    hi = cwise_max(hi, b.hi);
+  }
+  Vec3 size() const { return empty() ? Vec3{} : hi - lo; }
+  Vec3 center() const { return (lo + hi) * 0.5; }
+  double diagonal() const { return norm(size()); }
+  double max_side() const {
+    const Vec3 s = size();
+    return std::max({s.x, s.y, s.z});
+  }
+};
+
+}  // namespace vdbops

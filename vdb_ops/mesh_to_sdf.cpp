@@ -1,0 +1,287 @@
+#include "mesh_to_sdf.h"
+
+#include <atomic>
+#include <chrono>
+#include <stdexcept>
+#include <unordered_set>
+
+#include <openvdb/tools/LevelSetRebuild.h>
+#include <openvdb/tools/MeshToVolume.h>
+#include <openvdb/tools/Prune.h>
+#include <openvdb/tools/SignedFloodFill.h>
+#include <tbb/parallel_for.h>
+
+#include "detail/openvdb_grid.h"
+#include "mesh_topology.h"
+#include "winding_number.h"
+
+namespace vdbops {
+namespace {
+
+using openvdb::Coord;
+using openvdb::FloatGrid;
+
+struct IndexSpaceMesh {
+  std::vector<openvdb::Vec3s> points;
+  std::vector<openvdb::Vec3I> triangles;
+};
+
+IndexSpaceMesh to_index_space(const TriangleMesh& mesh, const openvdb::math::Transform& xform) {
+  IndexSpaceMesh out;
+  out.points.resize(mesh.vertices.size());
+  tbb::parallel_for(size_t(0), mesh.vertices.size(), [&](size_t i) {
+    const Vec3& p = mesh.vertices[i];
+    const openvdb::Vec3d q = xform.worldToIndex(openvdb::Vec3d(p.x, p.y, p.z));
+    out.points[i] = openvdb::Vec3s(float(q.x()), float(q.y()), float(q.z()));
+  });
+  out.triangles.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) out.triangles.emplace_back(t[0], t[1], t[2]);
+  return out;
+}
+
+bool inside(double w) { return std::abs(w) >= 0.5; }
+
+using LeafT = FloatGrid::TreeType::LeafNodeType;
+
+/// Sign the unsigned band and classify everything around it by the winding number, so that
+/// every sign change of the result lies inside leaf nodes (where volumeToMesh sees it):
+///  1. band voxels: one query each, value ±(unsigned distance); in leaves near open edges
+///     every voxel is queried, the ones off the band getting a value whose zero crossing is
+///     w = 0.5 (the cap of a hole); elsewhere the band's signs are flood-filled;
+///  2. other 8³ blocks: classified from a lattice of block-corner queries; uniform → tile,
+///     mixed → a leaf queried per voxel;
+///  3. any tile whose sign disagrees with a touching leaf voxel becomes a queried leaf, until
+///     none does.
+class WindingSigner {
+ public:
+  /// @param open_points  world points along the mesh's open edges
+  WindingSigner(FloatGrid& grid, const WindingNumber& wn, const MeshToSdfParams& params,
+                const std::vector<Vec3>& open_points)
+      : grid_(grid), wn_(wn), params_(params), bg_(grid.background()) {
+    for (const Vec3& p : open_points) {
+      const Coord c = grid.transform().worldToIndexCellCentered(openvdb::Vec3d(p.x, p.y, p.z));
+      const Coord leaf = c & ~7;
+      for (int dx = -8; dx <= 8; dx += 8)
+        for (int dy = -8; dy <= 8; dy += 8)
+          for (int dz = -8; dz <= 8; dz += 8) near_open_.insert(leaf + Coord(dx, dy, dz));
+    }
+  }
+
+  size_t run() {
+    std::vector<LeafT*> band, band_near_open;
+    grid_.tree().getNodes(band);
+    band.erase(std::remove_if(band.begin(), band.end(),
+                              [&](LeafT* leaf) {
+                                if (!near_open_.count(leaf->origin())) return false;
+                                band_near_open.push_back(leaf);
+                                return true;
+                              }),
+               band.end());
+    sign_band(band, 0.0, 0.5);
+    fill_leaves(band_near_open, /*band=*/true, 0.5, 0.7);
+    // Inactive voxels of the other band leaves take the sign of the band next to them.
+    openvdb::tools::signedFloodFill(grid_.tree());
+    classify_blocks();
+    if (params_.progress) params_.progress(0.85);
+    grow_until_consistent();
+    return queries_;
+  }
+
+ private:
+  double w_at(const Coord& c) const {
+    const openvdb::Vec3d p = grid_.transform().indexToWorld(c);
+    return std::abs(wn_(Vec3(p.x(), p.y(), p.z())));
+  }
+  /// Negative even where the unsigned distance is 0 (a voxel centre on an internal sheet of
+  /// overlapping shells), so no spurious surface appears inside the solid.
+  float inside_value(float u) const {
+    return -std::max(std::abs(u), float(1e-3 * params_.voxel_size));
+  }
+  float cap_value(double w) const {
+    // Not a distance, but zero where w = 0.5; the rebuild redistances it.
+    return float(std::clamp((0.5 - w) * 4.0 * params_.voxel_size, -double(bg_), double(bg_)));
+  }
+
+  struct CoordHash {
+    size_t operator()(const Coord& c) const {
+      return size_t(c.x()) * 73856093u ^ size_t(c.y()) * 19349663u ^ size_t(c.z()) * 83492791u;
+    }
+  };
+
+  void sign_band(const std::vector<LeafT*>& leaves, double p0, double p1) {
+    std::atomic<size_t> done{0}, queries{0};
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 16), [&](const auto& range) {
+      size_t q = 0;
+      for (size_t i = range.begin(); i < range.end(); ++i)
+        for (auto it = leaves[i]->beginValueOn(); it; ++it, ++q)
+          if (inside(w_at(it.getCoord()))) it.setValue(inside_value(*it));
+      queries += q;
+      const size_t d = done.fetch_add(range.size()) + range.size();
+      if (params_.progress) params_.progress(p0 + (p1 - p0) * double(d) / double(leaves.size()));
+    });
+    queries_ += queries;
+  }
+
+  void fill_leaves(const std::vector<LeafT*>& leaves, bool band, double p0, double p1) {
+    std::atomic<size_t> done{0};
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 8), [&](const auto& range) {
+      for (size_t i = range.begin(); i < range.end(); ++i) {
+        for (auto it = leaves[i]->beginValueAll(); it; ++it) {
+          const double w = w_at(it.getCoord());
+          if (band && it.isValueOn()) {
+            it.setValue(inside(w) ? inside_value(*it) : std::abs(*it));
+          } else {
+            // Active: volumeToMesh only looks for crossings at active voxels.
+            it.setValue(cap_value(w));
+            it.setValueOn();
+          }
+        }
+      }
+      const size_t d = done.fetch_add(range.size()) + range.size();
+      if (params_.progress) params_.progress(p0 + (p1 - p0) * double(d) / double(leaves.size()));
+    });
+    queries_ += leaves.size() * LeafT::SIZE;
+  }
+
+  void classify_blocks() {
+    const openvdb::CoordBBox box = grid_.evalActiveVoxelBoundingBox();
+    lo_ = Coord((box.min().x() >> 3) - 1, (box.min().y() >> 3) - 1, (box.min().z() >> 3) - 1);
+    const Coord hi((box.max().x() >> 3) + 1, (box.max().y() >> 3) + 1, (box.max().z() >> 3) + 1);
+    n_ = hi - lo_ + Coord(1);
+    std::vector<float> corner(size_t(n_.x() + 1) * (n_.y() + 1) * (n_.z() + 1));
+    auto at = [&](int i, int j, int k) {
+      return (size_t(i) * (n_.y() + 1) + size_t(j)) * (n_.z() + 1) + size_t(k);
+    };
+    tbb::parallel_for(0, n_.x() + 1, [&](int i) {
+      for (int j = 0; j <= n_.y(); ++j)
+        for (int k = 0; k <= n_.z(); ++k)
+          corner[at(i, j, k)] = float(w_at(block_origin(i, j, k)));
+    });
+    queries_ += corner.size();
+    std::vector<LeafT*> mixed;
+    auto acc = grid_.getAccessor();
+    for (int i = 0; i < n_.x(); ++i)
+      for (int j = 0; j < n_.y(); ++j)
+        for (int k = 0; k < n_.z(); ++k) {
+          const Coord origin = block_origin(i, j, k);
+          if (acc.probeConstLeaf(origin)) continue;
+          int in = 0;
+          for (int c = 0; c < 8; ++c)
+            in += inside(corner[at(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1))]);
+          if (in == 0 || in == 8) acc.addTile(1, origin, in == 8 ? -bg_ : bg_, false);
+          else mixed.push_back(acc.touchLeaf(origin));
+        }
+    fill_leaves(mixed, false, 0.7, 0.8);
+  }
+
+  Coord block_origin(int i, int j, int k) const {
+    return Coord((lo_.x() + i) * 8, (lo_.y() + j) * 8, (lo_.z() + k) * 8);
+  }
+
+  /// Does some voxel of @p leaf that touches the neighbour block at offset @p d differ in
+  /// sign from @p tile_value?
+  static bool disagrees(const LeafT& leaf, const Coord& d, float tile_value) {
+    const bool tile_inside = tile_value < 0;
+    auto range = [](int dd, int& a, int& b) {
+      a = dd > 0 ? 7 : 0;
+      b = dd < 0 ? 0 : 7;
+    };
+    int x0, x1, y0, y1, z0, z1;
+    range(d.x(), x0, x1);
+    range(d.y(), y0, y1);
+    range(d.z(), z0, z1);
+    for (int x = x0; x <= x1; ++x)
+      for (int y = y0; y <= y1; ++y)
+        for (int z = z0; z <= z1; ++z)
+          if ((leaf.getValue(LeafT::coordToOffset(Coord(x, y, z))) < 0) != tile_inside) return true;
+    return false;
+  }
+
+  void grow_until_consistent() {
+    std::vector<LeafT*> frontier;
+    grid_.tree().getNodes(frontier);
+    auto acc = grid_.getAccessor();
+    while (!frontier.empty()) {
+      std::vector<Coord> grow;
+      for (const LeafT* leaf : frontier) {
+        const Coord o = leaf->origin();
+        for (int dx = -1; dx <= 1; ++dx)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dz = -1; dz <= 1; ++dz) {
+              if (dx == 0 && dy == 0 && dz == 0) continue;
+              const Coord d(dx, dy, dz);
+              const Coord n = o + Coord(dx * 8, dy * 8, dz * 8);
+              if (acc.probeConstLeaf(n)) continue;
+              if (disagrees(*leaf, d, acc.getValue(n))) grow.push_back(n);
+            }
+      }
+      std::sort(grow.begin(), grow.end());
+      grow.erase(std::unique(grow.begin(), grow.end()), grow.end());
+      frontier.clear();
+      for (const Coord& c : grow) frontier.push_back(acc.touchLeaf(c));
+      fill_leaves(frontier, false, 0.85, 0.95);
+    }
+  }
+
+  FloatGrid& grid_;
+  const WindingNumber& wn_;
+  const MeshToSdfParams& params_;
+  const float bg_;
+  Coord lo_, n_;
+  std::unordered_set<Coord, CoordHash> near_open_;  // leaf origins
+  size_t queries_ = 0;
+};
+
+}  // namespace
+
+SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params, MeshToSdfStats* stats) {
+  if (!(params.voxel_size > 0) || !std::isfinite(params.voxel_size))
+    throw std::invalid_argument("voxel size must be positive");
+  if (mesh.triangles.empty()) throw std::invalid_argument("mesh has no triangles");
+  ensure_openvdb_initialized();
+  const auto t0 = std::chrono::steady_clock::now();
+  const double h = params.voxel_size;
+  const float ex = float(std::max(2.0, params.exterior_band_voxels));
+  const float in = float(std::max(3.0, params.interior_band_mm / h));
+  auto xform = make_transform(h, bounds(mesh).center());
+
+  MeshToSdfStats local;
+  FloatGrid::Ptr grid;
+  if (!params.winding_number_sign) {
+    local.method = "meshToLevelSet";
+    const IndexSpaceMesh im = to_index_space(mesh, *xform);
+    openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(
+        im.points, im.triangles);
+    grid = openvdb::tools::meshToVolume<FloatGrid>(adapter, *xform, ex, in);
+  } else {
+    local.method = "winding-number";
+    const TriangleMesh oriented = orient_consistently(weld_exact(mesh));
+    const WindingNumber wn(oriented);
+    const IndexSpaceMesh im = to_index_space(oriented, *xform);
+    openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(
+        im.points, im.triangles);
+    // Two voxels of unsigned distance are enough to place the zero crossing.
+    FloatGrid::Ptr unsigned_band = openvdb::tools::meshToVolume<FloatGrid>(
+        adapter, *xform, 2.0f, 2.0f, openvdb::tools::UNSIGNED_DISTANCE_FIELD);
+    // Points every half leaf along the open edges mark where holes need capping.
+    std::vector<Vec3> open_points;
+    for (const auto& e : open_edges(oriented)) {
+      const Vec3 a = oriented.vertices[e[0]], b = oriented.vertices[e[1]];
+      const int n = 1 + int(norm(b - a) / (4 * h));
+      for (int k = 0; k <= n; ++k) open_points.push_back(a + (b - a) * (double(k) / n));
+    }
+    local.winding_queries = WindingSigner(*unsigned_band, wn, params, open_points).run();
+    unsigned_band->setGridClass(openvdb::GRID_LEVEL_SET);
+    const auto t1 = std::chrono::steady_clock::now();
+    local.sign_seconds = std::chrono::duration<double>(t1 - t0).count();
+    grid = openvdb::tools::levelSetRebuild(*unsigned_band, 0.0f, ex, in);
+    local.rebuild_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  }
+  if (params.progress) params.progress(1.0);
+  local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (stats) *stats = local;
+  return wrap_grid(grid, ex * h, in * h);
+}
+
+}  // namespace vdbops

@@ -1,0 +1,73 @@
+#include "sdf_grid.h"
+
+#include <mutex>
+
+#include <openvdb/tools/Interpolation.h>
+#include <openvdb/tools/LevelSetMeasure.h>
+
+#include "detail/openvdb_grid.h"
+
+namespace vdbops {
+
+void ensure_openvdb_initialized() {
+  static std::once_flag once;
+  std::call_once(once, [] { openvdb::initialize(); });
+}
+
+openvdb::math::Transform::Ptr make_transform(double h, const Vec3& origin) {
+  auto xform = openvdb::math::Transform::createLinearTransform(h);
+  // Snap the origin to the voxel lattice so grids of the same voxel size line up.
+  xform->postTranslate(openvdb::Vec3d(std::floor(origin.x / h) * h, std::floor(origin.y / h) * h,
+                                      std::floor(origin.z / h) * h));
+  return xform;
+}
+
+SdfGrid wrap_grid(openvdb::FloatGrid::Ptr grid, double exterior_band_mm, double interior_band_mm) {
+  auto impl = std::make_shared<SdfGrid::Impl>();
+  grid->setGridClass(openvdb::GRID_LEVEL_SET);
+  impl->grid = std::move(grid);
+  impl->exterior_band = exterior_band_mm;
+  impl->interior_band = interior_band_mm;
+  return SdfGrid(std::move(impl));
+}
+
+SdfGrid::SdfGrid() = default;
+SdfGrid::SdfGrid(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+
+bool SdfGrid::empty() const { return !impl_ || impl_->grid->activeVoxelCount() == 0; }
+double SdfGrid::voxel_size() const { return impl_ ? impl_->grid->voxelSize()[0] : 0.0; }
+double SdfGrid::exterior_band() const { return impl_ ? impl_->exterior_band : 0.0; }
+double SdfGrid::interior_band() const { return impl_ ? impl_->interior_band : 0.0; }
+size_t SdfGrid::active_voxels() const { return impl_ ? impl_->grid->activeVoxelCount() : 0; }
+size_t SdfGrid::memory_bytes() const { return impl_ ? impl_->grid->memUsage() : 0; }
+
+Box3 SdfGrid::active_bounds() const {
+  Box3 box;
+  if (empty()) return box;
+  const openvdb::CoordBBox ib = impl_->grid->evalActiveVoxelBoundingBox();
+  const openvdb::BBoxd wb = impl_->grid->transform().indexToWorld(ib);
+  box.add(Vec3(wb.min().x(), wb.min().y(), wb.min().z()));
+  box.add(Vec3(wb.max().x(), wb.max().y(), wb.max().z()));
+  return box;
+}
+
+double SdfGrid::volume() const {
+  return empty() ? 0.0 : openvdb::tools::levelSetVolume(*impl_->grid, true);
+}
+double SdfGrid::area() const {
+  return empty() ? 0.0 : openvdb::tools::levelSetArea(*impl_->grid, true);
+}
+
+double SdfGrid::sample(const Vec3& world) const {
+  if (!impl_) return 0.0;
+  openvdb::tools::GridSampler<openvdb::FloatGrid, openvdb::tools::BoxSampler> sampler(*impl_->grid);
+  return sampler.wsSample(openvdb::Vec3d(world.x, world.y, world.z));
+}
+
+size_t estimate_active_voxels(double area_mm2, double voxel_mm, double band_voxels_total) {
+  if (voxel_mm <= 0) return SIZE_MAX;
+  const double n = area_mm2 / (voxel_mm * voxel_mm) * band_voxels_total;
+  return n >= double(SIZE_MAX) ? SIZE_MAX : static_cast<size_t>(n);
+}
+
+}  // namespace vdbops

@@ -1,0 +1,27 @@
+/// @file triangle_mesh.h
+/// @brief The triangle soup that flows between io, vdb_ops and the core: indexed triangles,
+/// with no topology assumed (faces may be duplicated, flipped, non-manifold or unwelded).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "geometry.h"
+
+namespace vdbops {
+
+struct TriangleMesh {
+  std::vector<Vec3> vertices;                        ///< world mm
+  std::vector<std::array<uint32_t, 3>> triangles;    ///< indices into vertices
+};
+
+Box3 bounds(const TriangleMesh& mesh);
+/// Sum of triangle areas (mm²); overlapping sheets count twice.
+double surface_area(const TriangleMesh& mesh);
+/// Divergence-theorem volume (mm³); positive for a closed outward-oriented mesh.
+double signed_volume(const TriangleMesh& mesh);
+/// Append @p b to @p a (indices re-based).
+void append(TriangleMesh& a, const TriangleMesh& b);
+
+}  // namespace vdbops
