@@ -1,7 +1,52 @@
 find_package(Catch2 REQUIRED)
 include(Catch)
+
+set(CHOPPER_TEST_DEFINITIONS
+  CHOPPER_EXE="$<TARGET_FILE:chopper-vdb>"
+  CHOPPER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The default suite: fast unit, property and end-to-end tests.
 add_executable(chopper_tests
   test_main.cpp
+  vdb_ops/test_mesh_topology.cpp
+  vdb_ops/test_winding_number.cpp
+  vdb_ops/test_mesh_to_sdf.cpp
+  vdb_ops/test_sdf_to_mesh.cpp
+  src/test_readers.cpp
+  src/test_printer.cpp
+  fem/test_hex_element.cpp
+  e2e/test_cli.cpp
 )
+target_include_directories(chopper_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(chopper_tests PRIVATE ${CHOPPER_TEST_DEFINITIONS})
 target_link_libraries(chopper_tests PRIVATE chopper::core Catch2::Catch2 chopper_warnings)
-catch_discover_tests(chopper_tests)
+add_dependencies(chopper_tests chopper-vdb)
+catch_discover_tests(chopper_tests TEST_SPEC "~[slow]" PROPERTIES LABELS "unit")
+catch_discover_tests(chopper_tests TEST_SPEC "[slow]" TEST_PREFIX "slow:" PROPERTIES LABELS "slow")
+
+# Every model of ../shared/models through the real executable (label "models"; CI runs it).
+add_executable(chopper_model_tests test_main.cpp models/test_shared_models.cpp)
+target_include_directories(chopper_model_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(chopper_model_tests PRIVATE ${CHOPPER_TEST_DEFINITIONS})
+target_link_libraries(chopper_model_tests PRIVATE chopper::core Catch2::Catch2 chopper_warnings)
+add_dependencies(chopper_model_tests chopper-vdb)
+catch_discover_tests(chopper_model_tests PROPERTIES LABELS "models")
+target_link_libraries(chopper_tests PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(chopper_model_tests PRIVATE nlohmann_json::nlohmann_json)
+
+# One CTest test per model file in ../shared/models (the test scales it to 200 mm).
+set(CHOPPER_MODELS_DIR "${PROJECT_SOURCE_DIR}/../shared/models")
+file(GLOB_RECURSE model_files LIST_DIRECTORIES false RELATIVE "${CHOPPER_MODELS_DIR}"
+  "${CHOPPER_MODELS_DIR}/*.stl" "${CHOPPER_MODELS_DIR}/*.obj" "${CHOPPER_MODELS_DIR}/*.ply"
+  "${CHOPPER_MODELS_DIR}/*.off")
+list(FILTER model_files EXCLUDE REGEX "^sources/")
+if(model_files)
+  foreach(model IN LISTS model_files)
+    add_test(NAME "model:${model}" COMMAND chopper_model_tests)
+    set_tests_properties("model:${model}" PROPERTIES LABELS "models"
+      ENVIRONMENT "CHOPPER_MODEL=${CHOPPER_MODELS_DIR}/${model}")
+  endforeach()
+else()
+  add_test(NAME "model:none" COMMAND chopper_model_tests)
+  set_tests_properties("model:none" PROPERTIES LABELS "models")
+endif()

@@ -60,6 +60,28 @@ TriangleMesh weld_exact(const TriangleMesh& mesh) {
   return out;
 }
 
+TriangleMesh collapse_short_edges(const TriangleMesh& mesh, double eps) {
+  TriangleMesh w = weld_exact(mesh);
+  UnionFind uf(w.vertices.size());
+  bool any = false;
+  for (const auto& t : w.triangles)
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t a = t[i], b = t[(i + 1) % 3];
+      if (norm(w.vertices[a] - w.vertices[b]) < eps) {
+        uf.unite(a, b);
+        any = true;
+      }
+    }
+  if (!any) return w;
+  TriangleMesh merged;
+  merged.vertices = w.vertices;
+  for (const auto& t : w.triangles) {
+    merged.triangles.push_back({uf.find(t[0]), uf.find(t[1]), uf.find(t[2])});
+  }
+  // Representatives keep their position; weld_exact drops collapsed faces and unused vertices.
+  return weld_exact(merged);
+}
+
 MeshTopology analyze_topology(const TriangleMesh& mesh) {
   MeshTopology topo;
   topo.triangles = mesh.triangles.size();

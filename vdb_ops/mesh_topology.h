@@ -37,6 +37,11 @@ MeshTopology analyze_topology(const TriangleMesh& mesh);
 /// vertex after merging. Face order and orientation are kept.
 TriangleMesh weld_exact(const TriangleMesh& mesh);
 
+/// weld_exact, then collapse every edge shorter than @p eps (its ends merge; faces that lose
+/// a vertex go). Removes the sliver quads a surface extractor makes where the surface passes
+/// through a lattice point.
+TriangleMesh collapse_short_edges(const TriangleMesh& mesh, double eps);
+
 }  // namespace vdbops
 
 namespace vdbops {

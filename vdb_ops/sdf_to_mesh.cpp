@@ -24,10 +24,19 @@ TriangleMesh sdf_to_mesh(const SdfGrid& sdf, const SdfToMeshParams& params) {
     out.triangles.push_back({a, c, b});
   };
   for (const auto& t : tris) add(t[0], t[1], t[2]);
+  auto area2 = [&](uint32_t a, uint32_t b, uint32_t c) {
+    const Vec3& p = out.vertices[a];
+    return norm(cross(out.vertices[b] - p, out.vertices[c] - p));
+  };
   for (const auto& q : quads) {
-    const Vec3 &a = out.vertices[q[0]], &b = out.vertices[q[1]], &c = out.vertices[q[2]],
-               &d = out.vertices[q[3]];
-    if (dot(a - c, a - c) <= dot(b - d, b - d)) {
+    // Split along the shorter diagonal, unless that leaves a zero-area triangle (three
+    // collinear corners) and the other diagonal does not.
+    const double ac = dot(out.vertices[q[0]] - out.vertices[q[2]], out.vertices[q[0]] - out.vertices[q[2]]);
+    const double bd = dot(out.vertices[q[1]] - out.vertices[q[3]], out.vertices[q[1]] - out.vertices[q[3]]);
+    const double min_ac = std::min(area2(q[0], q[1], q[2]), area2(q[0], q[2], q[3]));
+    const double min_bd = std::min(area2(q[0], q[1], q[3]), area2(q[1], q[2], q[3]));
+    const bool use_ac = (min_ac > 0) == (min_bd > 0) ? ac <= bd : min_ac > 0;
+    if (use_ac) {
       add(q[0], q[1], q[2]);
       add(q[0], q[2], q[3]);
     } else {
@@ -35,9 +44,9 @@ TriangleMesh sdf_to_mesh(const SdfGrid& sdf, const SdfToMeshParams& params) {
       add(q[1], q[2], q[3]);
     }
   }
-  // volumeToMesh can emit coincident points with distinct indices (where the surface passes
-  // through a lattice point); merging them removes the zero-area faces they make.
-  return weld_exact(out);
+  // Where the surface passes through a lattice point volumeToMesh emits coincident or nearly
+  // coincident points; merging them removes the zero-area faces they make.
+  return collapse_short_edges(out, 1e-4 * sdf.voxel_size());
 }
 
 }  // namespace vdbops

@@ -1,0 +1,154 @@
+// End-to-end: the real chopper-vdb executable on generated inputs, including every bad input
+// the foundation issue lists, each with its exit code, its one-line message and no output.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "src/io/mesh_reader.h"
+#include "test_common.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string write_text(const test::TempDir& dir, const std::string& name, const std::string& text) {
+  std::ofstream(dir / name, std::ios::binary) << text;
+  return dir / name;
+}
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+/// The last non-empty line of the output (the error line).
+std::string last_line(const std::string& s) {
+  size_t end = s.find_last_not_of('\n');
+  if (end == std::string::npos) return "";
+  const size_t begin = s.rfind('\n', end);
+  return s.substr(begin == std::string::npos ? 0 : begin + 1, end - (begin == std::string::npos ? 0 : begin + 1) + 1);
+}
+
+}  // namespace
+
+TEST_CASE("cli: a model that fits comes out as one closed part with a report", "[e2e]") {
+  test::TempDir dir;
+  const std::string input = dir / "sphere.stl";
+  chopper::write_stl(input, test::punch_hole(test::icosphere(20, 4), {0, 0, 20}, 6));
+  const std::string out = dir / "out";
+  const auto r = test::run_chopper(input + " --printer 100x100x100 -o " + out + " -q --voxel-size 0.5");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto report = read_json(out + "/report.json");
+  CHECK(report["input"]["triangles"].get<int>() > 5000);
+  CHECK(report["input"]["boundary_edges"].get<int>() > 0);
+  CHECK_FALSE(report["input"]["closed"].get<bool>());
+  CHECK(report["level_set"]["method"] == "winding-number");
+  CHECK(report["settings"]["voxel_size_mm"].get<double>() == 0.5);
+  REQUIRE(report["parts"].size() == 1);
+  const auto part = chopper::read_mesh(out + "/" + report["parts"][0]["file"].get<std::string>());
+  const auto topo = vdbops::analyze_topology(part.mesh);
+  CHECK(topo.closed_manifold_oriented());
+  CHECK(topo.signed_volume == Approx(4.0 / 3.0 * M_PI * 8000).epsilon(0.02));
+  CHECK(report["parts"][0]["volume_mm3"].get<double>() == Approx(topo.signed_volume).epsilon(1e-3));
+  CHECK(report["timings_s"]["total"].get<double>() > 0);
+  CHECK(r.output.empty());  // --quiet
+}
+
+TEST_CASE("cli: units and scale", "[e2e]") {
+  test::TempDir dir;
+  const std::string input = dir / "box.obj";
+  chopper::write_obj(input, test::box_mesh({0, 0, 0}, {4, 3, 2}));  // cm
+  const auto r = test::run_chopper(input + " --printer 100x100x100 --units cm --scale 2 -o " +
+                                   (dir / "o") + " -q");
+  REQUIRE(r.exit_code == 0);
+  const auto report = read_json(dir / "o/report.json");
+  CHECK(report["input"]["bounding_box_mm"]["max"][0].get<double>() == Approx(80.0));
+  CHECK(report["parts"][0]["volume_mm3"].get<double>() == Approx(80.0 * 60 * 40).epsilon(0.01));
+}
+
+TEST_CASE("cli: help, version, usage errors", "[e2e]") {
+  CHECK(test::run_chopper("--help").exit_code == 0);
+  CHECK_THAT(test::run_chopper("--version").output, Catch::Contains("chopper-vdb"));
+  CHECK(test::run_chopper("").exit_code == 2);
+  CHECK(test::run_chopper("--no-such-option").exit_code == 2);
+}
+
+TEST_CASE("cli: bad input gives one line naming the problem, exit 2, no output folder", "[e2e]") {
+  test::TempDir dir;
+  chopper::write_stl(dir / "ok.stl", test::box_mesh({0, 0, 0}, {10, 10, 10}));
+  std::string trunc(80, ' ');
+  const uint32_t n = 1000;
+  trunc.append(reinterpret_cast<const char*>(&n), 4);
+  trunc.append(50 * 10, '\0');
+  struct Case {
+    std::string name, file, extra, expect;
+  };
+  const std::vector<Case> cases = {
+      {"missing file", dir / "nope.stl", "", "cannot open"},
+      {"empty file", write_text(dir, "empty.stl", ""), "", "empty"},
+      {"zero triangles", write_text(dir, "zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "", "no triangles"},
+      {"truncated binary STL", write_text(dir, "trunc.stl", trunc), "", "truncated binary STL"},
+      {"ASCII garbage", write_text(dir, "garbage.stl", std::string(400, 'q')), "", "not an STL"},
+      {"OBJ index out of range", write_text(dir, "idx.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"), "",
+       "out of range"},
+      {"NaN coordinate", write_text(dir, "nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n"), "", "NaN"},
+      {"all faces degenerate",
+       write_text(dir, "deg.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n"), "", "degenerate"},
+      {"flat model", write_text(dir, "flat.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n"),
+       "", "flat"},
+      {"1 km model at 0.1 mm", dir / "ok.stl", "--scale 100000 --voxel-size 0.1", "100,000 printer volumes"},
+      {"voxel size beyond the memory budget", dir / "ok.stl", "--scale 10 --voxel-size 0.001 --max-memory 1G",
+       "would fit"},
+      {"directory as input", dir.path.string(), "", "directory"},
+      {"file over the size limit", dir / "ok.stl", "--max-file-size 100", "over the limit"},
+  };
+  for (const auto& c : cases) {
+    SECTION(c.name) {
+      const std::string out = dir / "out";
+      const auto r = test::run_chopper(c.file + " --printer 200x200x200 -o " + out + " " + c.extra);
+      INFO(r.output);
+      CHECK(r.exit_code == 2);
+      const std::string line = last_line(r.output);
+      CHECK_THAT(line, Catch::StartsWith("chopper-vdb: ") && Catch::Contains(c.expect));
+      if (c.name != "voxel size beyond the memory budget")
+        CHECK_THAT(line, Catch::Contains(fs::path(c.file).filename().string()));
+      CHECK_FALSE(fs::exists(out));
+      for (const auto& e : fs::directory_iterator(dir.path))
+        CHECK_THAT(e.path().filename().string(), !Catch::Contains("partial"));
+    }
+  }
+  SECTION("printer of zero or negative size") {
+    for (const std::string p : {"0x100x100", "100x-5x100", "100x100"}) {
+      const auto r = test::run_chopper((dir / "ok.stl") + " --printer " + p + " -o " + (dir / "out"));
+      CHECK(r.exit_code == 2);
+      CHECK_THAT(r.output, Catch::Contains("--printer"));
+      CHECK_FALSE(fs::exists(dir / "out"));
+    }
+  }
+}
+
+TEST_CASE("cli: a model that does not fit fails clearly until cutting exists", "[e2e]") {
+  test::TempDir dir;
+  chopper::write_stl(dir / "long.stl", test::box_mesh({0, 0, 0}, {300, 10, 10}));
+  const auto r = test::run_chopper((dir / "long.stl") + " --printer 100x100x100 -o " + (dir / "o"));
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("does not fit"));
+  CHECK_FALSE(fs::exists(dir / "o"));
+}
+
+TEST_CASE("cli: an existing output folder is kept unless --force", "[e2e]") {
+  test::TempDir dir;
+  chopper::write_stl(dir / "box.stl", test::box_mesh({0, 0, 0}, {10, 10, 10}));
+  fs::create_directories(dir / "o");
+  write_text(dir, "o/keep.txt", "mine");
+  const auto r = test::run_chopper((dir / "box.stl") + " --printer 100x100x100 -o " + (dir / "o"));
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("--force"));
+  CHECK(fs::exists(dir / "o/keep.txt"));
+  const auto f = test::run_chopper((dir / "box.stl") + " --printer 100x100x100 -q --force -o " + (dir / "o"));
+  CHECK(f.exit_code == 0);
+  CHECK_FALSE(fs::exists(dir / "o/keep.txt"));
+  CHECK(fs::exists(dir / "o/report.json"));
+}

@@ -1,0 +1,37 @@
+// Every model of ../shared/models through the real executable: it must come out as a closed,
+// manifold, outward-oriented mesh. CTest runs one test per model (CHOPPER_MODEL names it);
+// without ../shared the suite says so and runs nothing.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <sstream>
+#include <nlohmann/json.hpp>
+
+#include "src/io/mesh_reader.h"
+#include "test_common.h"
+
+TEST_CASE("shared model: level set and remesh give a closed manifold part", "[models]") {
+  const char* model = std::getenv("CHOPPER_MODEL");
+  if (!model) {
+    WARN("CHOPPER_MODEL not set: no ../shared/models here, or not run through ctest -L models");
+    return;
+  }
+  const double longest = vdbops::bounds(chopper::read_mesh(model).mesh).max_side();
+  test::TempDir dir;
+  const std::string out = dir / "out";
+  // Longest side 200 mm, voxel 1 mm: the level-set and remesh path at a coarse, fast setting.
+  std::ostringstream scale;
+  scale.precision(17);
+  scale << 200.0 / longest;
+  const auto r = test::run_chopper(std::string(model) + " --scale " + scale.str() +
+                                   " --printer 1000x1000x1000 --voxel-size 1 -q -o " + out);
+  INFO(model << "\n" << r.output);
+  REQUIRE(r.exit_code == 0);
+  std::ifstream in(out + "/report.json");
+  const auto report = nlohmann::json::parse(in);
+  REQUIRE(report["parts"].size() == 1);
+  const auto part = chopper::read_mesh(out + "/" + report["parts"][0]["file"].get<std::string>());
+  const auto topo = vdbops::analyze_topology(part.mesh);
+  CHECK(topo.closed_manifold_oriented());
+  CHECK(topo.signed_volume > 0);
+}

@@ -1,0 +1,47 @@
+#include <catch2/catch.hpp>
+
+#include "src/errors.h"
+#include "src/printer.h"
+#include "src/resolution.h"
+
+using namespace chopper;
+
+TEST_CASE("printer: parse sizes and reject impossible ones", "[core]") {
+  const PrinterBox p = parse_printer("250x210x200");
+  CHECK(p.size.x == 250);
+  CHECK(p.size.z == 200);
+  CHECK_THROWS_AS(parse_printer("0x10x10"), InputError);
+  CHECK_THROWS_AS(parse_printer("-5x10x10"), InputError);
+  CHECK_THROWS_AS(parse_printer("10x10"), InputError);
+  CHECK_THROWS_AS(parse_printer("axbxc"), InputError);
+  CHECK_THROWS_AS(parse_printer("nanx1x1"), InputError);
+}
+
+TEST_CASE("printer: fit with and without rotation, tiling count", "[core]") {
+  const PrinterBox p = parse_printer("100x50x30");
+  CHECK(fits_printer({30, 100, 50}, p, true));
+  CHECK_FALSE(fits_printer({30, 100, 50}, p, false));
+  CHECK_FALSE(fits_printer({101, 10, 10}, p, true));
+  CHECK(tiling_count({100, 50, 30}, p, true) == 1);
+  CHECK(tiling_count({201, 50, 30}, p, false) == 3);
+  CHECK(tiling_count({30, 50, 200}, p, true) == 2);  // 200 along x: two printer lengths
+}
+
+TEST_CASE("units and the voxel size rule", "[core]") {
+  CHECK(unit_scale("in") == 25.4);
+  CHECK_THROWS_AS(unit_scale("furlong"), InputError);
+  vdbops::Box3 box;
+  box.add({0, 0, 0});
+  box.add({400, 100, 100});
+  ResolutionParams rp;
+  rp.max_memory_bytes = 8e9;
+  CHECK(choose_resolution(box, 1e5, rp).voxel_size == Approx(1.0));
+  box.hi = {40, 10, 10};
+  CHECK(choose_resolution(box, 1e3, rp).voxel_size == Approx(0.3));
+  // A tight budget enlarges the automatic voxel; a requested voxel that does not fit is refused
+  // with the size that would.
+  rp.max_memory_bytes = 1e6;
+  CHECK(choose_resolution(box, 1e5, rp).estimated_bytes <= 1e6);
+  rp.requested_voxel = 0.01;
+  CHECK_THROWS_WITH(choose_resolution(box, 1e5, rp), Catch::Contains("would fit"));
+}

@@ -1,0 +1,171 @@
+/// @file test_common.h
+/// @brief Shared fixtures: analytic meshes, ways to break them, and helpers to run the real
+/// executable. Set CHOPPER_TEST_EXPORT=DIR to dump the meshes tests build as OBJ files.
+#pragma once
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <string>
+
+#include "src/io/mesh_writer.h"
+#include "vdb_ops/mesh_topology.h"
+#include "vdb_ops/triangle_mesh.h"
+
+namespace test {
+
+using vdbops::TriangleMesh;
+using vdbops::Vec3;
+
+/// Icosphere of radius @p r (subdivided @p levels times), outward oriented.
+inline TriangleMesh icosphere(double r, int levels, const Vec3& c = {}) {
+  const double t = (1 + std::sqrt(5.0)) / 2;
+  TriangleMesh m;
+  m.vertices = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  m.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                 {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
+    auto midpoint = [&](uint32_t a, uint32_t b) {
+      const auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      m.vertices.push_back((m.vertices[a] + m.vertices[b]) * 0.5);
+      return mid[key] = uint32_t(m.vertices.size() - 1);
+    };
+    std::vector<std::array<uint32_t, 3>> next;
+    for (const auto& f : m.triangles) {
+      const uint32_t a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), d = midpoint(f[2], f[0]);
+      next.push_back({f[0], a, d});
+      next.push_back({f[1], b, a});
+      next.push_back({f[2], d, b});
+      next.push_back({a, b, d});
+    }
+    m.triangles = next;
+  }
+  for (auto& v : m.vertices) v = vdbops::normalized(v) * r + c;
+  return m;
+}
+
+/// Axis-aligned box [lo, hi], 12 outward triangles.
+inline TriangleMesh box_mesh(const Vec3& lo, const Vec3& hi) {
+  TriangleMesh b;
+  for (int i = 0; i < 8; ++i)
+    b.vertices.emplace_back(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
+  const uint32_t q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                            {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : q) {
+    b.triangles.push_back({f[0], f[1], f[2]});
+    b.triangles.push_back({f[0], f[2], f[3]});
+  }
+  return b;
+}
+
+/// Torus around z with major radius @p R and minor radius @p r, outward oriented.
+inline TriangleMesh torus_mesh(double R, double r, int nu = 96, int nv = 48) {
+  TriangleMesh m;
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const double u = 2 * M_PI * i / nu, v = 2 * M_PI * j / nv;
+      m.vertices.emplace_back((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u),
+                              r * std::sin(v));
+    }
+  auto id = [&](int i, int j) { return uint32_t((i % nu) * nv + (j % nv)); };
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return m;
+}
+
+/// Remove the faces whose centroid lies within @p radius of @p centre (punch a hole).
+inline TriangleMesh punch_hole(const TriangleMesh& m, const Vec3& centre, double radius) {
+  TriangleMesh out;
+  out.vertices = m.vertices;
+  for (const auto& t : m.triangles) {
+    const Vec3 c = (m.vertices[t[0]] + m.vertices[t[1]] + m.vertices[t[2]]) / 3.0;
+    if (vdbops::norm(c - centre) > radius) out.triangles.push_back(t);
+  }
+  return out;
+}
+
+inline TriangleMesh flip_random_faces(TriangleMesh m, double fraction, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::bernoulli_distribution flip(fraction);
+  for (auto& t : m.triangles)
+    if (flip(rng)) std::swap(t[1], t[2]);
+  return m;
+}
+
+inline TriangleMesh duplicate_random_faces(TriangleMesh m, double fraction, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::bernoulli_distribution dup(fraction);
+  const size_t n = m.triangles.size();
+  for (size_t i = 0; i < n; ++i)
+    if (dup(rng)) m.triangles.push_back(m.triangles[i]);
+  return m;
+}
+
+/// Every triangle gets its own three vertices (an STL-like soup).
+inline TriangleMesh unweld(const TriangleMesh& m) {
+  TriangleMesh out;
+  for (const auto& t : m.triangles) {
+    const auto base = uint32_t(out.vertices.size());
+    for (uint32_t v : t) out.vertices.push_back(m.vertices[v]);
+    out.triangles.push_back({base, base + 1, base + 2});
+  }
+  return out;
+}
+
+inline void maybe_export(const std::string& name, const TriangleMesh& m) {
+  if (const char* dir = std::getenv("CHOPPER_TEST_EXPORT"))
+    chopper::write_obj(std::string(dir) + "/" + name + ".obj", m);
+}
+
+/// A fresh empty temporary folder, removed with the object.
+struct TempDir {
+  std::filesystem::path path;
+  TempDir() {
+    path = std::filesystem::temp_directory_path() /
+           ("chopper-test-" + std::to_string(std::random_device{}()));
+    std::filesystem::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  std::string operator/(const std::string& name) const { return (path / name).string(); }
+};
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  ///< stdout + stderr
+};
+
+/// Run the real chopper-vdb with @p args (a shell-quoted string).
+inline CommandResult run_chopper(const std::string& args) {
+  const std::string cmd = std::string(CHOPPER_EXE) + " " + args + " 2>&1";
+  CommandResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+/// ../shared/models next to the project, or "" when absent.
+inline std::string shared_models_dir() {
+  const std::filesystem::path p = std::filesystem::path(CHOPPER_SOURCE_DIR) / ".." / "shared" / "models";
+  return std::filesystem::is_directory(p) ? p.lexically_normal().string() : "";
+}
+
+}  // namespace test

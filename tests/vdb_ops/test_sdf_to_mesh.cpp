@@ -1,0 +1,35 @@
+#include <catch2/catch.hpp>
+
+#include "test_common.h"
+#include "vdb_ops/mesh_to_sdf.h"
+#include "vdb_ops/sdf_from_function.h"
+#include "vdb_ops/sdf_to_mesh.h"
+
+using namespace vdbops;
+
+TEST_CASE("sdf_to_mesh: closed, manifold, outward, no degenerate faces", "[vdb_ops]") {
+  const double adaptivity = GENERATE(0.0, 0.5);
+  MeshToSdfParams p;
+  p.voxel_size = 0.5;
+  // Two boxes touching along an edge: the hardest case for a surface extractor.
+  TriangleMesh m = test::box_mesh({0, 0, 0}, {20, 20, 20});
+  append(m, test::box_mesh({20, 20, 0}, {40, 40, 20}));
+  p.winding_number_sign = true;
+  const TriangleMesh out = sdf_to_mesh(mesh_to_sdf(m, p), {adaptivity});
+  const MeshTopology t = analyze_topology(out);
+  CHECK(t.closed_manifold_oriented());
+  CHECK(t.signed_volume == Approx(16000.0).epsilon(0.02));
+}
+
+TEST_CASE("sdf_to_mesh: adaptivity reduces the triangle count on flat faces", "[vdb_ops]") {
+  MeshToSdfParams p;
+  p.voxel_size = 0.5;
+  const SdfGrid sdf = mesh_to_sdf(test::box_mesh({0, 0, 0}, {20, 20, 20}), p);
+  const size_t uniform = sdf_to_mesh(sdf, {0.0}).triangles.size();
+  const size_t adaptive = sdf_to_mesh(sdf, {0.8}).triangles.size();
+  CHECK(adaptive < uniform / 2);
+}
+
+TEST_CASE("sdf_to_mesh: empty grid gives an empty mesh", "[vdb_ops]") {
+  CHECK(sdf_to_mesh(SdfGrid{}).triangles.empty());
+}
