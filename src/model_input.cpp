@@ -14,14 +14,10 @@ LoadedModel load_model(const std::string& path, const LoadOptions& options) {
   m.path = path;
   m.format = read.format;
   m.mesh = std::move(read.mesh);
+  vdbops::remove_unreferenced_vertices(m.mesh);
   if (options.scale != 1.0)
     for (auto& v : m.mesh.vertices) v *= options.scale;
   m.box = vdbops::bounds(m.mesh);
-  // Coordinates beyond ~1e9 mm lose sub-millimetre precision in the single-precision grids.
-  const double far = std::max(vdbops::norm(m.box.lo), vdbops::norm(m.box.hi));
-  if (!(far < 1e12))
-    throw InputError(path + ": coordinates reach " + std::to_string(far) +
-                     " mm, too large to voxelise (check --units / --scale)");
   m.topology = vdbops::analyze_topology(m.mesh);
   if (m.topology.degenerate_faces == m.topology.triangles)
     throw InputError(path + ": all " + std::to_string(m.topology.triangles) +

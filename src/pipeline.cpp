@@ -37,32 +37,47 @@ std::string part_name(size_t i) {
   return buf;
 }
 
-}  // namespace
-
-RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
-  RunReport report;
+LoadedModel load_stage(const RunOptions& opt, RunReport& report) {
   report.version = CHOPPER_VERSION;
   report.printer = opt.printer.size;
   report.units = opt.units;
   report.scale = opt.scale;
   report.threads = opt.threads;
   report.input_path = opt.input;
+  LoadOptions lo;
+  lo.scale = unit_scale(opt.units) * opt.scale;
+  lo.read.max_file_bytes = uint64_t(opt.max_file_bytes);
+  LoadedModel model = load_model(opt.input, lo);
+  report.input_format = model.format;
+  report.topology = model.topology;
+  report.input_box = model.box;
+  report.input_signed_volume = model.topology.signed_volume;
+  return model;
+}
 
+}  // namespace
+
+RunReport inspect_input(const RunOptions& opt) {
+  RunReport report;
+  load_stage(opt, report);
+  return report;
+}
+
+RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
+  RunReport report;
   StagingFolder out(opt.output_dir, opt.overwrite);
 
   LoadedModel model;
   {
     StageTimer t(report, progress, "load");
-    LoadOptions lo;
-    lo.scale = unit_scale(opt.units) * opt.scale;
-    lo.read.max_file_bytes = uint64_t(opt.max_file_bytes);
-    model = load_model(opt.input, lo);
+    model = load_stage(opt, report);
   }
-  report.input_format = model.format;
-  report.topology = model.topology;
-  report.input_box = model.box;
-  report.input_signed_volume = model.topology.signed_volume;
 
+  // Coordinates beyond ~1e12 mm lose sub-millimetre precision in the single-precision grids.
+  const double far = std::max(vdbops::norm(model.box.lo), vdbops::norm(model.box.hi));
+  if (!(far < 1e12))
+    throw InputError(opt.input + ": coordinates reach " + std::to_string(far) +
+                     " mm, too large to voxelise (check --units / --scale)");
   const double theta0 = tiling_count(model.box.size(), opt.printer, opt.rotate);
   if (theta0 > 100000)
     throw InputError(opt.input + ": the model (" + std::to_string(int64_t(model.box.max_side())) +
@@ -105,6 +120,9 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     sp.adaptivity = opt.adaptivity;
     part = vdbops::sdf_to_mesh(sdf, sp);
   }
+  if (part.triangles.empty())
+    throw InputError(opt.input + ": the model is thinner than the voxel size " +
+                     std::to_string(res.voxel_size) + " mm; nothing to print (try --voxel-size)");
   // Until the search exists, a model that fits comes out as one repaired part.
   if (!fits_printer(vdbops::bounds(part).size(), opt.printer, opt.rotate))
     throw InputError(opt.input + ": the model does not fit the printer, and cutting is not "

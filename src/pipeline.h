@@ -31,4 +31,7 @@ struct RunOptions {
 /// nothing is left at OUTDIR on failure.
 RunReport run_pipeline(const RunOptions& options, Progress& progress);
 
+/// Load and diagnose the input only (no level set, nothing written): `--info`.
+RunReport inspect_input(const RunOptions& options);
+
 }  // namespace chopper

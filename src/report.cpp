@@ -9,13 +9,9 @@ namespace {
 nlohmann::json vec(const vdbops::Vec3& v) { return {v.x, v.y, v.z}; }
 nlohmann::json box(const vdbops::Box3& b) { return {{"min", vec(b.lo)}, {"max", vec(b.hi)}}; }
 
-}  // namespace
-
-void write_report(const std::string& path, const RunReport& r) {
-  nlohmann::json j;
-  j["chopper_vdb_version"] = r.version;
+nlohmann::json input_json(const RunReport& r) {
   const auto& t = r.topology;
-  j["input"] = {{"file", r.input_path},
+  return {{"file", r.input_path},
                 {"format", r.input_format},
                 {"triangles", t.triangles},
                 {"vertices", t.vertices},
@@ -29,6 +25,16 @@ void write_report(const std::string& path, const RunReport& r) {
                 {"shells", t.shells},
                 {"closed", t.closed()},
                 {"signed_volume_mm3", r.input_signed_volume}};
+}
+
+}  // namespace
+
+std::string input_report_json(const RunReport& report) { return input_json(report).dump(2); }
+
+void write_report(const std::string& path, const RunReport& r) {
+  nlohmann::json j;
+  j["chopper_vdb_version"] = r.version;
+  j["input"] = input_json(r);
   j["settings"] = {{"printer_mm", vec(r.printer)},
                    {"units", r.units},
                    {"scale", r.scale},

@@ -46,4 +46,7 @@ struct RunReport {
 /// @throws std::runtime_error when the file cannot be written.
 void write_report(const std::string& path, const RunReport& report);
 
+/// The "input" object of the report alone (what `chopper-vdb --info` prints).
+std::string input_report_json(const RunReport& report);
+
 }  // namespace chopper

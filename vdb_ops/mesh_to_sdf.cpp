@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <unordered_set>
 
+#include <openvdb/tools/Composite.h>
 #include <openvdb/tools/LevelSetRebuild.h>
 #include <openvdb/tools/MeshToVolume.h>
 #include <openvdb/tools/Prune.h>
@@ -55,9 +56,11 @@ using LeafT = FloatGrid::TreeType::LeafNodeType;
 class WindingSigner {
  public:
   /// @param open_points  world points along the mesh's open edges
+  /// @param enclosed     level set of what the mesh encloses by flood fill (same transform);
+  ///                     points it calls inside need no query
   WindingSigner(FloatGrid& grid, const WindingNumber& wn, const MeshToSdfParams& params,
-                const std::vector<Vec3>& open_points)
-      : grid_(grid), wn_(wn), params_(params), bg_(grid.background()) {
+                const std::vector<Vec3>& open_points, const FloatGrid& enclosed)
+      : grid_(grid), wn_(wn), params_(params), bg_(grid.background()), enclosed_(enclosed) {
     for (const Vec3& p : open_points) {
       const Coord c = grid.transform().worldToIndexCellCentered(openvdb::Vec3d(p.x, p.y, p.z));
       const Coord leaf = c & ~7;
@@ -79,8 +82,12 @@ class WindingSigner {
                band.end());
     sign_band(band, 0.0, 0.5);
     fill_leaves(band_near_open, /*band=*/true, 0.5, 0.7);
-    // Inactive voxels of the other band leaves take the sign of the band next to them.
+    // Inactive voxels of the other band leaves take the sign of the band next to them. The
+    // tiles it signs are not trusted (a soup can make it call most of space inside): all are
+    // reset to outside, and those near the model are classified by the winding number.
     openvdb::tools::signedFloodFill(grid_.tree());
+    for (auto it = grid_.tree().beginValueAll(); it; ++it)
+      if (it.isTileValue()) it.setValue(bg_);
     classify_blocks();
     if (params_.progress) params_.progress(0.85);
     grow_until_consistent();
@@ -89,6 +96,7 @@ class WindingSigner {
 
  private:
   double w_at(const Coord& c) const {
+    if (enclosed_.tree().getValue(c) < 0) return 1.0;
     const openvdb::Vec3d p = grid_.transform().indexToWorld(c);
     return std::abs(wn_(Vec3(p.x(), p.y(), p.z())));
   }
@@ -122,25 +130,49 @@ class WindingSigner {
     queries_ += queries;
   }
 
+  /// Query whole leaves. Band voxels (|distance| < 2 voxels) are queried exactly; every other
+  /// voxel is at least 2 voxels from the surface, so w is smooth around it and is interpolated
+  /// from a stride-2 lattice of queries (125 per leaf instead of 512).
   void fill_leaves(const std::vector<LeafT*>& leaves, bool band, double p0, double p1) {
-    std::atomic<size_t> done{0};
+    std::atomic<size_t> done{0}, queries{0};
     tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 8), [&](const auto& range) {
+      size_t q = 0;
+      float sub[5][5][5];
       for (size_t i = range.begin(); i < range.end(); ++i) {
-        for (auto it = leaves[i]->beginValueAll(); it; ++it) {
-          const double w = w_at(it.getCoord());
+        LeafT& leaf = *leaves[i];
+        const Coord o = leaf.origin();
+        for (int a = 0; a < 5; ++a)
+          for (int b = 0; b < 5; ++b)
+            for (int c = 0; c < 5; ++c)
+              sub[a][b][c] = float(w_at(o + Coord(2 * a, 2 * b, 2 * c)));
+        q += 125;
+        for (auto it = leaf.beginValueAll(); it; ++it) {
           if (band && it.isValueOn()) {
-            it.setValue(inside(w) ? inside_value(*it) : std::abs(*it));
-          } else {
-            // Active: volumeToMesh only looks for crossings at active voxels.
-            it.setValue(cap_value(w));
-            it.setValueOn();
+            ++q;
+            if (inside(w_at(it.getCoord()))) it.setValue(inside_value(*it));
+            else it.setValue(std::abs(*it));
+            continue;
           }
+          const Coord l = it.getCoord() - o;
+          const int a = l.x() >> 1, b = l.y() >> 1, c = l.z() >> 1;
+          const float fx = 0.5f * float(l.x() & 1), fy = 0.5f * float(l.y() & 1),
+                      fz = 0.5f * float(l.z() & 1);
+          auto lerp = [](float u, float v, float t) { return u + (v - u) * t; };
+          const float w = lerp(
+              lerp(lerp(sub[a][b][c], sub[a][b][c + 1], fz), lerp(sub[a][b + 1][c], sub[a][b + 1][c + 1], fz), fy),
+              lerp(lerp(sub[a + 1][b][c], sub[a + 1][b][c + 1], fz),
+                   lerp(sub[a + 1][b + 1][c], sub[a + 1][b + 1][c + 1], fz), fy),
+              fx);
+          // Active: volumeToMesh only looks for crossings at active voxels.
+          it.setValue(cap_value(w));
+          it.setValueOn();
         }
       }
+      queries += q;
       const size_t d = done.fetch_add(range.size()) + range.size();
       if (params_.progress) params_.progress(p0 + (p1 - p0) * double(d) / double(leaves.size()));
     });
-    queries_ += leaves.size() * LeafT::SIZE;
+    queries_ += queries;
   }
 
   void classify_blocks() {
@@ -148,6 +180,7 @@ class WindingSigner {
     lo_ = Coord((box.min().x() >> 3) - 1, (box.min().y() >> 3) - 1, (box.min().z() >> 3) - 1);
     const Coord hi((box.max().x() >> 3) + 1, (box.max().y() >> 3) + 1, (box.max().z() >> 3) + 1);
     n_ = hi - lo_ + Coord(1);
+    lattice_ = openvdb::CoordBBox(block_origin(0, 0, 0), block_origin(n_.x(), n_.y(), n_.z()) - Coord(1));
     std::vector<float> corner(size_t(n_.x() + 1) * (n_.y() + 1) * (n_.z() + 1));
     auto at = [&](int i, int j, int k) {
       return (size_t(i) * (n_.y() + 1) + size_t(j)) * (n_.z() + 1) + size_t(k);
@@ -211,7 +244,8 @@ class WindingSigner {
               if (dx == 0 && dy == 0 && dz == 0) continue;
               const Coord d(dx, dy, dz);
               const Coord n = o + Coord(dx * 8, dy * 8, dz * 8);
-              if (acc.probeConstLeaf(n)) continue;
+              // Beyond the lattice everything is outside (w ≈ 0): no growth there.
+              if (!lattice_.isInside(n) || acc.probeConstLeaf(n)) continue;
               if (disagrees(*leaf, d, acc.getValue(n))) grow.push_back(n);
             }
       }
@@ -227,7 +261,9 @@ class WindingSigner {
   const WindingNumber& wn_;
   const MeshToSdfParams& params_;
   const float bg_;
+  const FloatGrid& enclosed_;
   Coord lo_, n_;
+  openvdb::CoordBBox lattice_;  // index box of the classified blocks
   std::unordered_set<Coord, CoordHash> near_open_;  // leaf origins
   size_t queries_ = 0;
 };
@@ -255,8 +291,9 @@ SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params, Mes
     grid = openvdb::tools::meshToVolume<FloatGrid>(adapter, *xform, ex, in);
   } else {
     local.method = "winding-number";
-    const TriangleMesh oriented = orient_consistently(weld_exact(mesh));
-    const WindingNumber wn(oriented);
+    const TriangleMesh oriented = orient_consistently(remove_cancelling_faces(weld_exact(mesh)));
+    if (oriented.triangles.empty()) throw std::invalid_argument("mesh faces cancel out: no volume");
+    const WindingNumber wn(oriented, 2.0, 8 * h);
     const IndexSpaceMesh im = to_index_space(oriented, *xform);
     openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(
         im.points, im.triangles);
@@ -270,11 +307,18 @@ SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params, Mes
       const int n = 1 + int(norm(b - a) / (4 * h));
       for (int k = 0; k <= n; ++k) open_points.push_back(a + (b - a) * (double(k) / n));
     }
-    local.winding_queries = WindingSigner(*unsigned_band, wn, params, open_points).run();
+    // Whatever the surface encloses (flood fill from outside, as for closed meshes) is inside
+    // too: that keeps cells walled off by single-sided internal faces, which cancel in w, and
+    // spares the winding-number queries there. Where the surface leaks it encloses nothing.
+    FloatGrid::Ptr enclosed = openvdb::tools::meshToVolume<FloatGrid>(adapter, *xform, 2.0f, 2.0f);
+    local.winding_queries =
+        WindingSigner(*unsigned_band, wn, params, open_points, *enclosed).run();
     unsigned_band->setGridClass(openvdb::GRID_LEVEL_SET);
     const auto t1 = std::chrono::steady_clock::now();
     local.sign_seconds = std::chrono::duration<double>(t1 - t0).count();
     grid = openvdb::tools::levelSetRebuild(*unsigned_band, 0.0f, ex, in);
+    FloatGrid::Ptr enclosed_full = openvdb::tools::meshToVolume<FloatGrid>(adapter, *xform, ex, in);
+    openvdb::tools::csgUnion(*grid, *enclosed_full);
     local.rebuild_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   }

@@ -309,3 +309,46 @@ std::vector<std::array<uint32_t, 2>> open_edges(const TriangleMesh& welded) {
 }
 
 }  // namespace vdbops
+
+namespace vdbops {
+
+TriangleMesh remove_cancelling_faces(const TriangleMesh& welded) {
+  struct Key {
+    std::array<uint32_t, 3> sorted;
+    bool even;  // orientation: even permutation of the sorted order
+    uint32_t face;
+  };
+  std::vector<Key> keys;
+  keys.reserve(welded.triangles.size());
+  for (uint32_t f = 0; f < welded.triangles.size(); ++f) {
+    auto t = welded.triangles[f];
+    // Rotate so the smallest index comes first; then orientation is whether t[1] < t[2].
+    while (t[0] > t[1] || t[0] > t[2]) std::rotate(t.begin(), t.begin() + 1, t.end());
+    keys.push_back({{t[0], std::min(t[1], t[2]), std::max(t[1], t[2])}, t[1] < t[2], f});
+  }
+  std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+    return a.sorted < b.sorted || (a.sorted == b.sorted && a.even < b.even);
+  });
+  std::vector<char> removed(welded.triangles.size(), 0);
+  for (size_t i = 0; i < keys.size();) {
+    size_t j = i;
+    while (j < keys.size() && keys[j].sorted == keys[i].sorted) ++j;
+    // [i, j): odd orientation first, then even; cancel min(#odd, #even) pairs.
+    size_t odd = i;
+    while (odd < j && !keys[odd].even) ++odd;
+    const size_t n_odd = odd - i, n_even = j - odd, pairs = std::min(n_odd, n_even);
+    for (size_t k = 0; k < pairs; ++k) {
+      removed[keys[i + k].face] = 1;
+      removed[keys[odd + k].face] = 1;
+    }
+    i = j;
+  }
+  TriangleMesh out;
+  out.vertices = welded.vertices;
+  for (uint32_t f = 0; f < welded.triangles.size(); ++f)
+    if (!removed[f]) out.triangles.push_back(welded.triangles[f]);
+  remove_unreferenced_vertices(out);
+  return out;
+}
+
+}  // namespace vdbops

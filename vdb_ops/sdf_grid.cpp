@@ -16,9 +16,12 @@ void ensure_openvdb_initialized() {
 
 openvdb::math::Transform::Ptr make_transform(double h, const Vec3& origin) {
   auto xform = openvdb::math::Transform::createLinearTransform(h);
-  // Snap the origin to the voxel lattice so grids of the same voxel size line up.
+  // Snap the origin to the voxel lattice so grids of the same voxel size line up, offset by an
+  // odd fraction of a voxel so that faces at round coordinates (CAD, generated models) do not
+  // pass exactly through voxel centres, where their sign would be a coin toss.
+  const openvdb::Vec3d offset(0.1273 * h, 0.2719 * h, 0.3141 * h);
   xform->postTranslate(openvdb::Vec3d(std::floor(origin.x / h) * h, std::floor(origin.y / h) * h,
-                                      std::floor(origin.z / h) * h));
+                                      std::floor(origin.z / h) * h) + offset);
   return xform;
 }
 

@@ -29,6 +29,23 @@ double signed_volume(const TriangleMesh& mesh) {
   return vol / 6.0;
 }
 
+size_t remove_unreferenced_vertices(TriangleMesh& mesh) {
+  std::vector<uint32_t> remap(mesh.vertices.size(), UINT32_MAX);
+  for (const auto& t : mesh.triangles)
+    for (uint32_t v : t) remap[v] = 0;
+  uint32_t next = 0;
+  for (size_t i = 0; i < remap.size(); ++i)
+    if (remap[i] == 0) {
+      remap[i] = next;
+      mesh.vertices[next++] = mesh.vertices[i];
+    }
+  const size_t removed = mesh.vertices.size() - next;
+  mesh.vertices.resize(next);
+  for (auto& t : mesh.triangles)
+    for (uint32_t& v : t) v = remap[v];
+  return removed;
+}
+
 void append(TriangleMesh& a, const TriangleMesh& b) {
   const auto base = static_cast<uint32_t>(a.vertices.size());
   a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());

@@ -21,6 +21,9 @@ Box3 bounds(const TriangleMesh& mesh);
 double surface_area(const TriangleMesh& mesh);
 /// Divergence-theorem volume (mm³); positive for a closed outward-oriented mesh.
 double signed_volume(const TriangleMesh& mesh);
+/// Drop vertices no triangle uses (they would distort the bounding box); faces are unchanged.
+/// @return the number of vertices removed
+size_t remove_unreferenced_vertices(TriangleMesh& mesh);
 /// Append @p b to @p a (indices re-based).
 void append(TriangleMesh& a, const TriangleMesh& b);
 

@@ -110,8 +110,46 @@ struct WindingNumber::Impl {
   }
 };
 
-WindingNumber::WindingNumber(const TriangleMesh& mesh, double beta) : impl_(new Impl) {
+namespace {
+
+/// Split triangles (by the midpoint of the longest edge) until every edge is <= max_edge.
+TriangleMesh split_long_edges(const TriangleMesh& mesh, double max_edge) {
+  TriangleMesh out;
+  out.vertices = mesh.vertices;
+  std::vector<std::array<uint32_t, 3>> stack(mesh.triangles.rbegin(), mesh.triangles.rend());
+  const double limit2 = max_edge * max_edge;
+  while (!stack.empty()) {
+    const auto t = stack.back();
+    stack.pop_back();
+    int longest = 0;
+    double best = -1;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 e = out.vertices[t[(i + 1) % 3]] - out.vertices[t[i]];
+      if (dot(e, e) > best) {
+        best = dot(e, e);
+        longest = i;
+      }
+    }
+    if (best <= limit2) {
+      out.triangles.push_back(t);
+      continue;
+    }
+    const uint32_t a = t[longest], b = t[(longest + 1) % 3], c = t[(longest + 2) % 3];
+    const auto m = static_cast<uint32_t>(out.vertices.size());
+    out.vertices.push_back((out.vertices[a] + out.vertices[b]) * 0.5);
+    stack.push_back({a, m, c});
+    stack.push_back({m, b, c});
+  }
+  return out;
+}
+
+}  // namespace
+
+WindingNumber::WindingNumber(const TriangleMesh& input, double beta, double max_edge)
+    : impl_(new Impl) {
   impl_->beta = beta;
+  const TriangleMesh split = max_edge > 0 ? split_long_edges(input, max_edge) : TriangleMesh{};
+  const TriangleMesh& mesh = max_edge > 0 ? split : input;
   std::vector<uint32_t> order;
   std::vector<Vec3> centroids;
   order.reserve(mesh.triangles.size());

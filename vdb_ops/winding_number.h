@@ -17,8 +17,11 @@ namespace vdbops {
 
 class WindingNumber {
  public:
-  /// @param beta  accuracy: a node is expanded when |q - centre| > beta · radius (Barill: 2)
-  explicit WindingNumber(const TriangleMesh& mesh, double beta = 2.0);
+  /// @param beta      accuracy: a node is expanded when |q - centre| > beta · radius (Barill: 2)
+  /// @param max_edge  triangles with a longer edge are split first (w is additive, so this is
+  ///                  exact): large triangles would otherwise give every BVH node a large
+  ///                  radius and defeat the far-field expansion. 0 = no splitting.
+  explicit WindingNumber(const TriangleMesh& mesh, double beta = 2.0, double max_edge = 0.0);
   ~WindingNumber();
   WindingNumber(WindingNumber&&) noexcept;
   WindingNumber& operator=(WindingNumber&&) noexcept;

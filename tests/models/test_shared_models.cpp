@@ -16,7 +16,9 @@ TEST_CASE("shared model: level set and remesh give a closed manifold part", "[mo
     WARN("CHOPPER_MODEL not set: no ../shared/models here, or not run through ctest -L models");
     return;
   }
-  const double longest = vdbops::bounds(chopper::read_mesh(model).mesh).max_side();
+  auto mesh = chopper::read_mesh(model).mesh;
+  vdbops::remove_unreferenced_vertices(mesh);
+  const double longest = vdbops::bounds(mesh).max_side();
   test::TempDir dir;
   const std::string out = dir / "out";
   // Longest side 200 mm, voxel 1 mm: the level-set and remesh path at a coarse, fast setting.

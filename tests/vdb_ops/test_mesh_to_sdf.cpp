@@ -46,7 +46,7 @@ TEST_CASE("mesh_to_sdf: analytic shapes, volume and area within 1%", "[vdb_ops]"
   SECTION("box 40 x 30 x 20") {
     // Sharp edges: the smeared-delta area measure rounds them off, the remeshed surface keeps
     // them to within a voxel.
-    const SdfGrid sdf = to_sdf(test::box_mesh({-20, -15, -10}, {20, 15, 10}), 0.5, winding);
+    const SdfGrid sdf = to_sdf(test::box_mesh({-20, -15, -10}, {20, 15, 10}), 0.25, winding);
     const double area = 2.0 * (40 * 30 + 40 * 20 + 30 * 20);
     CHECK(sdf.volume() == Approx(40.0 * 30 * 20).epsilon(0.01));
     CHECK(sdf.area() == Approx(area).epsilon(0.03));

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   visible.add_options()
     ("help,h", "show this help")
     ("version", "print the version")
+    ("info", "print what was read from INPUT (JSON: counts, defects, box) and exit")
     ("printer,p", po::value(&printer), "print volume in mm, e.g. 250x210x210")
     ("output,o", po::value(&opt.output_dir), "output folder (must not exist unless --force)")
     ("units", po::value(&opt.units)->default_value("mm"), "units of INPUT: mm, cm, m, in")
@@ -85,6 +86,10 @@ int main(int argc, char** argv) {
       return kExitOk;
     }
     if (opt.input.empty()) throw chopper::InputError("no INPUT mesh given (see --help)");
+    if (vm.count("info")) {
+      std::cout << chopper::input_report_json(chopper::inspect_input(opt)) << '\n';
+      return kExitOk;
+    }
     if (printer.empty()) throw chopper::InputError("--printer XxYxZ is required (see --help)");
     if (opt.output_dir.empty()) throw chopper::InputError("-o OUTDIR is required (see --help)");
     opt.printer = chopper::parse_printer(printer);
