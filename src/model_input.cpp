@@ -13,6 +13,7 @@ LoadedModel load_model(const std::string& path, const LoadOptions& options) {
   LoadedModel m;
   m.path = path;
   m.format = read.format;
+  m.repaired_faces = read.repaired_faces;
   m.mesh = std::move(read.mesh);
   vdbops::remove_unreferenced_vertices(m.mesh);
   if (options.scale != 1.0)

@@ -20,6 +20,7 @@ struct LoadedModel {
   vdbops::TriangleMesh mesh;  ///< mm
   vdbops::MeshTopology topology;
   vdbops::Box3 box;
+  size_t repaired_faces = 0;  ///< malformed face records the reader kept in part
 };
 
 /// @throws InputError for unreadable files, no usable triangles, or absurd coordinates.

@@ -52,6 +52,7 @@ LoadedModel load_stage(const RunOptions& opt, RunReport& report) {
   report.topology = model.topology;
   report.input_box = model.box;
   report.input_signed_volume = model.topology.signed_volume;
+  report.repaired_faces = model.repaired_faces;
   return model;
 }
 

@@ -24,7 +24,8 @@ nlohmann::json input_json(const RunReport& r) {
                 {"duplicate_faces", t.duplicate_faces},
                 {"shells", t.shells},
                 {"closed", t.closed()},
-                {"signed_volume_mm3", r.input_signed_volume}};
+                {"signed_volume_mm3", r.input_signed_volume},
+                {"repaired_face_records", r.repaired_faces}};
 }
 
 }  // namespace

@@ -26,6 +26,7 @@ struct RunReport {
   vdbops::MeshTopology topology;
   vdbops::Box3 input_box;
   double input_signed_volume = 0;
+  size_t repaired_faces = 0;
   // settings
   vdbops::Vec3 printer;
   std::string units;

@@ -7,6 +7,8 @@ add_library(chopper_vdb_ops STATIC
   mesh_to_sdf.cpp
   sdf_to_mesh.cpp
   sdf_from_function.cpp
+  sdf_sampling.cpp
+  clip_by_planes.cpp
 )
 add_library(chopper::vdb_ops ALIAS chopper_vdb_ops)
 target_include_directories(chopper_vdb_ops PUBLIC ${PROJECT_SOURCE_DIR})

@@ -91,4 +91,21 @@ struct Box3 {
   }
 };
 
+/// Plane n·x = d with unit normal n (mm).
+struct Plane {
+  Vec3 normal{0, 0, 1};
+  double offset = 0;
+  double signed_distance(const Vec3& p) const { return dot(normal, p) - offset; }
+};
+
+/// The part of space a BSP leaf keeps of one cut: side · (n·x − d) ≤ 0.
+struct HalfSpace {
+  Plane plane;
+  int side = 1;  ///< +1 keeps the negative side of the plane, −1 the positive side
+  /// ≤ 0 inside the half-space; a signed distance (mm).
+  double distance(const Vec3& p) const { return side * plane.signed_distance(p); }
+  /// Outward normal of the cut face this half-space makes.
+  Vec3 outward() const { return plane.normal * double(side); }
+};
+
 }  // namespace vdbops

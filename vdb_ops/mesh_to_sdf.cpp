@@ -291,8 +291,7 @@ SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params, Mes
     grid = openvdb::tools::meshToVolume<FloatGrid>(adapter, *xform, ex, in);
   } else {
     local.method = "winding-number";
-    const TriangleMesh oriented = orient_consistently(remove_cancelling_faces(weld_exact(mesh)));
-    if (oriented.triangles.empty()) throw std::invalid_argument("mesh faces cancel out: no volume");
+    const TriangleMesh oriented = orient_consistently(weld_exact(mesh));
     const WindingNumber wn(oriented, 2.0, 8 * h);
     const IndexSpaceMesh im = to_index_space(oriented, *xform);
     openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(

@@ -51,11 +51,6 @@ namespace vdbops {
 /// inverted shells add up in the winding number instead of cancelling.
 TriangleMesh orient_consistently(const TriangleMesh& welded);
 
-/// Remove pairs of faces on the same three vertices with opposite orientation (the shared
-/// walls of touching cells): their winding-number contributions cancel exactly, and keeping them
-/// only fills the solid with distance bands. Expects a welded mesh.
-TriangleMesh remove_cancelling_faces(const TriangleMesh& welded);
-
 /// Edges of a welded mesh with an odd number of faces (open boundaries, odd fans): where the
 /// winding number can pass 0.5 away from the surface.
 std::vector<std::array<uint32_t, 2>> open_edges(const TriangleMesh& welded);

@@ -18,6 +18,7 @@ struct ReadOptions {
 struct ReadResult {
   vdbops::TriangleMesh mesh;
   std::string format;  ///< "stl-binary", "stl-ascii", "obj", "ply-ascii", ...
+  size_t repaired_faces = 0;  ///< malformed face records read as far as they were valid
 };
 
 /// Reads @p path by its extension (or by content when the extension is unknown), checks that

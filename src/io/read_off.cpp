@@ -41,16 +41,25 @@ ReadResult parse_off(const std::string& bytes, const std::string& name) {
     uint64_t n = 0;
     if (!parse_number(s.any_token(), n) || n < 3 || n > 1000000)
       throw fail("bad or missing vertex count of face " + std::to_string(f));
-    std::vector<uint32_t> idx(n);
-    for (auto& v : idx) {
+    std::vector<uint32_t> idx;
+    for (uint64_t c = 0; c < n; ++c) {
       uint64_t k = 0;
-      if (!parse_number(s.token(), k)) throw fail("bad index in face " + std::to_string(f));
+      const std::string_view tok = s.token();
+      if (!parse_number(tok, k)) {
+        // A face that claims more corners than it lists (colour values follow early): keep
+        // the corners it does list, if they make a polygon.
+        if (c >= 3 && !tok.empty()) {
+          ++r.repaired_faces;
+          break;
+        }
+        throw fail("bad index in face " + std::to_string(f));
+      }
       if (k >= nv)
         throw fail("face " + std::to_string(f) + " index " + std::to_string(k) +
                    " out of range (" + std::to_string(nv) + " vertices)");
-      v = uint32_t(k);
+      idx.push_back(uint32_t(k));
     }
-    for (size_t k = 1; k + 1 < n; ++k) r.mesh.triangles.push_back({idx[0], idx[k], idx[k + 1]});
+    for (size_t k = 1; k + 1 < idx.size(); ++k) r.mesh.triangles.push_back({idx[0], idx[k], idx[k + 1]});
     s.skip_line();  // optional face colour
   }
   return r;

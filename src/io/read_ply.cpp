@@ -206,6 +206,11 @@ ReadResult parse_ply(const std::string& bytes, const std::string& name) {
       if (is_vertex) r.mesh.vertices.push_back(p);
     }
   }
+  if (r.mesh.triangles.empty())
+    for (const Element& e : elements)
+      if (e.name == "range_grid")
+        throw InputError(name + ": PLY range_grid without faces is not supported (triangulate "
+                                "the range scan first)");
   return r;
 }
 

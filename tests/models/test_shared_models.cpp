@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <nlohmann/json.hpp>
 
@@ -14,6 +15,20 @@ TEST_CASE("shared model: level set and remesh give a closed manifold part", "[mo
   const char* model = std::getenv("CHOPPER_MODEL");
   if (!model) {
     WARN("CHOPPER_MODEL not set: no ../shared/models here, or not run through ctest -L models");
+    return;
+  }
+  // Inputs with nothing to print are refused with a clear one-line message instead.
+  const std::map<std::string, std::string> refused = {
+      {"alligator.obj", "flat"},  // a planar open sheet (z = 0 everywhere)
+      {"woody.obj", "flat"},
+      {"bunny_rangescan_bun000_rawgrid.ply", "range_grid"},  // no face element at all
+  };
+  const std::string name = std::filesystem::path(model).filename().string();
+  if (refused.count(name)) {
+    const auto r = test::run_chopper(std::string(model) + " --printer 100x100x100 -q -o " +
+                                     (test::TempDir() / "out"));
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.output, Catch::StartsWith("chopper-vdb: ") && Catch::Contains(refused.at(name)));
     return;
   }
   auto mesh = chopper::read_mesh(model).mesh;

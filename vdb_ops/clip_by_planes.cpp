@@ -1,0 +1,107 @@
+#include "clip_by_planes.h"
+
+#include <openvdb/tools/Interpolation.h>
+#include <openvdb/tools/Prune.h>
+#include <tbb/parallel_for.h>
+
+#include "detail/openvdb_grid.h"
+
+namespace vdbops {
+
+using openvdb::Coord;
+using openvdb::FloatGrid;
+
+SdfGrid clip_by_planes(const SdfGrid& model, const std::vector<HalfSpace>& keep) {
+  FloatGrid::Ptr grid = vdb_grid(model).deepCopy();
+  if (keep.empty()) return wrap_grid(grid, model.exterior_band(), model.interior_band());
+  const auto& xf = grid->transform();
+  const float bg = grid->background();
+  const double h = model.voxel_size();
+  auto cut = [&](const Vec3& p) {
+    double f = -1e30;
+    for (const HalfSpace& hs : keep) f = std::max(f, hs.distance(p));
+    return f;
+  };
+  auto world = [&](const Coord& c) {
+    const openvdb::Vec3d p = xf.indexToWorld(c);
+    return Vec3(p.x(), p.y(), p.z());
+  };
+  // 1. Voxelise the inside blocks that a cut face passes through (or comes within the band of).
+  const openvdb::CoordBBox box = grid->evalActiveVoxelBoundingBox();
+  const double reach = bg + 8 * h;  // band + a block diagonal
+  {
+    auto acc = grid->getAccessor();
+    for (int x = box.min().x() & ~7; x <= box.max().x(); x += 8)
+      for (int y = box.min().y() & ~7; y <= box.max().y(); y += 8)
+        for (int z = box.min().z() & ~7; z <= box.max().z(); z += 8) {
+          const Coord o(x, y, z);
+          const Vec3 centre = world(o.offsetBy(4, 4, 4));
+          bool near = false;
+          for (const HalfSpace& hs : keep) near |= std::abs(hs.distance(centre)) < reach;
+          if (!near || cut(centre) > reach) continue;
+          if (acc.probeConstLeaf(o)) continue;
+          if (acc.getValue(o) < 0) acc.touchLeaf(o);
+        }
+  }
+  // 2. Every leaf voxel: max with the half-spaces, clamped to the band.
+  std::vector<FloatGrid::TreeType::LeafNodeType*> leaves;
+  grid->tree().getNodes(leaves);
+  tbb::parallel_for(size_t(0), leaves.size(), [&](size_t i) {
+    for (auto it = leaves[i]->beginValueAll(); it; ++it) {
+      const float v = std::max(double(*it), cut(world(it.getCoord())));
+      if (v >= bg) {
+        it.setValue(bg);
+        it.setValueOff();
+      } else if (v <= -bg) {
+        it.setValue(-bg);
+        it.setValueOff();
+      } else {
+        it.setValue(v);
+        it.setValueOn();
+      }
+    }
+  });
+  // 3. Inside tiles beyond a cut become outside.
+  for (auto it = grid->tree().beginValueAll(); it; ++it) {
+    if (!it.isTileValue() || *it > 0) continue;
+    // A tile lies beyond a cut when all 8 corners are beyond that same cut (half-spaces are
+    // convex); tiles that straddle a face were voxelised in step 1.
+    const openvdb::CoordBBox b = it.getBoundingBox();
+    for (const HalfSpace& hs : keep) {
+      bool all_out = true;
+      for (int k = 0; k < 8 && all_out; ++k) {
+        const Coord c(k & 1 ? b.max().x() : b.min().x(), k & 2 ? b.max().y() : b.min().y(),
+                      k & 4 ? b.max().z() : b.min().z());
+        all_out = hs.distance(world(c)) > 0;
+      }
+      if (all_out) {
+        it.setValue(bg);
+        break;
+      }
+    }
+  }
+  openvdb::tools::pruneLevelSet(grid->tree());
+  return wrap_grid(grid, model.exterior_band(), model.interior_band());
+}
+
+size_t snap_to_planes(TriangleMesh& mesh, const SdfGrid& model, const std::vector<HalfSpace>& keep,
+                      double tolerance) {
+  const auto& grid = vdb_grid(model);
+  openvdb::tools::GridSampler<FloatGrid, openvdb::tools::BoxSampler> phi(grid);
+  size_t moved = 0;
+  for (Vec3& v : mesh.vertices) {
+    if (phi.wsSample(openvdb::Vec3d(v.x, v.y, v.z)) > -tolerance) continue;  // on the model surface
+    bool any = false;
+    for (const HalfSpace& hs : keep) {
+      const double f = hs.plane.signed_distance(v);
+      if (std::abs(f) < tolerance) {
+        v -= hs.plane.normal * f;
+        any = true;
+      }
+    }
+    moved += any;
+  }
+  return moved;
+}
+
+}  // namespace vdbops
