@@ -13,6 +13,13 @@ add_library(chopper_core STATIC
   resolution.cpp
   output_folder.cpp
   report.cpp
+  print_placement.cpp
+  search/candidate_normals.cpp
+  search/obb.cpp
+  search/objectives.cpp
+  search/connector_feasibility.cpp
+  search/cut_evaluation.cpp
+  search/beam_search.cpp
   pipeline.cpp
 )
 add_library(chopper::core ALIAS chopper_core)
@@ -20,4 +27,4 @@ target_include_directories(chopper_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(chopper_core PRIVATE CHOPPER_VERSION="${PROJECT_VERSION}")
 target_link_libraries(chopper_core
   PUBLIC chopper::vdb_ops chopper::fem
-  PRIVATE nlohmann_json::nlohmann_json chopper_warnings)
+  PRIVATE nlohmann_json::nlohmann_json TBB::tbb chopper_warnings)

@@ -9,6 +9,10 @@
 #include "output_folder.h"
 #include "resolution.h"
 #include "vdb_ops/mesh_to_sdf.h"
+#include "print_placement.h"
+#include "search/beam_search.h"
+#include "vdb_ops/clip_by_planes.h"
+#include "vdb_ops/sdf_sampling.h"
 #include "vdb_ops/sdf_to_mesh.h"
 
 namespace chopper {
@@ -35,6 +39,56 @@ std::string part_name(size_t i) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "part_%02zu.stl", i);
   return buf;
+}
+
+/// Printer-sized cells of a regular grid over the model's box that hold some of the solid: the
+/// naive partition a user would otherwise cut by hand.
+size_t occupied_cells(const vdbops::SolidSamples& samples, const vdbops::Box3& box,
+                      const PrinterBox& printer) {
+  std::vector<uint64_t> keys;
+  keys.reserve(samples.interior.size());
+  for (const auto& p : samples.interior) {
+    const vdbops::Vec3 q = p.d() - box.lo;
+    const uint64_t i = uint64_t(std::max(0.0, q.x / printer.size.x)),
+                   j = uint64_t(std::max(0.0, q.y / printer.size.y)),
+                   k = uint64_t(std::max(0.0, q.z / printer.size.z));
+    keys.push_back((i << 42) | (j << 21) | k);
+  }
+  std::sort(keys.begin(), keys.end());
+  return size_t(std::unique(keys.begin(), keys.end()) - keys.begin());
+}
+
+TreeTerms tree_terms(const BspTree& t, const SearchContext& ctx) {
+  TreeTerms r;
+  r.part = t.terms.part;
+  r.util = t.terms.util;
+  r.connector = t.terms.connector;
+  r.fragility = t.terms.fragility;
+  r.seam = t.terms.seam;
+  r.symmetry = t.terms.symmetry;
+  r.total = t.terms.total(ctx.params.weights);
+  r.parts = int(t.leaves.size());
+  return r;
+}
+
+int cut_index(const BspTree& t, const vdbops::HalfSpace& hs) {
+  for (size_t k = 0; k < t.cuts.size(); ++k)
+    if (t.cuts[k].plane.normal == hs.plane.normal && t.cuts[k].plane.offset == hs.plane.offset)
+      return int(k);
+  return -1;
+}
+
+/// A leaf on the fine grid: clipped, remeshed, cut faces snapped flat, slivers collapsed.
+vdbops::TriangleMesh remesh_part(const vdbops::SdfGrid& model,
+                                 const std::vector<vdbops::HalfSpace>& bounds, double adaptivity) {
+  const vdbops::SdfGrid part = vdbops::clip_by_planes(model, bounds);
+  vdbops::SdfToMeshParams mp;
+  mp.adaptivity = adaptivity;
+  vdbops::TriangleMesh mesh = vdbops::sdf_to_mesh(part, mp);
+  const double h = model.voxel_size();
+  if (vdbops::snap_to_planes(mesh, model, bounds, 0.5 * h) > 0)
+    mesh = vdbops::collapse_short_edges(mesh, 1e-4 * h);
+  return mesh;
 }
 
 LoadedModel load_stage(const RunOptions& opt, RunReport& report) {
@@ -114,37 +168,107 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   report.model_volume_mm3 = sdf.volume();
   report.model_area_mm2 = sdf.area();
 
-  vdbops::TriangleMesh part;
+  // Search grid: ~search_voxels voxels along the longest side, interior filled.
+  const double min_printer = std::min({opt.printer.size.x, opt.printer.size.y, opt.printer.size.z});
+  const double hs = std::max(res.voxel_size,
+                             std::min(model.box.max_side() / opt.search_voxels, min_printer / 16));
+  report.search_voxel_size = hs;
+  SearchParams sp;
+  sp.printer = opt.printer;
+  sp.rotate = opt.rotate;
+  sp.beam_width = opt.beam_width;
+  sp.plane_spacing = opt.plane_spacing;
+  sp.diversity = opt.diversity;
+  sp.weights = opt.weights;
+  sp.connector_radius =
+      opt.connector_radius > 0 ? opt.connector_radius : std::clamp(min_printer / 30, 2.5, 8.0);
+  sp.connector_depth = 2 * sp.connector_radius;
+  sp.fragility_tau = 1.5 * 2 * sp.connector_radius;
+  sp.progress = [&](double f) { progress.update(f); };
+  report.beam_width = sp.beam_width;
+
+  vdbops::SdfGrid search_grid;
+  vdbops::SolidSamples samples;
+  std::vector<float> penalty;
   {
-    StageTimer t(report, progress, "remesh");
-    vdbops::SdfToMeshParams sp;
-    sp.adaptivity = opt.adaptivity;
-    part = vdbops::sdf_to_mesh(sdf, sp);
+    StageTimer t(report, progress, "search grid");
+    search_grid = vdbops::resample_filled(sdf, hs);
+    samples = vdbops::sample_solid(search_grid);
+    // Seam penalty from ambient occlusion: seams should run where the surface is occluded.
+    const std::vector<float> ao =
+        vdbops::ambient_occlusion(search_grid, samples.surface, 16, 0.1 * model.box.diagonal());
+    penalty.resize(ao.size());
+    for (size_t i = 0; i < ao.size(); ++i) penalty[i] = 1.0f - ao[i];
   }
-  if (part.triangles.empty())
-    throw InputError(opt.input + ": the model is thinner than the voxel size " +
-                     std::to_string(res.voxel_size) + " mm; nothing to print (try --voxel-size)");
-  // Until the search exists, a model that fits comes out as one repaired part.
-  if (!fits_printer(vdbops::bounds(part).size(), opt.printer, opt.rotate))
-    throw InputError(opt.input + ": the model does not fit the printer, and cutting is not "
-                     "implemented yet");
+  if (samples.interior.empty())
+    throw InputError(opt.input + ": the model is thinner than the search voxel " +
+                     std::to_string(hs) + " mm; nothing to cut");
+  SearchContext ctx{search_grid, samples, penalty, 1.0, 1.0, sp};
+  const BspTree root = root_tree(ctx);
+  ctx.theta0 = root.leaves[0]->theta;
+  ctx.d0 = root.leaves[0]->obb.size().x == 0 ? model.box.diagonal() : vdbops::norm(root.leaves[0]->obb.size());
+  report.theta0 = ctx.theta0;
   {
-    StageTimer t(report, progress, "check + write");
-    const vdbops::MeshTopology topo = vdbops::analyze_topology(part);
-    if (!topo.closed_manifold_oriented() || topo.signed_volume <= 0)
-      throw std::runtime_error("internal error: remeshed part is not closed, manifold and "
-                               "outward-oriented (" +
-                               std::to_string(topo.boundary_edges) + " boundary, " +
-                               std::to_string(topo.nonmanifold_edges) + " non-manifold edges)");
+    const vdbops::Vec3 e = model.box.size();
+    report.occupied_grid_cells = occupied_cells(samples, model.box, opt.printer);
+    (void)e;
+  }
+  SearchResult found;
+  {
+    StageTimer t(report, progress, "search");
+    found = beam_search(ctx);
+  }
+  report.search_steps = found.stats.steps;
+  report.candidates = found.stats.candidates;
+  report.connector_evaluations = found.stats.connector_evaluations;
+  report.objective = tree_terms(found.best, ctx);
+  for (size_t k = 1; k < found.beam.size(); ++k) report.runner_ups.push_back(tree_terms(found.beam[k], ctx));
+  for (const Cut& c : found.best.cuts)
+    report.cuts.push_back({c.parent, c.negative_child, c.positive_child, c.plane.normal,
+                           c.plane.offset, c.area, c.components, c.seam, c.connector});
+
+  {
+    StageTimer t(report, progress, "parts");
     out.make_dir("parts");
-    PartReport pr;
-    pr.file = "parts/" + part_name(0);
-    write_stl(out.path(pr.file), part);
-    pr.volume_mm3 = topo.signed_volume;
-    pr.box = vdbops::bounds(part);
-    pr.triangles = part.triangles.size();
-    pr.closed_manifold = true;
-    report.parts.push_back(pr);
+    out.make_dir("assembled");
+    std::vector<std::shared_ptr<const Part>> leaves = found.best.leaves;
+    std::sort(leaves.begin(), leaves.end(), [](const auto& a, const auto& b) { return a->id < b->id; });
+    for (size_t k = 0; k < leaves.size(); ++k) {
+      const Part& leaf = *leaves[k];
+      vdbops::TriangleMesh mesh = remesh_part(sdf, leaf.bounds, opt.adaptivity);
+      if (mesh.triangles.empty()) continue;  // a sliver below the output resolution
+      const vdbops::MeshTopology topo = vdbops::analyze_topology(mesh);
+      if (!topo.closed_manifold_oriented() || topo.signed_volume <= 0)
+        throw std::runtime_error("internal error: part " + std::to_string(k) +
+                                 " is not closed, manifold and outward-oriented (" +
+                                 std::to_string(topo.boundary_edges) + " boundary, " +
+                                 std::to_string(topo.nonmanifold_edges) + " non-manifold edges, " +
+                                 std::to_string(topo.nonmanifold_vertices) + " pinched vertices, " +
+                                 std::to_string(topo.inconsistent_edges) + " flipped edges, " +
+                                 std::to_string(topo.degenerate_faces) + " degenerate faces)");
+      const std::vector<double> areas = cut_face_areas(mesh, leaf.bounds, 1e-3 * res.voxel_size);
+      const Placement place =
+          place_for_print(mesh, leaf.bounds, areas, opt.printer, opt.rotate, &leaf.obb.frame.axis);
+      PartReport pr;
+      pr.id = leaf.id;
+      const std::string name = part_name(report.parts.size());
+      pr.file = "parts/" + name;
+      pr.assembled_file = "assembled/" + name;
+      write_stl(out.path(pr.file), transformed(mesh, place));
+      write_stl(out.path(pr.assembled_file), mesh);
+      pr.volume_mm3 = topo.signed_volume;
+      pr.box = vdbops::bounds(mesh);
+      pr.print_size = place.print_size;
+      pr.rotation = place.rows;
+      pr.translation = place.translation;
+      pr.face_down_cut = place.face_down < 0 ? -1 : cut_index(found.best, leaf.bounds[place.face_down]);
+      pr.fits = place.fits;
+      pr.triangles = mesh.triangles.size();
+      pr.closed_manifold = true;
+      report.parts_volume_mm3 += pr.volume_mm3;
+      report.parts.push_back(pr);
+      progress.update(double(k + 1) / double(leaves.size()));
+    }
     write_report(out.path("report.json"), report);
   }
   progress.finish();

@@ -8,6 +8,7 @@
 #include "printer.h"
 #include "progress.h"
 #include "report.h"
+#include "search/objectives.h"
 
 namespace chopper {
 
@@ -25,6 +26,13 @@ struct RunOptions {
   bool rotate = true;           ///< parts may be turned to fit the printer
   bool overwrite = false;
   int threads = 0;
+  // search (Section 3 of the paper)
+  int beam_width = 4;
+  double plane_spacing = 5.0;   ///< mm
+  double diversity = 0.1;       ///< × printer diagonal
+  double search_voxels = 160;   ///< search-grid voxels along the model's longest side
+  double connector_radius = 0;  ///< mm; 0 = from the printer (min side / 30, 2.5..8 mm)
+  Weights weights;
 };
 
 /// Runs the job and writes OUTDIR. @throws InputError for bad input, std::exception otherwise;

@@ -58,12 +58,51 @@ void write_report(const std::string& path, const RunReport& r) {
   j["timings_s"] = timings;
   nlohmann::json parts = nlohmann::json::array();
   for (const auto& p : r.parts)
-    parts.push_back({{"file", p.file},
+    parts.push_back({{"id", p.id},
+                     {"file", p.file},
+                     {"assembled_file", p.assembled_file},
                      {"volume_mm3", p.volume_mm3},
                      {"bounding_box_mm", box(p.box)},
+                     {"print_size_mm", vec(p.print_size)},
+                     {"print_from_model",
+                      {{"rotation_rows", {vec(p.rotation[0]), vec(p.rotation[1]), vec(p.rotation[2])}},
+                       {"translation_mm", vec(p.translation)}}},
+                     {"face_down_cut", p.face_down_cut},
+                     {"fits_printer", p.fits},
                      {"triangles", p.triangles},
                      {"closed_manifold", p.closed_manifold}});
   j["parts"] = parts;
+  auto terms = [](const TreeTerms& t) {
+    return nlohmann::json{{"parts", t.parts},       {"f_part", t.part},
+                          {"f_util", t.util},       {"f_connector", t.connector},
+                          {"f_fragility", t.fragility}, {"f_seam", t.seam},
+                          {"f_symmetry", t.symmetry},   {"total", t.total}};
+  };
+  nlohmann::json cuts = nlohmann::json::array();
+  for (const auto& c : r.cuts)
+    cuts.push_back({{"parent", c.parent},
+                    {"negative_child", c.negative_child},
+                    {"positive_child", c.positive_child},
+                    {"normal", vec(c.normal)},
+                    {"offset_mm", c.offset},
+                    {"area_mm2", c.area_mm2},
+                    {"components", c.components},
+                    {"seam", c.seam},
+                    {"connector", c.connector}});
+  nlohmann::json runner = nlohmann::json::array();
+  for (const auto& t : r.runner_ups) runner.push_back(terms(t));
+  j["search"] = {{"search_voxel_size_mm", r.search_voxel_size},
+                 {"theta0", r.theta0},
+                 {"occupied_grid_cells", r.occupied_grid_cells},
+                 {"beam_width", r.beam_width},
+                 {"steps", r.search_steps},
+                 {"candidates", r.candidates},
+                 {"connector_evaluations", r.connector_evaluations},
+                 {"objective", terms(r.objective)},
+                 {"runner_ups", runner},
+                 {"parts_volume_mm3", r.parts_volume_mm3}};
+  j["tree"] = {{"cuts", cuts},
+               {"assembly_order", "reverse of cuts: join the children of the last cut first"}};
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot create file");
   out << j.dump(2) << '\n';

@@ -2,6 +2,7 @@
 /// @brief What a run found and made, and its JSON form (OUTDIR/report.json; schema in README).
 #pragma once
 
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -12,11 +13,32 @@
 namespace chopper {
 
 struct PartReport {
-  std::string file;            ///< relative to OUTDIR
+  int id = 0;                  ///< BSP node id
+  std::string file;            ///< print pose, relative to OUTDIR
+  std::string assembled_file;  ///< model coordinates
   double volume_mm3 = 0;
   vdbops::Box3 box;            ///< model coordinates
+  vdbops::Vec3 print_size;     ///< mm, in the printer
+  std::array<vdbops::Vec3, 3> rotation{};  ///< print ← model, rows
+  vdbops::Vec3 translation;
+  int face_down_cut = -1;      ///< index into cuts, or −1
   size_t triangles = 0;
   bool closed_manifold = false;
+  bool fits = false;
+};
+
+struct CutReport {
+  int parent = 0, negative_child = 0, positive_child = 0;
+  vdbops::Vec3 normal;
+  double offset = 0;
+  double area_mm2 = 0;
+  int components = 0;
+  double seam = 0, connector = 0;
+};
+
+struct TreeTerms {
+  double part = 0, util = 0, connector = 0, fragility = 0, seam = 0, symmetry = 0, total = 0;
+  int parts = 0;
 };
 
 struct RunReport {
@@ -42,6 +64,17 @@ struct RunReport {
   size_t active_voxels = 0;
   std::vector<std::pair<std::string, double>> timings;  ///< stage, seconds
   std::vector<PartReport> parts;
+  // search
+  double search_voxel_size = 0;
+  double theta0 = 1;
+  size_t occupied_grid_cells = 0;  ///< printer-sized grid cells the model occupies
+  int beam_width = 0;
+  int search_steps = 0;
+  size_t candidates = 0, connector_evaluations = 0;
+  std::vector<CutReport> cuts;     ///< BSP order; assembly order is the reverse
+  TreeTerms objective;             ///< of the chosen tree
+  std::vector<TreeTerms> runner_ups;
+  double parts_volume_mm3 = 0;     ///< Σ part volumes (meshes)
 };
 
 /// @throws std::runtime_error when the file cannot be written.

@@ -88,19 +88,38 @@ size_t snap_to_planes(TriangleMesh& mesh, const SdfGrid& model, const std::vecto
                       double tolerance) {
   const auto& grid = vdb_grid(model);
   openvdb::tools::GridSampler<FloatGrid, openvdb::tools::BoxSampler> phi(grid);
-  size_t moved = 0;
-  for (Vec3& v : mesh.vertices) {
-    if (phi.wsSample(openvdb::Vec3d(v.x, v.y, v.z)) > -tolerance) continue;  // on the model surface
-    bool any = false;
+  const std::vector<Vec3> original = mesh.vertices;
+  std::vector<char> snapped(mesh.vertices.size(), 0);
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+    Vec3& v = mesh.vertices[i];
+    if (phi.wsSample(openvdb::Vec3d(v.x, v.y, v.z)) > -tolerance) continue;  // model surface
     for (const HalfSpace& hs : keep) {
       const double f = hs.plane.signed_distance(v);
       if (std::abs(f) < tolerance) {
         v -= hs.plane.normal * f;
-        any = true;
+        snapped[i] = 1;
       }
     }
-    moved += any;
   }
+  // A snap that flattens a triangle (three corners onto one line) is undone, so the mesh gains
+  // no degenerate faces; those few vertices stay within the tolerance of their plane.
+  const double eps = 1e-10 * tolerance * tolerance;
+  for (int round = 0; round < 4; ++round) {
+    bool changed = false;
+    for (const auto& t : mesh.triangles) {
+      const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+      if (norm(cross(b - a, c - a)) > eps) continue;
+      for (uint32_t k : t)
+        if (snapped[k]) {
+          mesh.vertices[k] = original[k];
+          snapped[k] = 0;
+          changed = true;
+        }
+    }
+    if (!changed) break;
+  }
+  size_t moved = 0;
+  for (char s : snapped) moved += s;
   return moved;
 }
 

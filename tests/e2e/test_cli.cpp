@@ -129,13 +129,39 @@ TEST_CASE("cli: bad input gives one line naming the problem, exit 2, no output f
   }
 }
 
-TEST_CASE("cli: a model that does not fit fails clearly until cutting exists", "[e2e]") {
+TEST_CASE("cli: a model bigger than the printer is cut into parts that fit", "[e2e]") {
   test::TempDir dir;
-  chopper::write_stl(dir / "long.stl", test::box_mesh({0, 0, 0}, {300, 10, 10}));
-  const auto r = test::run_chopper((dir / "long.stl") + " --printer 100x100x100 -o " + (dir / "o"));
-  CHECK(r.exit_code == 2);
-  CHECK_THAT(r.output, Catch::Contains("does not fit"));
-  CHECK_FALSE(fs::exists(dir / "o"));
+  // An L-shaped bar, 280 mm long with a 150 mm arm: 4 parts for a 100 mm printer.
+  vdbops::TriangleMesh m = test::box_mesh({0, 0, 0}, {280, 40, 40});
+  vdbops::append(m, test::box_mesh({0, 0, 40}, {40, 40, 150}));
+  chopper::write_stl(dir / "l.stl", m);
+  const auto r = test::run_chopper((dir / "l.stl") + " --printer 100x100x100 -q -o " + (dir / "o"));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto report = read_json(dir / "o/report.json");
+  const auto& parts = report["parts"];
+  CHECK(parts.size() >= 4);  // 280 mm needs 3 along the bar, the arm a 4th
+  // 4 is optimal; the beam search finds 5 today (see the search issue's note).
+  CHECK(parts.size() <= 6);
+  CHECK(report["search"]["occupied_grid_cells"].get<size_t>() == 4);
+  double total = 0;
+  for (const auto& p : parts) {
+    const auto mesh = chopper::read_mesh(dir / ("o/" + p["file"].get<std::string>())).mesh;
+    const auto topo = vdbops::analyze_topology(mesh);
+    CHECK(topo.closed_manifold_oriented());
+    const vdbops::Box3 b = vdbops::bounds(mesh);
+    // On the bed, inside the printer.
+    CHECK(b.lo.z == Approx(0).margin(1e-3));
+    CHECK(b.lo.x >= -1e-3);
+    CHECK(b.lo.y >= -1e-3);
+    CHECK(b.hi.x <= 100 + 1e-3);
+    CHECK(b.hi.y <= 100 + 1e-3);
+    CHECK(b.hi.z <= 100 + 1e-3);
+    total += topo.signed_volume;
+  }
+  const double volume = 280.0 * 40 * 40 + 40.0 * 40 * 110;
+  CHECK(total == Approx(volume).epsilon(0.01));
+  CHECK(report["tree"]["cuts"].size() == parts.size() - 1);
 }
 
 TEST_CASE("cli: an existing output folder is kept unless --force", "[e2e]") {

@@ -64,6 +64,20 @@ int main(int argc, char** argv) {
     ("no-rotate", po::bool_switch(&no_rotate), "parts must fit the printer in model orientation")
     ("max-memory", po::value(&max_memory), "memory budget for the level set, e.g. 8G (default: half the RAM)")
     ("max-file-size", po::value(&max_file), "refuse input files larger than this (default 4G)")
+    ("beam-width,b", po::value(&opt.beam_width)->default_value(4), "beam width of the search")
+    ("plane-spacing", po::value(&opt.plane_spacing)->default_value(5.0), "mm between candidate cut offsets")
+    ("diversity", po::value(&opt.diversity)->default_value(0.1),
+       "RMS plane distance (x printer diagonal) that makes two cuts different")
+    ("search-voxels", po::value(&opt.search_voxels)->default_value(160.0),
+       "search-grid voxels along the model's longest side")
+    ("connector-radius", po::value(&opt.connector_radius)->default_value(0.0),
+       "mm; connector radius for the feasibility test (0 = printer min side / 30, 2.5..8)")
+    ("w-part", po::value(&opt.weights.part)->default_value(1.0), "weight of f_part")
+    ("w-util", po::value(&opt.weights.util)->default_value(0.05), "weight of f_util")
+    ("w-connector", po::value(&opt.weights.connector)->default_value(1.0), "weight of f_connector")
+    ("w-fragility", po::value(&opt.weights.fragility)->default_value(1.0), "weight of f_fragility")
+    ("w-seam", po::value(&opt.weights.seam)->default_value(0.1), "weight of f_seam")
+    ("w-symmetry", po::value(&opt.weights.symmetry)->default_value(0.25), "weight of f_symmetry (not yet computed)")
     ("threads,j", po::value(&opt.threads)->default_value(0), "worker threads (0 = all cores)")
     ("force", po::bool_switch(&opt.overwrite), "replace OUTDIR if it exists")
     ("quiet,q", po::bool_switch(&quiet), "no progress output");
@@ -99,6 +113,15 @@ int main(int argc, char** argv) {
     if (opt.voxel_size < 0 || !std::isfinite(opt.voxel_size))
       throw chopper::InputError("--voxel-size must be positive (or 0 for automatic)");
     if (opt.threads < 0) throw chopper::InputError("--threads must be 0 or more");
+    if (opt.beam_width < 1 || opt.beam_width > 64)
+      throw chopper::InputError("--beam-width must be between 1 and 64");
+    if (!(opt.plane_spacing > 0)) throw chopper::InputError("--plane-spacing must be positive");
+    if (!(opt.search_voxels >= 16 && opt.search_voxels <= 1024))
+      throw chopper::InputError("--search-voxels must be between 16 and 1024");
+    if (!(opt.diversity >= 0)) throw chopper::InputError("--diversity must be >= 0");
+    for (double w : {opt.weights.part, opt.weights.util, opt.weights.connector,
+                     opt.weights.fragility, opt.weights.seam, opt.weights.symmetry})
+      if (!(w >= 0)) throw chopper::InputError("objective weights (--w-*) must be >= 0");
     if (!(opt.interior_band_mm >= 0)) throw chopper::InputError("--interior-band must be >= 0");
     if (!(opt.adaptivity >= 0 && opt.adaptivity <= 1))
       throw chopper::InputError("--adaptivity must be between 0 and 1");

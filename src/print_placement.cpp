@@ -1,0 +1,130 @@
+#include "print_placement.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "search/obb.h"
+
+namespace chopper {
+
+using vdbops::Vec3;
+
+std::vector<double> cut_face_areas(const vdbops::TriangleMesh& mesh,
+                                   const std::vector<vdbops::HalfSpace>& cuts, double tol) {
+  std::vector<double> areas(cuts.size(), 0.0);
+  for (const auto& t : mesh.triangles) {
+    const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+    for (size_t k = 0; k < cuts.size(); ++k) {
+      const auto& pl = cuts[k].plane;
+      if (std::abs(pl.signed_distance(a)) < tol && std::abs(pl.signed_distance(b)) < tol &&
+          std::abs(pl.signed_distance(c)) < tol) {
+        areas[k] += 0.5 * vdbops::norm(vdbops::cross(b - a, c - a));
+        break;
+      }
+    }
+  }
+  return areas;
+}
+
+namespace {
+
+std::vector<vdbops::Vec3f> as_points(const vdbops::TriangleMesh& m) {
+  std::vector<vdbops::Vec3f> pts;
+  pts.reserve(m.vertices.size());
+  for (const auto& v : m.vertices) pts.emplace_back(v);
+  return pts;
+}
+
+/// Finish a placement from rotation rows: translation to the bed and the fit test.
+Placement finish(const std::vector<vdbops::Vec3f>& pts, const std::array<Vec3, 3>& rows,
+                 const PrinterBox& printer) {
+  Placement p;
+  p.rows = rows;
+  Vec3 lo(1e300, 1e300, 1e300), hi = -lo;
+  for (const auto& q : pts) {
+    const Vec3 r = p.apply(q.d());
+    lo = vdbops::cwise_min(lo, r);
+    hi = vdbops::cwise_max(hi, r);
+  }
+  p.translation = -lo;
+  p.print_size = hi - lo;
+  p.fits = p.print_size.x <= printer.size.x && p.print_size.y <= printer.size.y &&
+           p.print_size.z <= printer.size.z;
+  return p;
+}
+
+}  // namespace
+
+Placement place_for_print(const vdbops::TriangleMesh& mesh,
+                          const std::vector<vdbops::HalfSpace>& cuts,
+                          const std::vector<double>& face_areas, const PrinterBox& printer,
+                          bool rotate, const std::array<Vec3, 3>* hint) {
+  const std::vector<vdbops::Vec3f> pts = as_points(mesh);
+  std::vector<uint32_t> all(pts.size());
+  std::iota(all.begin(), all.end(), 0u);
+  if (!rotate) return finish(pts, {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}, printer);
+  // Cut faces, largest first: the face's outward normal points down (−z).
+  std::vector<size_t> order(cuts.size());
+  std::iota(order.begin(), order.end(), size_t(0));
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return face_areas[a] > face_areas[b]; });
+  for (size_t k : order) {
+    if (face_areas[k] <= 0) continue;
+    const Vec3 down = cuts[k].outward();
+    // In-plane axes from the minimum box with its first axis on the face normal.
+    const Frame f = frame_on_normal(down);
+    OrientedBox box = box_in_frame(pts, all, f);
+    // Search the in-plane rotation for the smallest footprint (coarse angular sweep).
+    double best_area = 1e300;
+    std::array<Vec3, 3> best_rows{};
+    for (int step = 0; step < 90; ++step) {
+      const double ang = step * M_PI / 180.0;
+      const Vec3 x = f.axis[1] * std::cos(ang) + f.axis[2] * std::sin(ang);
+      const Vec3 y = vdbops::cross(-down, x);
+      const Frame g{{x, y, -down}};
+      box = box_in_frame(pts, all, g);
+      const Vec3 s = box.size();
+      if (s.x * s.y < best_area) {
+        best_area = s.x * s.y;
+        best_rows = {x, y, -down};
+      }
+    }
+    for (int swap = 0; swap < 2; ++swap) {
+      std::array<Vec3, 3> rows = best_rows;
+      if (swap) rows = {best_rows[1], -best_rows[0], best_rows[2]};
+      Placement p = finish(pts, rows, printer);
+      if (p.fits) {
+        p.face_down = int(k);
+        return p;
+      }
+    }
+  }
+  // No face-down pose fits: a box frame (the search's, then the mesh's own minimum box) in
+  // whichever axis order fits.
+  std::vector<std::array<Vec3, 3>> frames;
+  if (hint) frames.push_back(*hint);
+  frames.push_back(minimum_obb(pts, all).frame.axis);
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  Placement fallback;
+  bool have_fallback = false;
+  for (const auto& axes : frames)
+    for (const auto& pm : perms) {
+      const std::array<Vec3, 3> rows = {axes[pm[0]], axes[pm[1]], vdbops::cross(axes[pm[0]], axes[pm[1]])};
+      Placement p = finish(pts, rows, printer);
+      if (p.fits) return p;
+      if (!have_fallback) {
+        fallback = p;
+        have_fallback = true;
+      }
+    }
+  return fallback;
+}
+
+vdbops::TriangleMesh transformed(const vdbops::TriangleMesh& mesh, const Placement& p) {
+  vdbops::TriangleMesh out = mesh;
+  for (auto& v : out.vertices) v = p.apply(v);
+  return out;
+}
+
+}  // namespace chopper

@@ -1,0 +1,90 @@
+#include "beam_search.h"
+
+#include <algorithm>
+#include <numeric>
+
+#include "cut_evaluation.h"
+
+namespace chopper {
+
+BspTree root_tree(const SearchContext& ctx) {
+  std::vector<uint32_t> interior(ctx.samples.interior.size()), surface(ctx.samples.surface.points.size());
+  std::iota(interior.begin(), interior.end(), 0u);
+  std::iota(surface.begin(), surface.end(), 0u);
+  BspTree t;
+  t.leaves.push_back(make_part(ctx, 0, {}, std::move(interior), std::move(surface), nullptr));
+  t.next_id = 1;
+  std::vector<PartSummary> parts{{t.leaves[0]->theta, t.leaves[0]->volume, 0}};
+  t.terms.part = objective_part(parts, ctx.theta0);
+  t.terms.util = objective_util(parts, ctx.params.printer.size.x * ctx.params.printer.size.y *
+                                           ctx.params.printer.size.z);
+  t.score = t.terms.total(ctx.params.weights);
+  return t;
+}
+
+namespace {
+
+const Part& largest_part(const BspTree& t) {
+  const Part* best = nullptr;
+  for (const auto& p : t.leaves) {
+    if (p->fits) continue;
+    if (!best || p->theta > best->theta || (p->theta == best->theta && p->volume > best->volume))
+      best = p.get();
+  }
+  return *best;
+}
+
+bool by_score(const BspTree& a, const BspTree& b) {
+  if (a.score != b.score) return a.score < b.score;
+  return a.cuts.size() < b.cuts.size();
+}
+
+}  // namespace
+
+SearchResult beam_search(const SearchContext& ctx) {
+  SearchResult result;
+  std::vector<BspTree> current{root_tree(ctx)};
+  const size_t b = size_t(std::max(1, ctx.params.beam_width));
+  const double theta0 = std::max(1.0, ctx.theta0);
+  while (result.stats.steps < ctx.params.max_steps) {
+    bool all_goal = true;
+    for (const auto& t : current) all_goal &= t.at_goal();
+    if (all_goal) break;
+    ++result.stats.steps;
+    std::vector<BspTree> next, extensions;
+    for (const BspTree& t : current) {
+      if (t.at_goal()) {
+        next.push_back(t);
+        continue;
+      }
+      const Part& part = largest_part(t);
+      std::vector<CutCandidate> cands = enumerate_cuts(ctx, t, part);
+      result.stats.candidates += cands.size();
+      for (const CutCandidate& c :
+           select_cuts(ctx, t, part, std::move(cands), &result.stats.connector_evaluations))
+        extensions.push_back(apply_cut(ctx, t, part, c));
+    }
+    std::stable_sort(extensions.begin(), extensions.end(), by_score);
+    for (auto& e : extensions) {
+      if (next.size() >= b) break;
+      next.push_back(std::move(e));
+    }
+    if (next.empty()) break;  // no part could be cut at all
+    std::stable_sort(next.begin(), next.end(), by_score);
+    current = std::move(next);
+    if (ctx.params.progress) {
+      // Progress: the best tree's remaining Θ against the start.
+      double remaining = 0;
+      for (const auto& p : current.front().leaves) remaining += p->fits ? 0 : p->theta;
+      ctx.params.progress(std::clamp(1.0 - remaining / (2 * theta0), 0.0, 0.99));
+    }
+  }
+  std::stable_sort(current.begin(), current.end(), by_score);
+  // Prefer trees that reached the goal.
+  std::stable_partition(current.begin(), current.end(), [](const BspTree& t) { return t.at_goal(); });
+  result.best = current.front();
+  result.beam = current;
+  return result;
+}
+
+}  // namespace chopper

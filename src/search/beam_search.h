@@ -1,0 +1,31 @@
+/// @file beam_search.h
+/// @brief Algorithm 1 of the paper: beam search over BSP trees. Each step replaces every tree
+/// not at its goal by its best extensions (cutting its part with the largest Θ), keeps the b
+/// best trees, and stops when every part of every tree fits the printer.
+#pragma once
+
+#include <vector>
+
+#include "bsp_tree.h"
+#include "search_context.h"
+
+namespace chopper {
+
+struct SearchStats {
+  int steps = 0;
+  size_t candidates = 0;             ///< cut candidates with cheap terms
+  size_t connector_evaluations = 0;  ///< candidates whose connector term was needed
+};
+
+struct SearchResult {
+  BspTree best;
+  std::vector<BspTree> beam;  ///< the final beam, best first (runner-ups after the first)
+  SearchStats stats;
+};
+
+/// The root tree: one part holding every sample.
+BspTree root_tree(const SearchContext& ctx);
+
+SearchResult beam_search(const SearchContext& ctx);
+
+}  // namespace chopper

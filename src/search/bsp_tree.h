@@ -1,0 +1,52 @@
+/// @file bsp_tree.h
+/// @brief A partial partition during the search: leaves (parts as index sets into the search
+/// grid's samples) and the cuts made so far. Parts are shared between trees of the beam, so
+/// extending a tree copies pointers, not samples.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "objectives.h"
+#include "obb.h"
+#include "vdb_ops/geometry.h"
+
+namespace chopper {
+
+struct Part {
+  int id = 0;
+  std::vector<vdbops::HalfSpace> bounds;  ///< the cuts that bound it
+  std::vector<uint32_t> interior;         ///< indices into SolidSamples::interior
+  std::vector<uint32_t> surface;          ///< indices into SolidSamples::surface (model surface only)
+  double volume = 0;                      ///< mm³
+  OrientedBox obb;
+  double theta = 1;                       ///< printer volumes to tile its box
+  bool fits = false;
+  double last_seam = 0;                   ///< ε of the cut that made it (ε̂ of eq. 8)
+};
+
+struct Cut {
+  int parent = 0, negative_child = 0, positive_child = 0;  ///< part ids; negative: n·x − d ≤ 0
+  vdbops::Plane plane;
+  double seam = 0;       ///< ε(C), eq. 7
+  double connector = 0;  ///< max over its components of max(A/a − T_c, 0), eq. 4
+  double area = 0;       ///< cross-section area, mm²
+  int components = 0;
+  double symmetry_rms = 0;
+};
+
+struct BspTree {
+  std::vector<std::shared_ptr<const Part>> leaves;
+  std::vector<Cut> cuts;
+  int next_id = 1;
+  ObjectiveTerms terms;
+  double score = 0;
+
+  bool at_goal() const {
+    for (const auto& p : leaves)
+      if (!p->fits) return false;
+    return true;
+  }
+};
+
+}  // namespace chopper

@@ -1,0 +1,104 @@
+#include "connector_feasibility.h"
+
+#include <cmath>
+
+namespace chopper {
+
+using vdbops::Vec3;
+
+ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part& part,
+                                           const vdbops::Plane& plane, bool keep_sites) {
+  ConnectorFeasibility out;
+  const auto& s = ctx.samples.surface;
+  const double h = ctx.grid.voxel_size();
+  const Frame f = frame_on_normal(plane.normal);
+  const Vec3 u = f.axis[1], v = f.axis[2];
+  // Extent of the cross-section from the surface samples next to the plane.
+  double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
+  for (uint32_t i : part.surface) {
+    const Vec3 p = s.points[i].d();
+    if (std::abs(plane.signed_distance(p)) > h) continue;
+    u0 = std::min(u0, vdbops::dot(u, p));
+    u1 = std::max(u1, vdbops::dot(u, p));
+    v0 = std::min(v0, vdbops::dot(v, p));
+    v1 = std::max(v1, vdbops::dot(v, p));
+  }
+  if (u0 > u1) return out;
+  const int nu = int((u1 - u0) / h) + 3, nv = int((v1 - v0) / h) + 3;
+  const Vec3 origin = plane.normal * plane.offset + u * (u0 - h) + v * (v0 - h);
+  auto at = [&](int i, int j) { return origin + u * (i * h) + v * (j * h); };
+  auto bound = [&](const Vec3& p) {
+    double d = -1e300;
+    for (const auto& hs : part.bounds) d = std::max(d, hs.distance(p));
+    return d;
+  };
+  const double r = ctx.params.connector_radius, depth = ctx.params.connector_depth;
+  std::vector<char> inside(size_t(nu) * nv, 0), feasible(size_t(nu) * nv, 0);
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      const Vec3 p = at(i, j);
+      const double phi = ctx.grid.sample(p), b = bound(p);
+      if (phi >= 0 || b >= 0) continue;
+      inside[size_t(j) * nu + i] = 1;
+      if (phi > -r || b > -r) continue;
+      bool ok = true;
+      for (double k : {0.5 * depth, depth, -0.5 * depth, -depth}) {
+        const Vec3 q = p + plane.normal * k;
+        if (ctx.grid.sample(q) > -r || bound(q) > -r) {
+          ok = false;
+          break;
+        }
+      }
+      feasible[size_t(j) * nu + i] = ok;
+    }
+  // 4-connected components.
+  std::vector<int> label(inside.size(), -1);
+  std::vector<int> stack;
+  std::vector<std::vector<std::array<double, 2>>> comp_sites;
+  for (int start = 0; start < int(inside.size()); ++start) {
+    if (!inside[start] || label[start] >= 0) continue;
+    const int id = out.components++;
+    comp_sites.emplace_back();
+    size_t count = 0;
+    stack.assign(1, start);
+    label[start] = id;
+    while (!stack.empty()) {
+      const int c = stack.back();
+      stack.pop_back();
+      ++count;
+      const int i = c % nu, j = c / nu;
+      if (feasible[c]) {
+        comp_sites.back().push_back({i * h, j * h});
+        if (keep_sites) out.sites.push_back({at(i, j), id});
+      }
+      const int nb[4][2] = {{i + 1, j}, {i - 1, j}, {i, j + 1}, {i, j - 1}};
+      for (const auto& n : nb) {
+        if (n[0] < 0 || n[1] < 0 || n[0] >= nu || n[1] >= nv) continue;
+        const int k = n[1] * nu + n[0];
+        if (inside[k] && label[k] < 0) {
+          label[k] = id;
+          stack.push_back(k);
+        }
+      }
+    }
+    out.component_areas.push_back(double(count) * h * h);
+  }
+  out.area = 0;
+  double worst = 0;
+  bool all_feasible = out.components > 0;
+  for (int g = 0; g < out.components; ++g) {
+    out.area += out.component_areas[g];
+    if (comp_sites[g].empty()) {
+      all_feasible = false;
+      continue;
+    }
+    double hull_area = 0, perimeter = 0;
+    convex_hull_2d(comp_sites[g], hull_area, perimeter);
+    const double a = hull_area + perimeter * r + M_PI * r * r;
+    worst = std::max(worst, out.component_areas[g] / a);
+  }
+  out.value = all_feasible ? std::max(worst - ctx.params.connector_tc, 0.0) : kInfeasible;
+  return out;
+}
+
+}  // namespace chopper

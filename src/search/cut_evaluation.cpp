@@ -1,0 +1,375 @@
+#include "cut_evaluation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <tbb/parallel_for.h>
+
+#include "candidate_normals.h"
+#include "connector_feasibility.h"
+#include "vdb_ops/sdf_sampling.h"
+
+namespace chopper {
+
+using vdbops::Vec3;
+
+namespace {
+
+double printer_volume(const PrinterBox& p) { return p.size.x * p.size.y * p.size.z; }
+
+/// Summaries of the tree's leaves other than @p skip, and its cuts' seams and connectors.
+struct TreeBase {
+  std::vector<PartSummary> others;
+  std::vector<double> seams, connectors;
+};
+
+TreeBase tree_base(const BspTree& tree, const Part& skip) {
+  TreeBase b;
+  for (const auto& p : tree.leaves)
+    if (p->id != skip.id) b.others.push_back({p->theta, p->volume, p->last_seam});
+  for (const auto& c : tree.cuts) {
+    b.seams.push_back(c.seam);
+    b.connectors.push_back(c.connector);
+  }
+  return b;
+}
+
+ObjectiveTerms cheap_terms(const SearchContext& ctx, const TreeBase& base, const CutCandidate& c) {
+  std::vector<PartSummary> parts = base.others;
+  parts.push_back(c.below);
+  parts.push_back(c.above);
+  std::vector<double> seams = base.seams;
+  seams.push_back(c.seam);
+  ObjectiveTerms t;
+  t.part = objective_part(parts, ctx.theta0);
+  t.util = objective_util(parts, printer_volume(ctx.params.printer));
+  t.seam = objective_seam(seams, parts, ctx.theta0);
+  t.fragility = c.fragile ? kInfeasible : 0.0;
+  t.connector = objective_connector(base.connectors);  // the new cut's term comes later
+  return t;
+}
+
+double theta_of_extent(const Vec3& size, const SearchContext& ctx) {
+  return tiling_count(size, ctx.params.printer, ctx.params.rotate);
+}
+
+/// RMS over sample points of the difference between two planes' signed distances (the sign of
+/// the second plane chosen to match).
+double plane_rms(const vdbops::Plane& a, const vdbops::Plane& b, const std::vector<Vec3>& pts) {
+  double s1 = 0, s2 = 0;
+  for (const Vec3& p : pts) {
+    const double da = a.signed_distance(p), db = b.signed_distance(p);
+    s1 += (da - db) * (da - db);
+    s2 += (da + db) * (da + db);
+  }
+  return std::sqrt(std::min(s1, s2) / double(std::max<size_t>(1, pts.size())));
+}
+
+}  // namespace
+
+std::shared_ptr<Part> make_part(const SearchContext& ctx, int id,
+                                std::vector<vdbops::HalfSpace> bounds,
+                                std::vector<uint32_t> interior, std::vector<uint32_t> surface,
+                                const Frame* parent_frame) {
+  auto p = std::make_shared<Part>();
+  p->id = id;
+  p->bounds = std::move(bounds);
+  p->interior = std::move(interior);
+  p->surface = std::move(surface);
+  p->volume = double(p->interior.size()) * ctx.samples.voxel_volume;
+  // Boxes from interior voxel centres grown by half a voxel (they include the cut faces).
+  const double h = ctx.grid.voxel_size();
+  const Vec3 grow(h, h, h);
+  OrientedBox best = minimum_obb(ctx.samples.interior, p->interior);
+  best.hi += grow * 0.5;
+  best.lo -= grow * 0.5;
+  double best_theta = theta(best, ctx.params.printer, ctx.params.rotate);
+  std::vector<Frame> frames{Frame{}};
+  if (parent_frame) frames.push_back(*parent_frame);
+  for (const Frame& f : frames) {
+    OrientedBox b = box_in_frame(ctx.samples.interior, p->interior, f);
+    b.hi += grow * 0.5;
+    b.lo -= grow * 0.5;
+    const double t = theta(b, ctx.params.printer, ctx.params.rotate);
+    const Vec3 sb = b.size(), sbest = best.size();
+    if (t < best_theta || (t == best_theta && sb.x * sb.y * sb.z < sbest.x * sbest.y * sbest.z)) {
+      best = b;
+      best_theta = t;
+    }
+  }
+  p->obb = best;
+  p->theta = best_theta;
+  p->fits = fits_printer(best.size(), ctx.params.printer, ctx.params.rotate);
+  return p;
+}
+
+std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree& tree,
+                                         const Part& part) {
+  static const std::vector<Vec3> base_normals = octahedron_normals(3);
+  std::vector<Vec3> normals = base_normals;
+  for (const Vec3& a : part.obb.frame.axis) normals.push_back(a);
+  const TreeBase base = tree_base(tree, part);
+  const auto& S = ctx.samples.surface;
+  const auto& V = ctx.samples.interior;
+  const double h = ctx.grid.voxel_size();
+  const double spacing = std::max(ctx.params.plane_spacing, h);
+  std::vector<std::vector<CutCandidate>> per_normal(normals.size());
+
+  tbb::parallel_for(size_t(0), normals.size(), [&](size_t ni) {
+    const Vec3 n = normals[ni];
+    double tmin = 1e300, tmax = -1e300;
+    for (uint32_t i : part.interior) {
+      const double t = vdbops::dot(n, V[i].d());
+      tmin = std::min(tmin, t);
+      tmax = std::max(tmax, t);
+    }
+    if (!(tmax - tmin > 2 * h)) return;
+    // Fine bins of one voxel: volumes, and side boxes in three frames from the interior
+    // voxels (they cover the cut face as well as the model surface).
+    const int nb = int((tmax - tmin) / h) + 2;
+    auto bin_of = [&](double t) { return std::clamp(int((t - tmin) / h), 0, nb - 1); };
+    const Frame frames[3] = {Frame{}, part.obb.frame, frame_on_normal(n)};
+    std::vector<double> count(nb, 0);
+    std::vector<std::array<double, 18>> mm(nb);  // per frame axis: min, max
+    for (auto& m : mm)
+      for (int k = 0; k < 9; ++k) {
+        m[2 * k] = 1e300;
+        m[2 * k + 1] = -1e300;
+      }
+    for (uint32_t i : part.interior) {
+      const Vec3 p = V[i].d();
+      const int b = bin_of(vdbops::dot(n, p));
+      count[b] += 1;
+      for (int f = 0; f < 3; ++f)
+        for (int a = 0; a < 3; ++a) {
+          const double t = vdbops::dot(frames[f].axis[a], p);
+          auto& m = mm[b];
+          m[2 * (3 * f + a)] = std::min(m[2 * (3 * f + a)], t);
+          m[2 * (3 * f + a) + 1] = std::max(m[2 * (3 * f + a) + 1], t);
+        }
+    }
+    // Prefix (below) and suffix (above) accumulations.
+    std::vector<double> vol_below(nb + 1, 0);
+    for (int b = 0; b < nb; ++b) vol_below[b + 1] = vol_below[b] + count[b];
+    std::vector<std::array<double, 18>> pre(nb + 1), suf(nb + 1);
+    for (int k = 0; k < 9; ++k) {
+      pre[0][2 * k] = suf[nb][2 * k] = 1e300;
+      pre[0][2 * k + 1] = suf[nb][2 * k + 1] = -1e300;
+    }
+    for (int b = 0; b < nb; ++b)
+      for (int k = 0; k < 18; ++k)
+        pre[b + 1][k] = k % 2 ? std::max(pre[b][k], mm[b][k]) : std::min(pre[b][k], mm[b][k]);
+    for (int b = nb - 1; b >= 0; --b)
+      for (int k = 0; k < 18; ++k)
+        suf[b][k] = k % 2 ? std::max(suf[b + 1][k], mm[b][k]) : std::min(suf[b + 1][k], mm[b][k]);
+    auto side_theta = [&](const std::array<double, 18>& m) {
+      double best = 1e300;
+      for (int f = 0; f < 3; ++f) {
+        Vec3 size;
+        for (int a = 0; a < 3; ++a) size[a] = m[2 * (3 * f + a) + 1] - m[2 * (3 * f + a)] + h;
+        best = std::min(best, theta_of_extent(size, ctx));
+      }
+      return best;
+    };
+    auto side_fits = [&](const std::array<double, 18>& m) {
+      for (int f = 0; f < 3; ++f) {
+        Vec3 size;
+        for (int a = 0; a < 3; ++a) size[a] = m[2 * (3 * f + a) + 1] - m[2 * (3 * f + a)] + h;
+        if (fits_printer(size, ctx.params.printer, ctx.params.rotate)) return true;
+      }
+      return false;
+    };
+    // Offsets every `spacing` strictly inside the part.
+    std::vector<double> offsets;
+    for (double d = tmin + spacing; d < tmax - 0.5 * h; d += spacing) offsets.push_back(d);
+    if (offsets.empty()) return;
+    const int k_count = int(offsets.size());
+    auto offset_range = [&](double lo, double hi, int& a, int& b) {
+      a = std::max(0, int(std::ceil((lo - tmin) / spacing)) - 1);
+      b = std::min(k_count - 1, int(std::floor((hi - tmin) / spacing)) - 1);
+    };
+    // Seam (eq. 7): surface samples within a voxel of the plane, penalty × area × sinθ / band.
+    std::vector<double> seam(k_count, 0);
+    std::vector<int> fragile(k_count + 1, 0);
+    for (uint32_t i : part.surface) {
+      const Vec3 p = S.points[i].d(), ns = S.normals[i].d();
+      const double t = vdbops::dot(n, p);
+      int a, b;
+      offset_range(t - h, t + h, a, b);
+      if (a <= b) {
+        const double w = ctx.seam_penalty[i] * S.areas[i] * vdbops::norm(vdbops::cross(ns, n)) /
+                         (2 * h) / ctx.d0;
+        for (int k = a; k <= b; ++k)
+          if (std::abs(offsets[k] - t) < h) seam[k] += w;
+      }
+      // Fragility (eq. 6): a surface nearly parallel to the plane, with solid from it to the
+      // plane, closer than τ: the cut would leave a thin fin. Forbids an interval of offsets.
+      const double c = vdbops::dot(ns, n);
+      if (std::abs(c) > ctx.params.fragility_tn) {
+        const double s = c > 0 ? 1.0 : -1.0;
+        const Vec3 dir = n * -s;
+        const double run = 0.5 * h + vdbops::inside_run(ctx.grid, p + dir * (0.5 * h), dir,
+                                                       ctx.params.fragility_tau);
+        const double reach = std::min(run, ctx.params.fragility_tau);
+        if (s > 0) offset_range(t - reach, t - 0.5 * h, a, b);
+        else offset_range(t + 0.5 * h, t + reach, a, b);
+        if (a <= b) {
+          fragile[a] += 1;
+          fragile[b + 1] -= 1;
+        }
+      }
+    }
+    // Slivers are never worth a part: both sides must hold at least 2 % of the smaller of the
+    // part and a printer volume (the utilization term alone is too weak against the seam term
+    // to stop them, as the paper warns).
+    const double min_side = 0.02 * std::min(part.volume, printer_volume(ctx.params.printer)) /
+                            ctx.samples.voxel_volume;
+    int running = 0;
+    auto& out = per_normal[ni];
+    for (int k = 0; k < k_count; ++k) {
+      running += fragile[k];
+      const double d = offsets[k];
+      const int b = std::clamp(int((d - tmin) / h + 0.5), 1, nb - 1);
+      if (vol_below[b] < std::max(8.0, min_side) || vol_below[nb] - vol_below[b] < std::max(8.0, min_side))
+        continue;
+      CutCandidate c;
+      c.normal_index = int(ni);
+      c.offset_index = k;
+      c.plane = {n, d};
+      c.below = {side_theta(pre[b]), vol_below[b] * ctx.samples.voxel_volume, seam[k]};
+      c.above = {side_theta(suf[b]), (vol_below[nb] - vol_below[b]) * ctx.samples.voxel_volume,
+                 seam[k]};
+      c.below_fits = side_fits(pre[b]);
+      c.above_fits = side_fits(suf[b]);
+      c.seam = seam[k];
+      c.fragile = running > 0;
+      c.terms = cheap_terms(ctx, base, c);
+      c.lower_bound = c.terms.total(ctx.params.weights);
+      out.push_back(c);
+    }
+  });
+  std::vector<CutCandidate> all;
+  for (auto& v : per_normal) all.insert(all.end(), v.begin(), v.end());
+  return all;
+}
+
+std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& tree,
+                                      const Part& part, std::vector<CutCandidate> cands,
+                                      size_t* connector_evaluations) {
+  (void)tree;
+  const auto order_lb = [](const CutCandidate& a, const CutCandidate& b) {
+    if (a.lower_bound != b.lower_bound) return a.lower_bound < b.lower_bound;
+    if (a.normal_index != b.normal_index) return a.normal_index < b.normal_index;
+    return a.offset_index < b.offset_index;
+  };
+  std::sort(cands.begin(), cands.end(), order_lb);
+  // Points of the part for the RMS plane distance.
+  std::vector<Vec3> pts;
+  const size_t stride = std::max<size_t>(1, part.interior.size() / 500);
+  for (size_t i = 0; i < part.interior.size(); i += stride)
+    pts.push_back(ctx.samples.interior[part.interior[i]].d());
+  const double threshold = ctx.params.diversity * ctx.params.printer.diagonal();
+  const size_t b = size_t(std::max(1, ctx.params.beam_width));
+  const double w_conn = ctx.params.weights.connector;
+
+  std::vector<size_t> evaluated;  // indices into cands, in evaluation order
+  auto diverse_top = [&]() {
+    std::vector<size_t> idx(evaluated);
+    std::sort(idx.begin(), idx.end(), [&](size_t x, size_t y) {
+      if (cands[x].score != cands[y].score) return cands[x].score < cands[y].score;
+      return order_lb(cands[x], cands[y]);
+    });
+    std::vector<size_t> chosen;
+    for (size_t i : idx) {
+      bool different = true;
+      for (size_t j : chosen)
+        if (plane_rms(cands[i].plane, cands[j].plane, pts) < threshold) {
+          different = false;
+          break;
+        }
+      if (different) chosen.push_back(i);
+      if (chosen.size() == b) break;
+    }
+    return chosen;
+  };
+  // Evaluate in ascending lower bound, a batch at a time (in parallel), until the b-th diverse
+  // full score is no worse than the next lower bound: nothing unevaluated can enter the top b.
+  size_t next = 0;
+  const size_t batch = 8;
+  std::vector<size_t> chosen;
+  while (next < cands.size()) {
+    const size_t end = std::min(cands.size(), next + batch);
+    tbb::parallel_for(next, end, [&](size_t i) {
+      CutCandidate& c = cands[i];
+      const ConnectorFeasibility f = connector_feasibility(ctx, part, c.plane);
+      c.terms.connector = std::max(c.terms.connector, f.value);
+      c.score = c.terms.total(ctx.params.weights);
+      c.evaluated = true;
+    });
+    for (size_t i = next; i < end; ++i) evaluated.push_back(i);
+    if (connector_evaluations) *connector_evaluations += end - next;
+    next = end;
+    chosen = diverse_top();
+    if (chosen.size() == b && next < cands.size() &&
+        cands[chosen.back()].score <= cands[next].lower_bound)
+      break;
+    (void)w_conn;
+  }
+  std::vector<CutCandidate> out;
+  for (size_t i : chosen) out.push_back(cands[i]);
+  return out;
+}
+
+BspTree apply_cut(const SearchContext& ctx, const BspTree& tree, const Part& part,
+                  const CutCandidate& c) {
+  BspTree t;
+  t.cuts = tree.cuts;
+  t.next_id = tree.next_id;
+  std::vector<uint32_t> vin[2], sin[2];
+  for (uint32_t i : part.interior)
+    vin[c.plane.signed_distance(ctx.samples.interior[i].d()) > 0].push_back(i);
+  for (uint32_t i : part.surface)
+    sin[c.plane.signed_distance(ctx.samples.surface.points[i].d()) > 0].push_back(i);
+  std::shared_ptr<Part> halves[2];
+  for (int side = 0; side < 2; ++side) {
+    std::vector<vdbops::HalfSpace> bounds = part.bounds;
+    bounds.push_back({c.plane, side == 0 ? 1 : -1});
+    halves[side] = make_part(ctx, t.next_id++, std::move(bounds), std::move(vin[side]),
+                             std::move(sin[side]), &part.obb.frame);
+    halves[side]->last_seam = c.seam;
+  }
+  for (const auto& p : tree.leaves)
+    if (p->id != part.id) t.leaves.push_back(p);
+  t.leaves.push_back(halves[0]);
+  t.leaves.push_back(halves[1]);
+  Cut cut;
+  cut.parent = part.id;
+  cut.negative_child = halves[0]->id;
+  cut.positive_child = halves[1]->id;
+  cut.plane = c.plane;
+  cut.seam = c.seam;
+  const ConnectorFeasibility f = connector_feasibility(ctx, part, c.plane);
+  cut.connector = f.value;
+  cut.area = f.area;
+  cut.components = f.components;
+  t.cuts.push_back(cut);
+  // Terms of the new tree from its actual parts (their boxes are refined beyond the estimate).
+  std::vector<PartSummary> parts;
+  for (const auto& p : t.leaves) parts.push_back({p->theta, p->volume, p->last_seam});
+  std::vector<double> seams, conns;
+  for (const auto& k : t.cuts) {
+    seams.push_back(k.seam);
+    conns.push_back(k.connector);
+  }
+  t.terms.part = objective_part(parts, ctx.theta0);
+  t.terms.util = objective_util(parts, ctx.params.printer.size.x * ctx.params.printer.size.y *
+                                           ctx.params.printer.size.z);
+  t.terms.seam = objective_seam(seams, parts, ctx.theta0);
+  t.terms.connector = objective_connector(conns);
+  t.terms.fragility = std::max(tree.terms.fragility, c.fragile ? kInfeasible : 0.0);
+  t.score = t.terms.total(ctx.params.weights);
+  return t;
+}
+
+}  // namespace chopper

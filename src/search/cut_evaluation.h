@@ -1,0 +1,49 @@
+/// @file cut_evaluation.h
+/// @brief Candidate cuts of one part (Section 3.1), evaluated in batches: for each normal one
+/// pass over the part's samples gives every offset's volume split, side boxes (in three frames),
+/// seam cost and fragility; connector feasibility, the expensive term, is evaluated lazily in
+/// ascending order of the cheap lower bound, which gives the same selection as evaluating all.
+#pragma once
+
+#include <vector>
+
+#include "bsp_tree.h"
+#include "search_context.h"
+
+namespace chopper {
+
+struct CutCandidate {
+  int normal_index = 0, offset_index = 0;
+  vdbops::Plane plane;
+  PartSummary below, above;  ///< below: n·x − d ≤ 0
+  bool below_fits = false, above_fits = false;
+  double seam = 0;           ///< ε of the new cut
+  bool fragile = false;
+  ObjectiveTerms terms;      ///< of the extended tree (connector filled in lazily)
+  double lower_bound = 0;    ///< score without the connector term
+  double score = 0;
+  bool evaluated = false;
+};
+
+/// Every plane through @p part from the candidate normals (plus the part's OBB axes), with the
+/// cheap terms of the tree they would make.
+std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree& tree,
+                                         const Part& part);
+
+/// The b best mutually different candidates (RMS plane distance over the part above the
+/// diversity threshold), connector term evaluated lazily. Deterministic.
+std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& tree,
+                                      const Part& part, std::vector<CutCandidate> candidates,
+                                      size_t* connector_evaluations = nullptr);
+
+/// The tree with @p part replaced by its two halves along the candidate's plane.
+BspTree apply_cut(const SearchContext& ctx, const BspTree& tree, const Part& part,
+                  const CutCandidate& cut);
+
+/// A leaf part from sample subsets: volume, minimum OBB, Θ and the fit test.
+std::shared_ptr<Part> make_part(const SearchContext& ctx, int id,
+                                std::vector<vdbops::HalfSpace> bounds,
+                                std::vector<uint32_t> interior, std::vector<uint32_t> surface,
+                                const Frame* parent_frame);
+
+}  // namespace chopper

@@ -1,0 +1,41 @@
+/// @file search_context.h
+/// @brief What every step of the search reads: the search grid with its samples, the seam
+/// penalty per surface sample, and the parameters.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "objectives.h"
+#include "src/printer.h"
+#include "vdb_ops/sdf_grid.h"
+#include "vdb_ops/sdf_sampling.h"
+
+namespace chopper {
+
+struct SearchParams {
+  PrinterBox printer;
+  bool rotate = true;
+  double plane_spacing = 5.0;     ///< mm between candidate offsets
+  int beam_width = 4;
+  double diversity = 0.1;         ///< × printer diagonal: RMS plane distance for "different"
+  Weights weights;
+  double connector_radius = 5.0;  ///< mm, the connector's bounding radius (+ clearance)
+  double connector_depth = 10.0;  ///< mm each side of the cut
+  double connector_tc = 10.0;     ///< T_c of eq. 4
+  double fragility_tn = 0.95;     ///< T_n of Section 3.2.3
+  double fragility_tau = 15.0;    ///< mm, τ (1.5 × connector diameter)
+  int max_steps = 400;            ///< safety stop for degenerate inputs
+  std::function<void(double)> progress;
+};
+
+struct SearchContext {
+  const vdbops::SdfGrid& grid;            ///< search grid, interior filled
+  const vdbops::SolidSamples& samples;
+  std::vector<float> seam_penalty;        ///< per surface sample, ≥ 0
+  double d0 = 1;                          ///< diagonal of the model's OBB (eq. 7)
+  double theta0 = 1;                      ///< Θ of the whole model
+  SearchParams params;
+};
+
+}  // namespace chopper
