@@ -14,6 +14,7 @@ add_executable(chopper_tests
   vdb_ops/test_sdf_to_mesh.cpp
   src/test_readers.cpp
   src/test_printer.cpp
+  src/test_search.cpp
   fem/test_hex_element.cpp
   e2e/test_cli.cpp
 )

@@ -12,7 +12,7 @@ BspTree root_tree(const SearchContext& ctx) {
   std::iota(interior.begin(), interior.end(), 0u);
   std::iota(surface.begin(), surface.end(), 0u);
   BspTree t;
-  t.leaves.push_back(make_part(ctx, 0, {}, std::move(interior), std::move(surface), nullptr));
+  t.leaves.push_back(make_part(ctx, 0, {}, std::move(interior), std::move(surface), {}));
   t.next_id = 1;
   std::vector<PartSummary> parts{{t.leaves[0]->theta, t.leaves[0]->volume, 0}};
   t.terms.part = objective_part(parts, ctx.theta0);

@@ -12,8 +12,9 @@ std::vector<vdbops::Vec3> octahedron_normals(int subdivisions) {
     for (int j = -n; j <= n; ++j) {
       const int rest = n - std::abs(i) - std::abs(j);
       if (rest < 0) continue;
-      for (int k : {rest, -rest}) {
-        if (rest == 0 && k < 0) continue;  // k = 0 once
+      for (int sign : {1, -1}) {
+        if (rest == 0 && sign < 0) continue;  // k = 0 once
+        const int k = sign * rest;
         // One of each opposite pair: the first non-zero of (k, j, i) positive.
         const int lead = k != 0 ? k : (j != 0 ? j : i);
         if (lead < 0) continue;

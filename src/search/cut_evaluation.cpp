@@ -71,7 +71,7 @@ double plane_rms(const vdbops::Plane& a, const vdbops::Plane& b, const std::vect
 std::shared_ptr<Part> make_part(const SearchContext& ctx, int id,
                                 std::vector<vdbops::HalfSpace> bounds,
                                 std::vector<uint32_t> interior, std::vector<uint32_t> surface,
-                                const Frame* parent_frame) {
+                                const std::vector<Frame>& extra_frames) {
   auto p = std::make_shared<Part>();
   p->id = id;
   p->bounds = std::move(bounds);
@@ -86,7 +86,7 @@ std::shared_ptr<Part> make_part(const SearchContext& ctx, int id,
   best.lo -= grow * 0.5;
   double best_theta = theta(best, ctx.params.printer, ctx.params.rotate);
   std::vector<Frame> frames{Frame{}};
-  if (parent_frame) frames.push_back(*parent_frame);
+  frames.insert(frames.end(), extra_frames.begin(), extra_frames.end());
   for (const Frame& f : frames) {
     OrientedBox b = box_in_frame(ctx.samples.interior, p->interior, f);
     b.hi += grow * 0.5;
@@ -336,7 +336,7 @@ BspTree apply_cut(const SearchContext& ctx, const BspTree& tree, const Part& par
     std::vector<vdbops::HalfSpace> bounds = part.bounds;
     bounds.push_back({c.plane, side == 0 ? 1 : -1});
     halves[side] = make_part(ctx, t.next_id++, std::move(bounds), std::move(vin[side]),
-                             std::move(sin[side]), &part.obb.frame);
+                             std::move(sin[side]), {part.obb.frame, frame_on_normal(c.plane.normal)});
     halves[side]->last_seam = c.seam;
   }
   for (const auto& p : tree.leaves)

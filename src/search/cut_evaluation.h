@@ -40,10 +40,12 @@ std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& t
 BspTree apply_cut(const SearchContext& ctx, const BspTree& tree, const Part& part,
                   const CutCandidate& cut);
 
-/// A leaf part from sample subsets: volume, minimum OBB, Θ and the fit test.
+/// A leaf part from sample subsets: volume, Θ and the fit test from the best of its minimum OBB,
+/// the world frame and @p extra_frames (the parent's box, the frame on the cut normal: the
+/// frames the candidate's estimate used).
 std::shared_ptr<Part> make_part(const SearchContext& ctx, int id,
                                 std::vector<vdbops::HalfSpace> bounds,
                                 std::vector<uint32_t> interior, std::vector<uint32_t> surface,
-                                const Frame* parent_frame);
+                                const std::vector<Frame>& extra_frames);
 
 }  // namespace chopper

@@ -1,0 +1,162 @@
+#include <catch2/catch.hpp>
+
+#include <numeric>
+
+#include "src/search/beam_search.h"
+#include "src/search/candidate_normals.h"
+#include "src/search/connector_feasibility.h"
+#include "src/search/cut_evaluation.h"
+#include "src/search/obb.h"
+#include "test_common.h"
+#include "vdb_ops/mesh_to_sdf.h"
+#include "vdb_ops/sdf_sampling.h"
+
+using namespace chopper;
+using vdbops::Vec3;
+
+namespace {
+
+/// Search inputs for a mesh at search voxel @p h.
+struct Fixture {
+  vdbops::SdfGrid grid;
+  vdbops::SolidSamples samples;
+  std::unique_ptr<SearchContext> ctx;
+  Fixture(const vdbops::TriangleMesh& m, double h, const std::string& printer) {
+    vdbops::MeshToSdfParams p;
+    p.voxel_size = h / 2;
+    grid = vdbops::resample_filled(vdbops::mesh_to_sdf(m, p), h);
+    samples = vdbops::sample_solid(grid);
+    SearchParams sp;
+    sp.printer = parse_printer(printer);
+    sp.connector_radius = 3;
+    sp.connector_depth = 6;
+    sp.fragility_tau = 9;
+    ctx.reset(new SearchContext{grid, samples, std::vector<float>(samples.surface.points.size(), 1.f),
+                                1.0, 1.0, sp});
+    const BspTree root = root_tree(*ctx);
+    ctx->theta0 = root.leaves[0]->theta;
+    ctx->d0 = vdbops::norm(root.leaves[0]->obb.size());
+  }
+};
+
+}  // namespace
+
+TEST_CASE("search: 129 candidate normals, one of each opposite pair", "[search]") {
+  const auto n = octahedron_normals(3);
+  CHECK(n.size() == 129);
+  for (size_t i = 0; i < n.size(); ++i)
+    for (size_t j = i + 1; j < n.size(); ++j) CHECK(vdbops::dot(n[i], n[j]) > -0.9999);
+}
+
+TEST_CASE("search: objectives by hand", "[search]") {
+  // A 200 x 50 x 50 box, printer 100^3 after halving: Θ0 = 2, two parts of Θ 1.
+  const std::vector<PartSummary> halves{{1, 250000, 0}, {1, 250000, 0}};
+  CHECK(objective_part(halves, 2.0) == Approx(1.0));
+  CHECK(objective_util(halves, 1e6) == Approx(0.75));
+  CHECK(objective_seam({0.2}, halves, 2.0) == Approx(0.1));
+  const std::vector<PartSummary> unfinished{{3, 1, 0.5}};
+  CHECK(objective_seam({0.5}, unfinished, 2.0) == Approx((0.5 + 2 * 0.5) / 2.0));
+  CHECK(objective_connector({0.0, 3.0, kInfeasible}) == kInfeasible);
+}
+
+TEST_CASE("search: minimum OBB of a rotated box", "[search]") {
+  // Points of a 100 x 40 x 20 box rotated 30 degrees about z.
+  std::vector<vdbops::Vec3f> pts;
+  const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
+  for (int i = 0; i <= 20; ++i)
+    for (int j = 0; j <= 8; ++j)
+      for (int k = 0; k <= 4; ++k) {
+        const double x = i * 5.0, y = j * 5.0, z = k * 5.0;
+        pts.emplace_back(float(c * x - s * y), float(s * x + c * y), float(z));
+      }
+  std::vector<uint32_t> all(pts.size());
+  std::iota(all.begin(), all.end(), 0u);
+  const OrientedBox b = minimum_obb(pts, all);
+  Vec3 size = b.size();
+  std::vector<double> e{size.x, size.y, size.z};
+  std::sort(e.begin(), e.end());
+  CHECK(e[0] == Approx(20).margin(0.5));
+  CHECK(e[1] == Approx(40).margin(0.5));
+  CHECK(e[2] == Approx(100).margin(0.5));
+}
+
+TEST_CASE("search: a box twice the printer is cut once, in the middle", "[search]") {
+  Fixture f(test::box_mesh({0, 0, 0}, {180, 60, 60}), 2.0, "100x100x100");
+  CHECK(f.ctx->theta0 == 2);
+  const SearchResult r = beam_search(*f.ctx);
+  REQUIRE(r.best.at_goal());
+  for (const auto& c : r.best.cuts)
+    UNSCOPED_INFO("cut n=(" << c.plane.normal.x << "," << c.plane.normal.y << "," << c.plane.normal.z
+                            << ") d=" << c.plane.offset << " conn " << c.connector);
+  for (const auto& p : r.best.leaves)
+    UNSCOPED_INFO("part " << p->id << " theta " << p->theta << " size " << p->obb.size().x << " "
+                          << p->obb.size().y << " " << p->obb.size().z);
+  REQUIRE(r.best.cuts.size() == 1);
+  const auto& plane = r.best.cuts[0].plane;
+  // Across the long axis near the middle (seam and utilization nearly tie between the straight
+  // cut and slightly slanted ones).
+  CHECK(std::abs(plane.normal.x) > 0.9);
+  CHECK(std::abs(plane.offset) > 75);
+  CHECK(std::abs(plane.offset) < 105);
+  CHECK(r.best.terms.part == Approx(1.0));
+  // Conservation over the samples.
+  double v = 0;
+  for (const auto& p : r.best.leaves) v += p->volume;
+  CHECK(v == Approx(double(f.samples.interior.size()) * f.samples.voxel_volume));
+}
+
+TEST_CASE("search: fragility forbids a cut just under a flat top", "[search]") {
+  Fixture f(test::box_mesh({0, 0, 0}, {60, 60, 60}), 1.0, "200x200x200");
+  const BspTree root = root_tree(*f.ctx);
+  const auto cands = enumerate_cuts(*f.ctx, root, *root.leaves[0]);
+  bool saw_fragile = false, saw_sound = false;
+  for (const auto& c : cands) {
+    if (c.plane.normal.z < 0.999) continue;
+    const double gap = std::min(c.plane.offset, 60 - c.plane.offset);  // to the nearer face
+    if (gap < 8) {
+      CHECK(c.fragile);
+      saw_fragile = true;
+    }
+    if (gap > 10) {
+      CHECK_FALSE(c.fragile);
+      saw_sound = true;
+    }
+  }
+  CHECK(saw_fragile);
+  CHECK(saw_sound);
+}
+
+TEST_CASE("search: connector feasibility of a cross-section", "[search]") {
+  // A dumbbell: two 40 mm blocks joined by a 4 mm rod. A cut through a block is feasible;
+  // through the rod no connector fits.
+  vdbops::TriangleMesh m = test::box_mesh({0, 0, 0}, {40, 40, 40});
+  vdbops::append(m, test::box_mesh({40, 18, 18}, {80, 22, 22}));
+  vdbops::append(m, test::box_mesh({80, 0, 0}, {120, 40, 40}));
+  Fixture f(m, 1.0, "200x200x200");
+  const BspTree root = root_tree(*f.ctx);
+  const Part& part = *root.leaves[0];
+  const auto block = connector_feasibility(*f.ctx, part, vdbops::Plane{{1, 0, 0}, 20});
+  CHECK(block.components == 1);
+  CHECK(block.area == Approx(1600).epsilon(0.08));
+  CHECK(block.value < kInfeasible);
+  const auto rod = connector_feasibility(*f.ctx, part, vdbops::Plane{{1, 0, 0}, 60});
+  CHECK(rod.components == 1);
+  CHECK(rod.value == kInfeasible);
+}
+
+TEST_CASE("search: deterministic and never worse than greedy", "[search]") {
+  vdbops::TriangleMesh m = test::box_mesh({0, 0, 0}, {220, 50, 50});
+  vdbops::append(m, test::box_mesh({0, 0, 50}, {50, 50, 160}));
+  Fixture f(m, 2.5, "100x100x100");
+  const SearchResult a = beam_search(*f.ctx);
+  const SearchResult b = beam_search(*f.ctx);
+  REQUIRE(a.best.cuts.size() == b.best.cuts.size());
+  for (size_t k = 0; k < a.best.cuts.size(); ++k) {
+    CHECK(a.best.cuts[k].plane.normal == b.best.cuts[k].plane.normal);
+    CHECK(a.best.cuts[k].plane.offset == b.best.cuts[k].plane.offset);
+  }
+  f.ctx->params.beam_width = 1;
+  const SearchResult greedy = beam_search(*f.ctx);
+  CHECK(a.best.at_goal());
+  CHECK(a.best.score <= greedy.best.score + 1e-12);
+}
