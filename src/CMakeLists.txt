@@ -14,6 +14,7 @@ add_library(chopper_core STATIC
   output_folder.cpp
   report.cpp
   print_placement.cpp
+  preview_render.cpp
   search/candidate_normals.cpp
   search/obb.cpp
   search/objectives.cpp
@@ -27,4 +28,4 @@ target_include_directories(chopper_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(chopper_core PRIVATE CHOPPER_VERSION="${PROJECT_VERSION}")
 target_link_libraries(chopper_core
   PUBLIC chopper::vdb_ops chopper::fem
-  PRIVATE nlohmann_json::nlohmann_json TBB::tbb chopper_warnings)
+  PRIVATE nlohmann_json::nlohmann_json TBB::tbb PNG::PNG chopper_warnings)

@@ -9,6 +9,7 @@
 #include "output_folder.h"
 #include "resolution.h"
 #include "vdb_ops/mesh_to_sdf.h"
+#include "preview_render.h"
 #include "print_placement.h"
 #include "search/beam_search.h"
 #include "vdb_ops/clip_by_planes.h"
@@ -231,6 +232,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     StageTimer t(report, progress, "parts");
     out.make_dir("parts");
     out.make_dir("assembled");
+    std::vector<vdbops::TriangleMesh> assembled;
     std::vector<std::shared_ptr<const Part>> leaves = found.best.leaves;
     std::sort(leaves.begin(), leaves.end(), [](const auto& a, const auto& b) { return a->id < b->id; });
     for (size_t k = 0; k < leaves.size(); ++k) {
@@ -267,8 +269,10 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       pr.closed_manifold = true;
       report.parts_volume_mm3 += pr.volume_mm3;
       report.parts.push_back(pr);
+      assembled.push_back(std::move(mesh));
       progress.update(double(k + 1) / double(leaves.size()));
     }
+    render_preview(assembled, out.path("preview.png"));
     write_report(out.path("report.json"), report);
   }
   progress.finish();

@@ -162,6 +162,48 @@ TEST_CASE("cli: a model bigger than the printer is cut into parts that fit", "[e
   const double volume = 280.0 * 40 * 40 + 40.0 * 40 * 110;
   CHECK(total == Approx(volume).epsilon(0.01));
   CHECK(report["tree"]["cuts"].size() == parts.size() - 1);
+  // The preview is a real PNG of some size.
+  std::ifstream png(dir / "o/preview.png", std::ios::binary);
+  std::string head(8, '\0');
+  png.read(head.data(), 8);
+  CHECK(head == "\x89PNG\r\n\x1a\n");
+  CHECK(fs::file_size(dir / "o/preview.png") > 5000);
+}
+
+TEST_CASE("cli: the same run with 1 and 2 threads gives the same parts", "[e2e]") {
+  test::TempDir dir;
+  vdbops::TriangleMesh m = test::box_mesh({0, 0, 0}, {150, 40, 40});
+  vdbops::append(m, test::box_mesh({100, 0, 40}, {140, 40, 120}));
+  chopper::write_stl(dir / "m.stl", m);
+  for (int j : {1, 2}) {
+    const auto r = test::run_chopper((dir / "m.stl") + " --printer 90x90x90 -q -j " +
+                                     std::to_string(j) + " -o " + (dir / ("o" + std::to_string(j))));
+    REQUIRE(r.exit_code == 0);
+  }
+  const auto a = read_json(dir / "o1/report.json"), b = read_json(dir / "o2/report.json");
+  CHECK(a["tree"] == b["tree"]);
+  CHECK(a["parts"] == b["parts"]);
+  auto bytes = [](const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (const auto& p : a["parts"])
+    CHECK(bytes(dir / ("o1/" + p["file"].get<std::string>())) ==
+          bytes(dir / ("o2/" + p["file"].get<std::string>())));
+}
+
+TEST_CASE("cli: the committed samples are what the generator makes", "[e2e]") {
+  test::TempDir dir;
+  const std::string gen = fs::path(CHOPPER_EXE).parent_path() / "chopper-make-samples";
+  REQUIRE(std::system((gen + " " + dir.path.string() + " > /dev/null").c_str()) == 0);
+  auto bytes = [](const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (const std::string name : {"sculpture.stl", "scan_holes.obj", "assembly_nonmanifold.ply"}) {
+    INFO(name);
+    CHECK(bytes(dir / name) == bytes(std::string(CHOPPER_SOURCE_DIR) + "/samples/" + name));
+  }
 }
 
 TEST_CASE("cli: an existing output folder is kept unless --force", "[e2e]") {
