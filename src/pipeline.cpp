@@ -228,11 +228,11 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     report.cuts.push_back({c.parent, c.negative_child, c.positive_child, c.plane.normal,
                            c.plane.offset, c.area, c.components, c.seam, c.connector});
 
+  std::vector<vdbops::TriangleMesh> assembled;
   {
     StageTimer t(report, progress, "parts");
     out.make_dir("parts");
     out.make_dir("assembled");
-    std::vector<vdbops::TriangleMesh> assembled;
     std::vector<std::shared_ptr<const Part>> leaves = found.best.leaves;
     std::sort(leaves.begin(), leaves.end(), [](const auto& a, const auto& b) { return a->id < b->id; });
     for (size_t k = 0; k < leaves.size(); ++k) {
@@ -272,10 +272,13 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       assembled.push_back(std::move(mesh));
       progress.update(double(k + 1) / double(leaves.size()));
     }
+  }
+  {
+    StageTimer t(report, progress, "preview");
     render_preview(assembled, out.path("preview.png"));
-    write_report(out.path("report.json"), report);
   }
   progress.finish();
+  write_report(out.path("report.json"), report);
   out.commit();
   return report;
 }

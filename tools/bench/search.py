@@ -1,0 +1,97 @@
+#!/usr/bin/env python3
+"""Search benchmark (the search issue): the real chopper-vdb on generated samples, classic models
+scaled to a 375 mm longest side with a 150 mm cube printer, and the other open implementation's
+(pychop3d) examples at its settings. Prints markdown tables: one run per model, then the beam
+width study (b = 1, 2, 4, 8) on one model.
+
+    python3 tools/bench/search.py [--exe build/chopper-vdb] [--quick]
+"""
+import argparse, json, os, subprocess, sys, tempfile, time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
+MODELS = os.path.abspath(os.path.join(ROOT, "..", "shared", "models"))
+
+CLASSICS = ["classic/bunny_closed.obj", "classic/fertility.off", "classic/rocker-arm.off",
+            "classic/armadillo_29k.obj", "classic/kitten.obj", "classic/octopus_low.obj",
+            "classic/airplane.obj", "classic/bust_max-planck.obj", "classic/bird_falconstatue.obj",
+            "classic/cow.obj"]
+
+
+def longest_side(exe, path):
+    info = json.loads(subprocess.run([exe, "--info", path], capture_output=True, text=True,
+                                     check=True).stdout)
+    b = info["bounding_box_mm"]
+    return max(b["max"][i] - b["min"][i] for i in range(3)), info["triangles"]
+
+
+def run(exe, path, printer, scale=1.0, extra=()):
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "o")
+        cmd = [exe, path, "--printer", printer, "--scale", repr(scale), "-q", "-o", out, *extra]
+        t0 = time.time()
+        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        _, _, rusage = os.wait4(p.pid, 0)
+        wall = time.time() - t0
+        err = p.stderr.read()
+        if not os.path.exists(os.path.join(out, "report.json")):
+            return None, wall, rusage.ru_maxrss / 1024, err.strip().splitlines()[-1:]
+        rep = json.load(open(os.path.join(out, "report.json")))
+        return rep, wall, rusage.ru_maxrss / 1024, None
+
+
+def row(name, tris, rep, wall, rss, err):
+    if rep is None:
+        return f"| {name} | {tris} | FAILED: {err} | | | | | | |"
+    s, t = rep["search"], rep["timings_s"]
+    fits = all(p["fits_printer"] for p in rep["parts"])
+    stages = " / ".join(f"{t.get(k, 0):.1f}" for k in ["level set", "search grid", "search", "parts"])
+    vol = rep["search"]["parts_volume_mm3"] / rep["level_set"]["volume_mm3"]
+    return (f"| {name} | {tris} | {len(rep['parts'])}{'' if fits else ' (NOT ALL FIT)'} | "
+            f"{s['theta0']:.0f} | {s['occupied_grid_cells']} | {s['objective']['total']:.3f} | "
+            f"{stages} | {wall:.1f} | {rss:.0f} | {vol:.4f} |")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--exe", default=os.path.join(ROOT, "build", "chopper-vdb"))
+    ap.add_argument("--quick", action="store_true", help="fewer models, no beam study")
+    a = ap.parse_args()
+    print("| model | triangles | parts | Θ0 | occupied grid cells | objective | "
+          "s: level set / search grid / search / parts | total s | peak RSS MB | Σ parts / model volume |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: |")
+    jobs = [(f"samples/{n}", os.path.join(ROOT, "samples", n), "150x150x150", None)
+            for n in ["sculpture.stl", "scan_holes.obj", "assembly_nonmanifold.ply"]]
+    if os.path.isdir(MODELS):
+        for c in CLASSICS[: 3 if a.quick else None]:
+            jobs.append((c + " @375mm", os.path.join(MODELS, c), "150x150x150", 375.0))
+        jobs.append(("pychop3d bunny_lowpoly, 60 mm printer",
+                     os.path.join(MODELS, "printable/pychop3d_bunny_lowpoly.stl"), "60x60x60", None))
+        jobs.append(("pychop3d shoe_rack, 200 mm printer",
+                     os.path.join(MODELS, "printable/pychop3d_shoe_rack.stl"), "200x200x200", None))
+    else:
+        print("(../shared/models absent: samples only)", file=sys.stderr)
+    for name, path, printer, size in jobs:
+        longest, tris = longest_side(a.exe, path)
+        scale = size / longest if size else 1.0
+        rep, wall, rss, err = run(a.exe, path, printer, scale)
+        print(row(name, tris, rep, wall, rss, err), flush=True)
+    if a.quick or not os.path.isdir(MODELS):
+        return 0
+    print("\nBeam width study (classic/fertility.off at 375 mm, 150 mm printer):\n")
+    print("| b | parts | objective | search s | total s |")
+    print("| ---: | ---: | ---: | ---: | ---: |")
+    path = os.path.join(MODELS, "classic/fertility.off")
+    longest, _ = longest_side(a.exe, path)
+    for b in [1, 2, 4, 8]:
+        rep, wall, rss, err = run(a.exe, path, "150x150x150", 375.0 / longest, ["-b", str(b)])
+        if rep is None:
+            print(f"| {b} | FAILED: {err} | | | |")
+            continue
+        print(f"| {b} | {len(rep['parts'])} | {rep['search']['objective']['total']:.3f} | "
+              f"{rep['timings_s']['search']:.1f} | {wall:.1f} |", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
