@@ -171,8 +171,8 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
 
   // Search grid: ~search_voxels voxels along the longest side, interior filled.
   const double min_printer = std::min({opt.printer.size.x, opt.printer.size.y, opt.printer.size.z});
-  const double hs = std::max(res.voxel_size,
-                             std::min(model.box.max_side() / opt.search_voxels, min_printer / 16));
+  double hs = std::max(res.voxel_size,
+                       std::min(model.box.max_side() / opt.search_voxels, min_printer / 16));
   report.search_voxel_size = hs;
   SearchParams sp;
   sp.printer = opt.printer;
@@ -195,6 +195,13 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     StageTimer t(report, progress, "search grid");
     search_grid = vdbops::resample_filled(sdf, hs);
     samples = vdbops::sample_solid(search_grid);
+    if (samples.interior.empty() && hs > res.voxel_size) {
+      // Thinner than the search voxel everywhere: search on the fine voxel instead.
+      hs = res.voxel_size;
+      report.search_voxel_size = hs;
+      search_grid = vdbops::resample_filled(sdf, hs);
+      samples = vdbops::sample_solid(search_grid);
+    }
     // Seam penalty from ambient occlusion: seams should run where the surface is occluded.
     const std::vector<float> ao =
         vdbops::ambient_occlusion(search_grid, samples.surface, 16, 0.1 * model.box.diagonal());

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <random>
 #include <string>
@@ -52,19 +53,7 @@ inline TriangleMesh icosphere(double r, int levels, const Vec3& c = {}) {
   return m;
 }
 
-/// Axis-aligned box [lo, hi], 12 outward triangles.
-inline TriangleMesh box_mesh(const Vec3& lo, const Vec3& hi) {
-  TriangleMesh b;
-  for (int i = 0; i < 8; ++i)
-    b.vertices.emplace_back(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
-  const uint32_t q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                            {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : q) {
-    b.triangles.push_back({f[0], f[1], f[2]});
-    b.triangles.push_back({f[0], f[2], f[3]});
-  }
-  return b;
-}
+using vdbops::box_mesh;
 
 /// Torus around z with major radius @p R and minor radius @p r, outward oriented.
 inline TriangleMesh torus_mesh(double R, double r, int nu = 96, int nv = 48) {
@@ -142,6 +131,11 @@ struct TempDir {
   }
   std::string operator/(const std::string& name) const { return (path / name).string(); }
 };
+
+inline std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
 
 struct CommandResult {
   int exit_code = -1;

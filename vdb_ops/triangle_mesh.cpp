@@ -46,6 +46,19 @@ size_t remove_unreferenced_vertices(TriangleMesh& mesh) {
   return removed;
 }
 
+TriangleMesh box_mesh(const Vec3& lo, const Vec3& hi) {
+  TriangleMesh b;
+  for (int i = 0; i < 8; ++i)
+    b.vertices.emplace_back(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
+  const uint32_t q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                            {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : q) {
+    b.triangles.push_back({f[0], f[1], f[2]});
+    b.triangles.push_back({f[0], f[2], f[3]});
+  }
+  return b;
+}
+
 void append(TriangleMesh& a, const TriangleMesh& b) {
   const auto base = static_cast<uint32_t>(a.vertices.size());
   a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());

@@ -24,6 +24,8 @@ double signed_volume(const TriangleMesh& mesh);
 /// Drop vertices no triangle uses (they would distort the bounding box); faces are unchanged.
 /// @return the number of vertices removed
 size_t remove_unreferenced_vertices(TriangleMesh& mesh);
+/// Axis-aligned box [lo, hi] as 12 outward-oriented triangles.
+TriangleMesh box_mesh(const Vec3& lo, const Vec3& hi);
 /// Append @p b to @p a (indices re-based).
 void append(TriangleMesh& a, const TriangleMesh& b);
 

@@ -183,26 +183,19 @@ TEST_CASE("cli: the same run with 1 and 2 threads gives the same parts", "[e2e]"
   const auto a = read_json(dir / "o1/report.json"), b = read_json(dir / "o2/report.json");
   CHECK(a["tree"] == b["tree"]);
   CHECK(a["parts"] == b["parts"]);
-  auto bytes = [](const std::string& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  };
   for (const auto& p : a["parts"])
-    CHECK(bytes(dir / ("o1/" + p["file"].get<std::string>())) ==
-          bytes(dir / ("o2/" + p["file"].get<std::string>())));
+    CHECK(test::file_bytes(dir / ("o1/" + p["file"].get<std::string>())) ==
+          test::file_bytes(dir / ("o2/" + p["file"].get<std::string>())));
 }
 
 TEST_CASE("cli: the committed samples are what the generator makes", "[e2e]") {
   test::TempDir dir;
   const std::string gen = fs::path(CHOPPER_EXE).parent_path() / "chopper-make-samples";
   REQUIRE(std::system((gen + " " + dir.path.string() + " > /dev/null").c_str()) == 0);
-  auto bytes = [](const std::string& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  };
   for (const std::string name : {"sculpture.stl", "scan_holes.obj", "assembly_nonmanifold.ply"}) {
     INFO(name);
-    CHECK(bytes(dir / name) == bytes(std::string(CHOPPER_SOURCE_DIR) + "/samples/" + name));
+    CHECK(test::file_bytes(dir / name) ==
+          test::file_bytes(std::string(CHOPPER_SOURCE_DIR) + "/samples/" + name));
   }
 }
 

@@ -102,18 +102,7 @@ vdbops::TriangleMesh scan_with_holes() {
 /// one face is duplicated: a broken CAD-export stand-in, 180 mm long.
 vdbops::TriangleMesh nonmanifold_assembly() {
   vdbops::TriangleMesh out;
-  auto add_box = [&](const Vec3& lo, const Vec3& hi) {
-    vdbops::TriangleMesh b;
-    for (int i = 0; i < 8; ++i)
-      b.vertices.emplace_back(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
-    const uint32_t q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                              {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-    for (const auto& f : q) {
-      b.triangles.push_back({f[0], f[1], f[2]});
-      b.triangles.push_back({f[0], f[2], f[3]});
-    }
-    vdbops::append(out, b);
-  };
+  auto add_box = [&](const Vec3& lo, const Vec3& hi) { vdbops::append(out, vdbops::box_mesh(lo, hi)); };
   add_box({0, 0, 0}, {60, 60, 60});
   add_box({60, 60, 0}, {120, 120, 60});  // shares the edge x = y = 60 with the first
   add_box({90, 30, 20}, {180, 80, 50});  // overlaps the second
