@@ -31,7 +31,6 @@ target_include_directories(chopper_model_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DI
 target_compile_definitions(chopper_model_tests PRIVATE ${CHOPPER_TEST_DEFINITIONS})
 target_link_libraries(chopper_model_tests PRIVATE chopper::core Catch2::Catch2 chopper_warnings)
 add_dependencies(chopper_model_tests chopper-vdb)
-catch_discover_tests(chopper_model_tests PROPERTIES LABELS "models")
 target_link_libraries(chopper_tests PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(chopper_model_tests PRIVATE nlohmann_json::nlohmann_json)
 
