@@ -115,6 +115,12 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
   const double h = ctx.grid.voxel_size();
   const double spacing = std::max(ctx.params.plane_spacing, h);
   std::vector<std::vector<CutCandidate>> per_normal(normals.size());
+  // Projections on the part's own box frame do not depend on the normal: once per part.
+  std::vector<double> part_proj(part.interior.size() * 3);
+  tbb::parallel_for(size_t(0), part.interior.size(), [&](size_t s) {
+    const Vec3 p = V[part.interior[s]].d();
+    for (int a = 0; a < 3; ++a) part_proj[3 * s + a] = vdbops::dot(part.obb.frame.axis[a], p);
+  });
 
   tbb::parallel_for(size_t(0), normals.size(), [&](size_t ni) {
     const Vec3 n = normals[ni];
@@ -137,17 +143,26 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
         m[2 * k] = 1e300;
         m[2 * k + 1] = -1e300;
       }
-    for (uint32_t i : part.interior) {
-      const Vec3 p = V[i].d();
-      const int b = bin_of(vdbops::dot(n, p));
+    for (size_t s = 0; s < part.interior.size(); ++s) {
+      const Vec3 p = V[part.interior[s]].d();
+      const double tn = vdbops::dot(n, p);
+      const int b = bin_of(tn);
       count[b] += 1;
-      for (int f = 0; f < 3; ++f)
-        for (int a = 0; a < 3; ++a) {
-          const double t = vdbops::dot(frames[f].axis[a], p);
-          auto& m = mm[b];
-          m[2 * (3 * f + a)] = std::min(m[2 * (3 * f + a)], t);
-          m[2 * (3 * f + a) + 1] = std::max(m[2 * (3 * f + a) + 1], t);
-        }
+      // World frame: the coordinates; part frame: precomputed; normal frame: t and two dots.
+      const double proj[9] = {p.x,
+                              p.y,
+                              p.z,
+                              part_proj[3 * s],
+                              part_proj[3 * s + 1],
+                              part_proj[3 * s + 2],
+                              tn,
+                              vdbops::dot(frames[2].axis[1], p),
+                              vdbops::dot(frames[2].axis[2], p)};
+      auto& m = mm[b];
+      for (int k = 0; k < 9; ++k) {
+        m[2 * k] = std::min(m[2 * k], proj[k]);
+        m[2 * k + 1] = std::max(m[2 * k + 1], proj[k]);
+      }
     }
     // Prefix (below) and suffix (above) accumulations.
     std::vector<double> vol_below(nb + 1, 0);
