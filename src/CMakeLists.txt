@@ -21,6 +21,7 @@ add_library(chopper_core STATIC
   search/connector_feasibility.cpp
   search/cut_evaluation.cpp
   search/beam_search.cpp
+  search/symmetry.cpp
   pipeline.cpp
 )
 add_library(chopper::core ALIAS chopper_core)

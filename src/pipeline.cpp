@@ -12,6 +12,7 @@
 #include "preview_render.h"
 #include "print_placement.h"
 #include "search/beam_search.h"
+#include "search/symmetry.h"
 #include "vdb_ops/clip_by_planes.h"
 #include "vdb_ops/sdf_sampling.h"
 #include "vdb_ops/sdf_to_mesh.h"
@@ -211,7 +212,16 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   if (samples.interior.empty())
     throw InputError(opt.input + ": the model is thinner than the search voxel " +
                      std::to_string(hs) + " mm; nothing to cut");
-  SearchContext ctx{search_grid, samples, penalty, 1.0, 1.0, sp};
+  SearchContext ctx{search_grid, samples, penalty, 1.0, 1.0, sp, std::nullopt};
+  {
+    StageTimer t(report, progress, "symmetry");
+    if (const auto sym = detect_symmetry(search_grid, samples)) {
+      ctx.symmetry = sym->plane;
+      report.symmetry_normal = sym->plane.normal;
+      report.symmetry_offset = sym->plane.offset;
+      report.symmetry_score = sym->score;
+    }
+  }
   const BspTree root = root_tree(ctx);
   ctx.theta0 = root.leaves[0]->theta;
   ctx.d0 = root.leaves[0]->obb.size().x == 0 ? model.box.diagonal() : vdbops::norm(root.leaves[0]->obb.size());

@@ -100,7 +100,12 @@ void write_report(const std::string& path, const RunReport& r) {
                  {"connector_evaluations", r.connector_evaluations},
                  {"objective", terms(r.objective)},
                  {"runner_ups", runner},
-                 {"parts_volume_mm3", r.parts_volume_mm3}};
+                 {"parts_volume_mm3", r.parts_volume_mm3},
+                 {"symmetry_plane", r.symmetry_score > 0
+                                        ? nlohmann::json{{"normal", vec(r.symmetry_normal)},
+                                                         {"offset_mm", r.symmetry_offset},
+                                                         {"score", r.symmetry_score}}
+                                        : nlohmann::json(nullptr)}};
   j["tree"] = {{"cuts", cuts},
                {"assembly_order", "reverse of cuts: join the children of the last cut first"}};
   std::ofstream out(path);

@@ -75,6 +75,9 @@ struct RunReport {
   TreeTerms objective;             ///< of the chosen tree
   std::vector<TreeTerms> runner_ups;
   double parts_volume_mm3 = 0;     ///< Σ part volumes (meshes)
+  double symmetry_score = 0;       ///< 0 = no mirror plane found
+  vdbops::Vec3 symmetry_normal;
+  double symmetry_offset = 0;
 };
 
 /// @throws std::runtime_error when the file cannot be written.

@@ -32,7 +32,7 @@ struct Cut {
   double connector = 0;  ///< max over its components of max(A/a − T_c, 0), eq. 4
   double area = 0;       ///< cross-section area, mm²
   int components = 0;
-  double symmetry_rms = 0;
+  std::vector<vdbops::Vec3> spread;  ///< cross-section centroid ± extent (for f_symmetry)
 };
 
 struct BspTree {

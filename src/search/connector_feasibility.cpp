@@ -83,6 +83,26 @@ ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part&
     }
     out.component_areas.push_back(double(count) * h * h);
   }
+  // Centroid and spread of the cross-section, for the symmetry term.
+  {
+    double su = 0, sv = 0, suu = 0, svv = 0, n = 0;
+    for (int j = 0; j < nv; ++j)
+      for (int i = 0; i < nu; ++i)
+        if (inside[size_t(j) * nu + i]) {
+          su += i;
+          sv += j;
+          suu += double(i) * i;
+          svv += double(j) * j;
+          n += 1;
+        }
+    if (n > 0) {
+      const double mu = su / n, mv = sv / n;
+      const double du = std::sqrt(std::max(0.0, suu / n - mu * mu)),
+                   dv = std::sqrt(std::max(0.0, svv / n - mv * mv));
+      const Vec3 c = at(0, 0) + u * (mu * h) + v * (mv * h);
+      out.spread = {c, c + u * (du * h), c - u * (du * h), c + v * (dv * h), c - v * (dv * h)};
+    }
+  }
   out.area = 0;
   double worst = 0;
   bool all_feasible = out.components > 0;

@@ -23,6 +23,7 @@ struct ConnectorFeasibility {
   int components = 0;
   std::vector<double> component_areas;      ///< A_G
   std::vector<CrossSectionSite> sites;      ///< feasible sites (for placement)
+  std::vector<vdbops::Vec3> spread;         ///< a few cross-section points (centroid ± extent)
 };
 
 ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part& part,

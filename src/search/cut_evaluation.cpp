@@ -8,6 +8,7 @@
 
 #include "candidate_normals.h"
 #include "connector_feasibility.h"
+#include "symmetry.h"
 #include "vdb_ops/sdf_sampling.h"
 
 namespace chopper {
@@ -48,6 +49,16 @@ ObjectiveTerms cheap_terms(const SearchContext& ctx, const TreeBase& base, const
   t.fragility = c.fragile ? kInfeasible : 0.0;
   t.connector = objective_connector(base.connectors);  // the new cut's term comes later
   return t;
+}
+
+/// f_symmetry of the tree's cuts plus one more cross-section (0 without a mirror plane).
+double symmetry_term(const SearchContext& ctx, const BspTree& tree,
+                     const std::vector<Vec3>& new_spread) {
+  if (!ctx.symmetry) return 0;
+  std::vector<CutPoints> cuts;
+  for (const auto& c : tree.cuts) cuts.push_back({c.spread});
+  cuts.push_back({new_spread});
+  return objective_symmetry(cuts, *ctx.symmetry, ctx.d0);
 }
 
 double theta_of_extent(const Vec3& size, const SearchContext& ctx) {
@@ -272,7 +283,6 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
 std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& tree,
                                       const Part& part, std::vector<CutCandidate> cands,
                                       size_t* connector_evaluations) {
-  (void)tree;
   const auto order_lb = [](const CutCandidate& a, const CutCandidate& b) {
     if (a.lower_bound != b.lower_bound) return a.lower_bound < b.lower_bound;
     if (a.normal_index != b.normal_index) return a.normal_index < b.normal_index;
@@ -286,7 +296,6 @@ std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& t
     pts.push_back(ctx.samples.interior[part.interior[i]].d());
   const double threshold = ctx.params.diversity * ctx.params.printer.diagonal();
   const size_t b = size_t(std::max(1, ctx.params.beam_width));
-  const double w_conn = ctx.params.weights.connector;
 
   std::vector<size_t> evaluated;  // indices into cands, in evaluation order
   auto diverse_top = [&]() {
@@ -319,6 +328,7 @@ std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& t
       CutCandidate& c = cands[i];
       const ConnectorFeasibility f = connector_feasibility(ctx, part, c.plane);
       c.terms.connector = std::max(c.terms.connector, f.value);
+      c.terms.symmetry = symmetry_term(ctx, tree, f.spread);
       c.score = c.terms.total(ctx.params.weights);
       c.evaluated = true;
     });
@@ -329,7 +339,6 @@ std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& t
     if (chosen.size() == b && next < cands.size() &&
         cands[chosen.back()].score <= cands[next].lower_bound)
       break;
-    (void)w_conn;
   }
   std::vector<CutCandidate> out;
   for (size_t i : chosen) out.push_back(cands[i]);
@@ -368,6 +377,8 @@ BspTree apply_cut(const SearchContext& ctx, const BspTree& tree, const Part& par
   cut.connector = f.value;
   cut.area = f.area;
   cut.components = f.components;
+  cut.spread = f.spread;
+  t.terms.symmetry = symmetry_term(ctx, tree, f.spread);
   t.cuts.push_back(cut);
   // Terms of the new tree from its actual parts (their boxes are refined beyond the estimate).
   std::vector<PartSummary> parts;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "objectives.h"
@@ -36,6 +37,7 @@ struct SearchContext {
   double d0 = 1;                          ///< diagonal of the model's OBB (eq. 7)
   double theta0 = 1;                      ///< Θ of the whole model
   SearchParams params;
+  std::optional<vdbops::Plane> symmetry;  ///< the model's mirror plane, if it has one
 };
 
 }  // namespace chopper

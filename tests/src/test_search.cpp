@@ -7,6 +7,7 @@
 #include "src/search/connector_feasibility.h"
 #include "src/search/cut_evaluation.h"
 #include "src/search/obb.h"
+#include "src/search/symmetry.h"
 #include "test_common.h"
 #include "vdb_ops/mesh_to_sdf.h"
 #include "vdb_ops/sdf_sampling.h"
@@ -32,7 +33,7 @@ struct Fixture {
     sp.connector_depth = 6;
     sp.fragility_tau = 9;
     ctx.reset(new SearchContext{grid, samples, std::vector<float>(samples.surface.points.size(), 1.f),
-                                1.0, 1.0, sp});
+                                1.0, 1.0, sp, std::nullopt});
     const BspTree root = root_tree(*ctx);
     ctx->theta0 = root.leaves[0]->theta;
     ctx->d0 = vdbops::norm(root.leaves[0]->obb.size());
@@ -159,4 +160,34 @@ TEST_CASE("search: deterministic and never worse than greedy", "[search]") {
   const SearchResult greedy = beam_search(*f.ctx);
   CHECK(a.best.at_goal());
   CHECK(a.best.score <= greedy.best.score + 1e-12);
+}
+
+TEST_CASE("search: a symmetric dumbbell yields its mirror plane", "[search]") {
+  // Two balls joined by a bar along x, mirror plane x = 60; no mirror when one ball is larger.
+  vdbops::TriangleMesh m = test::icosphere(20, 3, {0, 0, 0});
+  vdbops::append(m, test::icosphere(20, 3, {120, 0, 0}));
+  vdbops::append(m, test::box_mesh({10, -6, -6}, {110, 6, 6}));
+  Fixture f(m, 1.0, "300x300x300");
+  const auto sym = detect_symmetry(f.grid, f.samples);
+  REQUIRE(sym);
+  // The best of several mirror planes (x = 60, y = 0, z = 0 all are): any is exact.
+  const Vec3 n = sym->plane.normal;
+  const bool x_plane = std::abs(n.x) > 0.999 && std::abs(std::abs(sym->plane.offset) - 60) < 1.5;
+  const bool y_or_z = (std::abs(n.y) > 0.999 || std::abs(n.z) > 0.999) && std::abs(sym->plane.offset) < 1.5;
+  CHECK((x_plane || y_or_z));
+  CHECK(sym->score > 0.9);
+  // f_symmetry: mirrored cuts score 0, a lone off-centre cut does not.
+  const vdbops::Plane mirror{{1, 0, 0}, 60};
+  const std::vector<CutPoints> pair{{{{40, 0, 0}, {40, 5, 0}}}, {{{80, 0, 0}, {80, 5, 0}}}};
+  CHECK(objective_symmetry(pair, mirror, 100) == Approx(0).margin(1e-12));
+  const std::vector<CutPoints> lone{{{{40, 0, 0}, {40, 5, 0}}}};
+  CHECK(objective_symmetry(lone, mirror, 100) == Approx(0.4));
+}
+
+TEST_CASE("search: a lopsided shape has no mirror plane", "[search]") {
+  vdbops::TriangleMesh m = test::icosphere(15, 3, {0, 0, 0});
+  vdbops::append(m, test::icosphere(10, 3, {40, 15, 5}));
+  vdbops::append(m, test::box_mesh({-10, -60, -5}, {0, 0, 30}));
+  Fixture f(m, 1.0, "300x300x300");
+  CHECK_FALSE(detect_symmetry(f.grid, f.samples));
 }

@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
     ("w-connector", po::value(&opt.weights.connector)->default_value(1.0), "weight of f_connector")
     ("w-fragility", po::value(&opt.weights.fragility)->default_value(1.0), "weight of f_fragility")
     ("w-seam", po::value(&opt.weights.seam)->default_value(0.1), "weight of f_seam")
-    ("w-symmetry", po::value(&opt.weights.symmetry)->default_value(0.25), "weight of f_symmetry (not yet computed)")
+    ("w-symmetry", po::value(&opt.weights.symmetry)->default_value(0.25), "weight of f_symmetry")
     ("threads,j", po::value(&opt.threads)->default_value(0), "worker threads (0 = all cores)")
     ("force", po::bool_switch(&opt.overwrite), "replace OUTDIR if it exists")
     ("quiet,q", po::bool_switch(&quiet), "no progress output");

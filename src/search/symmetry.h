@@ -1,0 +1,36 @@
+/// @file symmetry.h
+/// @brief Reflective symmetry (Section 3.2.4): the model's dominant mirror plane, and f_symmetry
+/// of a tree's cuts (eq. 9).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "vdb_ops/geometry.h"
+#include "vdb_ops/sdf_grid.h"
+#include "vdb_ops/sdf_sampling.h"
+
+namespace chopper {
+
+struct SymmetryPlane {
+  vdbops::Plane plane;
+  double score = 0;  ///< fraction of reflected surface samples that land on the surface
+};
+
+/// Tries @p directions planes through the centre of mass; a reflected surface sample "lands"
+/// when |φ| there is below 1.5 voxels. The best plane is kept when at least @p accept of the
+/// samples land (the paper's Hausdorff test, made robust to the band-limited distance field).
+std::optional<SymmetryPlane> detect_symmetry(const vdbops::SdfGrid& grid,
+                                             const vdbops::SolidSamples& samples,
+                                             int directions = 500, size_t max_samples = 10000,
+                                             double accept = 0.85);
+
+/// A cut as f_symmetry sees it: its plane and a few points spread over its cross-section.
+struct CutPoints {
+  std::vector<vdbops::Vec3> points;
+};
+
+/// Eq. 9: RMS over the cuts' points p of min_q |p − reflect(q)|, divided by @p d0.
+double objective_symmetry(const std::vector<CutPoints>& cuts, const vdbops::Plane& mirror, double d0);
+
+}  // namespace chopper
