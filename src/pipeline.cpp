@@ -226,11 +226,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   ctx.theta0 = root.leaves[0]->theta;
   ctx.d0 = root.leaves[0]->obb.size().x == 0 ? model.box.diagonal() : vdbops::norm(root.leaves[0]->obb.size());
   report.theta0 = ctx.theta0;
-  {
-    const vdbops::Vec3 e = model.box.size();
-    report.occupied_grid_cells = occupied_cells(samples, model.box, opt.printer);
-    (void)e;
-  }
+  report.occupied_grid_cells = occupied_cells(samples, model.box, opt.printer);
   SearchResult found;
   {
     StageTimer t(report, progress, "search");

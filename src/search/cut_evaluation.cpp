@@ -198,14 +198,6 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
       }
       return best;
     };
-    auto side_fits = [&](const std::array<double, 18>& m) {
-      for (int f = 0; f < 3; ++f) {
-        Vec3 size;
-        for (int a = 0; a < 3; ++a) size[a] = m[2 * (3 * f + a) + 1] - m[2 * (3 * f + a)] + h;
-        if (fits_printer(size, ctx.params.printer, ctx.params.rotate)) return true;
-      }
-      return false;
-    };
     // Offsets every `spacing` strictly inside the part.
     std::vector<double> offsets;
     for (double d = tmin + spacing; d < tmax - 0.5 * h; d += spacing) offsets.push_back(d);
@@ -266,8 +258,6 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
       c.below = {side_theta(pre[b]), vol_below[b] * ctx.samples.voxel_volume, seam[k]};
       c.above = {side_theta(suf[b]), (vol_below[nb] - vol_below[b]) * ctx.samples.voxel_volume,
                  seam[k]};
-      c.below_fits = side_fits(pre[b]);
-      c.above_fits = side_fits(suf[b]);
       c.seam = seam[k];
       c.fragile = running > 0;
       c.terms = cheap_terms(ctx, base, c);

@@ -16,7 +16,6 @@ struct CutCandidate {
   int normal_index = 0, offset_index = 0;
   vdbops::Plane plane;
   PartSummary below, above;  ///< below: n·x − d ≤ 0
-  bool below_fits = false, above_fits = false;
   double seam = 0;           ///< ε of the new cut
   bool fragile = false;
   ObjectiveTerms terms;      ///< of the extended tree (connector filled in lazily)
