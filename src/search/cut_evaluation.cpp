@@ -89,19 +89,21 @@ std::shared_ptr<Part> make_part(const SearchContext& ctx, int id,
   p->interior = std::move(interior);
   p->surface = std::move(surface);
   p->volume = double(p->interior.size()) * ctx.samples.voxel_volume;
-  // Boxes from interior voxel centres grown by half a voxel (they include the cut faces).
+  // Boxes from interior voxel centres grown by one search voxel each side: the surface lies
+  // up to a voxel beyond the outermost interior centre, and the fine surface may reach further
+  // than the search grid's.
   const double h = ctx.grid.voxel_size();
   const Vec3 grow(h, h, h);
   OrientedBox best = minimum_obb(ctx.samples.interior, p->interior);
-  best.hi += grow * 0.5;
-  best.lo -= grow * 0.5;
+  best.hi += grow;
+  best.lo -= grow;
   double best_theta = theta(best, ctx.params.printer, ctx.params.rotate);
   std::vector<Frame> frames{Frame{}};
   frames.insert(frames.end(), extra_frames.begin(), extra_frames.end());
   for (const Frame& f : frames) {
     OrientedBox b = box_in_frame(ctx.samples.interior, p->interior, f);
-    b.hi += grow * 0.5;
-    b.lo -= grow * 0.5;
+    b.hi += grow;
+    b.lo -= grow;
     const double t = theta(b, ctx.params.printer, ctx.params.rotate);
     const Vec3 sb = b.size(), sbest = best.size();
     if (t < best_theta || (t == best_theta && sb.x * sb.y * sb.z < sbest.x * sbest.y * sbest.z)) {
@@ -193,7 +195,7 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
       double best = 1e300;
       for (int f = 0; f < 3; ++f) {
         Vec3 size;
-        for (int a = 0; a < 3; ++a) size[a] = m[2 * (3 * f + a) + 1] - m[2 * (3 * f + a)] + h;
+        for (int a = 0; a < 3; ++a) size[a] = m[2 * (3 * f + a) + 1] - m[2 * (3 * f + a)] + 2 * h;
         best = std::min(best, theta_of_extent(size, ctx));
       }
       return best;

@@ -97,8 +97,7 @@ TEST_CASE("search: a box twice the printer is cut once, in the middle", "[search
   // Across the long axis near the middle (seam and utilization nearly tie between the straight
   // cut and slightly slanted ones).
   CHECK(std::abs(plane.normal.x) > 0.9);
-  CHECK(std::abs(plane.offset) > 75);
-  CHECK(std::abs(plane.offset) < 105);
+  CHECK(std::abs(plane.signed_distance({90, 30, 30})) < 15);  // through the middle
   CHECK(r.best.terms.part == Approx(1.0));
   // Conservation over the samples.
   double v = 0;
