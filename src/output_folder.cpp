@@ -17,8 +17,9 @@ StagingFolder::StagingFolder(const std::string& final_dir, bool overwrite)
   if (fs::exists(final_, ec) && !overwrite)
     throw InputError(final_ + ": output folder exists (use --force to replace it)");
   const fs::path parent = fs::absolute(final_).parent_path();
-  if (!fs::is_directory(parent, ec))
-    throw InputError(final_ + ": parent folder " + parent.string() + " does not exist");
+  if (!fs::is_directory(parent, ec) && !fs::create_directories(parent, ec))
+    throw InputError(final_ + ": cannot create parent folder " + parent.string() + ": " +
+                     ec.message());
   staging_ = final_ + ".partial-" + std::to_string(getpid());
   fs::remove_all(staging_, ec);
   if (!fs::create_directory(staging_, ec))

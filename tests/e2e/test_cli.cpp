@@ -56,6 +56,14 @@ TEST_CASE("cli: a model that fits comes out as one closed part with a report", "
   CHECK(r.output.empty());  // --quiet
 }
 
+TEST_CASE("cli: missing parent folders of OUTDIR are created", "[e2e]") {
+  test::TempDir dir;
+  chopper::write_stl(dir / "box.stl", test::box_mesh({0, 0, 0}, {10, 10, 10}));
+  const auto r = test::run_chopper((dir / "box.stl") + " --printer 100x100x100 -q -o " + (dir / "a/b/out"));
+  CHECK(r.exit_code == 0);
+  CHECK(fs::exists(dir / "a/b/out/report.json"));
+}
+
 TEST_CASE("cli: units and scale", "[e2e]") {
   test::TempDir dir;
   const std::string input = dir / "box.obj";
