@@ -22,6 +22,14 @@ add_library(chopper_core STATIC
   search/cut_evaluation.cpp
   search/beam_search.cpp
   search/symmetry.cpp
+  material.cpp
+  connectors/connector.cpp
+  connectors/connector_shapes.cpp
+  connectors/annealing.cpp
+  connectors/connector_placement.cpp
+  labels/stroke_font.cpp
+  labels/label_shape.cpp
+  fit_test.cpp
   pipeline.cpp
 )
 add_library(chopper::core ALIAS chopper_core)

@@ -3,7 +3,10 @@
 #include <chrono>
 #include <cstdio>
 
+#include "connectors/connector_placement.h"
+#include "connectors/connector_shapes.h"
 #include "errors.h"
+#include "material.h"
 #include "io/mesh_writer.h"
 #include "model_input.h"
 #include "output_folder.h"
@@ -37,9 +40,9 @@ class StageTimer {
   std::chrono::steady_clock::time_point start_;
 };
 
-std::string part_name(size_t i) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "part_%02zu.stl", i);
+std::string numbered(const char* stem, size_t i) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%s_%02zu.stl", stem, i);
   return buf;
 }
 
@@ -80,10 +83,13 @@ int cut_index(const BspTree& t, const vdbops::HalfSpace& hs) {
   return -1;
 }
 
-/// A leaf on the fine grid: clipped, remeshed, cut faces snapped flat, slivers collapsed.
+/// A leaf on the fine grid: clipped, connectors grown and carved, remeshed, cut faces snapped
+/// flat, slivers collapsed.
 vdbops::TriangleMesh remesh_part(const vdbops::SdfGrid& model,
-                                 const std::vector<vdbops::HalfSpace>& bounds, double adaptivity) {
-  const vdbops::SdfGrid part = vdbops::clip_by_planes(model, bounds);
+                                 const std::vector<vdbops::HalfSpace>& bounds,
+                                 const std::vector<vdbops::ShapeEdit>& connectors, double adaptivity) {
+  vdbops::SdfGrid part = vdbops::clip_by_planes(model, bounds);
+  if (!connectors.empty()) part = vdbops::apply_shapes(part, connectors);
   vdbops::SdfToMeshParams mp;
   mp.adaptivity = adaptivity;
   vdbops::TriangleMesh mesh = vdbops::sdf_to_mesh(part, mp);
@@ -91,6 +97,38 @@ vdbops::TriangleMesh remesh_part(const vdbops::SdfGrid& model,
   if (vdbops::snap_to_planes(mesh, model, bounds, 0.5 * h) > 0)
     mesh = vdbops::collapse_short_edges(mesh, 1e-4 * h);
   return mesh;
+}
+
+/// Dowel pins: one print-ready file each, standing on the bed at the printer's corner.
+void write_pins(const ConnectorPlan& plan, const ConnectorSpec& spec, double h,
+                const PrinterBox& printer, const StagingFolder& out, RunReport& report) {
+  std::vector<std::pair<double, vdbops::TriangleMesh>> made;  // one mesh per radius
+  std::vector<int> per_cut(report.cuts.size(), 0);
+  for (const Connector& c : plan.connectors) {
+    const int index = per_cut[c.cut]++;
+    if (c.type != ConnectorType::dowel) continue;
+    auto it = std::find_if(made.begin(), made.end(), [&](const auto& m) { return m.first == c.radius; });
+    if (it == made.end()) {
+      // Pins are small: mesh them at a fifth of their radius at least, whatever the model's voxel.
+      vdbops::TriangleMesh m = pin_mesh(spec, c.radius, std::min(h, 0.2 * c.radius));
+      const vdbops::Box3 b = vdbops::bounds(m);
+      for (auto& v : m.vertices) v -= vdbops::Vec3(b.lo.x, b.lo.y, b.lo.z);
+      made.emplace_back(c.radius, std::move(m));
+      it = made.end() - 1;
+    }
+    const vdbops::Box3 b = vdbops::bounds(it->second);
+    if (!fits_printer(b.size(), printer, false))
+      throw InputError("a dowel pin (" + std::to_string(b.size().z) + " mm long) does not fit the printer");
+    PinReport pin;
+    pin.file = "parts/" + numbered("pin", report.pins.size());
+    pin.radius_mm = c.radius;
+    pin.length_mm = 2 * spec.depth(c.radius);
+    pin.volume_mm3 = vdbops::signed_volume(it->second);
+    pin.cut = c.cut;
+    pin.connector = index;
+    write_stl(out.path(pin.file), it->second);
+    report.pins.push_back(pin);
+  }
 }
 
 LoadedModel load_stage(const RunOptions& opt, RunReport& report) {
@@ -182,10 +220,21 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   sp.plane_spacing = opt.plane_spacing;
   sp.diversity = opt.diversity;
   sp.weights = opt.weights;
-  sp.connector_radius =
-      opt.connector_radius > 0 ? opt.connector_radius : std::clamp(min_printer / 30, 2.5, 8.0);
-  sp.connector_depth = 2 * sp.connector_radius;
-  sp.fragility_tau = 1.5 * 2 * sp.connector_radius;
+  const MaterialPreset material = material_preset(opt.material);
+  ConnectorSpec spec = opt.connector;
+  if (!(spec.radius > 0)) spec.radius = default_connector_radius(min_printer);
+  if (spec.clearance < 0) spec.clearance = material.clearance_mm;
+  if (opt.connector_depth > 0) spec.depth_ratio = opt.connector_depth / spec.radius;
+  spec.min_radius = std::min(spec.min_radius, spec.radius);
+  report.material = material.name;
+  report.connector_type = connector_type_name(spec.type);
+  report.connector_radius_mm = spec.radius;
+  report.connector_clearance_mm = spec.clearance;
+  report.connector_depth_ratio = spec.depth_ratio;
+  // The search tests room for the connector's whole footprint (pocket, clearance and walls).
+  sp.connector_radius = spec.footprint(spec.radius);
+  sp.connector_depth = spec.reach(spec.radius);
+  sp.fragility_tau = 1.5 * 2 * spec.pocket_radius(spec.radius, ConnectorType::prism);
   sp.progress = [&](double f) { progress.update(f); };
   report.beam_width = sp.beam_width;
 
@@ -239,7 +288,35 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   for (size_t k = 1; k < found.beam.size(); ++k) report.runner_ups.push_back(tree_terms(found.beam[k], ctx));
   for (const Cut& c : found.best.cuts)
     report.cuts.push_back({c.parent, c.negative_child, c.positive_child, c.plane.normal,
-                           c.plane.offset, c.area, c.components, c.seam, c.connector});
+                           c.plane.offset, c.area, c.components, c.seam, c.connector, {}, {}});
+
+  ConnectorPlan plan;
+  {
+    StageTimer t(report, progress, "connectors");
+    plan = plan_connectors({search_grid, samples, found.best, opt.printer, opt.rotate}, spec,
+                           opt.anneal);
+  }
+  report.connector_sites = plan.candidate_sites;
+  report.anneal_energy = plan.energy;
+  report.interfering_pairs = plan.interfering_pairs;
+  report.connector_count = int(plan.connectors.size());
+  for (const InterfaceComponent& g : plan.components) {
+    report.cuts[g.cut].interfaces.push_back({{g.parts[0], g.parts[1]}, g.area, g.connectors, g.problem});
+    if (g.connectors == 0) {
+      ++report.components_without_connector;
+      if (spec.type != ConnectorType::none)
+        progress.warn("cut " + std::to_string(g.cut) + ", interface of parts " +
+                      std::to_string(g.parts[0]) + "/" + std::to_string(g.parts[1]) +
+                      ": no connector: " + g.problem);
+    }
+  }
+  for (const Connector& c : plan.connectors) {
+    report.cuts[c.cut].connectors.push_back({connector_type_name(c.type), c.position, c.axis,
+                                             c.radius, spec.depth(c.radius), spec.clearance,
+                                             {c.parts[0], c.parts[1]}, c.male_part, c.component});
+    if (c.type == ConnectorType::prism) report.pegs_volume_mm3 += peg_volume(spec, c.radius);
+    report.pockets_volume_mm3 += pocket_volume(spec, c.radius, c.type);
+  }
 
   std::vector<vdbops::TriangleMesh> assembled;
   {
@@ -250,7 +327,8 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     std::sort(leaves.begin(), leaves.end(), [](const auto& a, const auto& b) { return a->id < b->id; });
     for (size_t k = 0; k < leaves.size(); ++k) {
       const Part& leaf = *leaves[k];
-      vdbops::TriangleMesh mesh = remesh_part(sdf, leaf.bounds, opt.adaptivity);
+      vdbops::TriangleMesh mesh =
+          remesh_part(sdf, leaf.bounds, connector_edits(plan.connectors, spec, leaf.id), opt.adaptivity);
       if (mesh.triangles.empty()) continue;  // a sliver below the output resolution
       const vdbops::MeshTopology topo = vdbops::analyze_topology(mesh);
       if (!topo.closed_manifold_oriented() || topo.signed_volume <= 0)
@@ -261,15 +339,28 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
                                  std::to_string(topo.nonmanifold_vertices) + " pinched vertices, " +
                                  std::to_string(topo.inconsistent_edges) + " flipped edges, " +
                                  std::to_string(topo.degenerate_faces) + " degenerate faces)");
-      const std::vector<double> areas = cut_face_areas(mesh, leaf.bounds, 1e-3 * res.voxel_size);
+      std::vector<double> areas = cut_face_areas(mesh, leaf.bounds, 1e-3 * res.voxel_size);
+      // A face carrying pegs cannot go down on the bed.
+      for (const Connector& c : plan.connectors)
+        if (c.male_part == leaf.id)
+          for (size_t b = 0; b < leaf.bounds.size(); ++b)
+            if (std::abs(std::abs(vdbops::dot(leaf.bounds[b].plane.normal, c.axis)) - 1) < 1e-12 &&
+                std::abs(leaf.bounds[b].plane.signed_distance(c.position)) < 1e-6)
+              areas[b] = 0;
       const Placement place =
           place_for_print(mesh, leaf.bounds, areas, opt.printer, opt.rotate, &leaf.obb.frame.axis);
       PartReport pr;
       pr.id = leaf.id;
-      const std::string name = part_name(report.parts.size());
+      const std::string name = numbered("part", report.parts.size());
       pr.file = "parts/" + name;
       pr.assembled_file = "assembled/" + name;
-      write_stl(out.path(pr.file), transformed(mesh, place));
+      const vdbops::TriangleMesh printable = transformed(mesh, place);
+      write_stl(out.path(pr.file), printable);
+      RenderView thumb;
+      thumb.width = thumb.height = 360;
+      thumb.first_colour = report.parts.size();
+      pr.thumbnail = "parts/" + numbered("part", report.parts.size()).replace(7, 4, ".png");
+      render_preview({printable}, out.path(pr.thumbnail), thumb);
       write_stl(out.path(pr.assembled_file), mesh);
       pr.volume_mm3 = topo.signed_volume;
       pr.box = vdbops::bounds(mesh);
@@ -285,6 +376,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       assembled.push_back(std::move(mesh));
       progress.update(double(k + 1) / double(leaves.size()));
     }
+    write_pins(plan, spec, res.voxel_size, opt.printer, out, report);
   }
   {
     StageTimer t(report, progress, "preview");

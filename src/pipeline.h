@@ -8,6 +8,8 @@
 #include "printer.h"
 #include "progress.h"
 #include "report.h"
+#include "connectors/annealing.h"
+#include "connectors/connector.h"
 #include "search/objectives.h"
 
 namespace chopper {
@@ -31,8 +33,12 @@ struct RunOptions {
   double plane_spacing = 5.0;   ///< mm
   double diversity = 0.1;       ///< × printer diagonal
   double search_voxels = 160;   ///< search-grid voxels along the model's longest side
-  double connector_radius = 0;  ///< mm; 0 = from the printer (min side / 30, 2.5..8 mm)
   Weights weights;
+  // connectors (Section 3.3); radius 0 = from the printer, clearance < 0 = from the material
+  ConnectorSpec connector{ConnectorType::prism, 0.0, 1.5, 2.0, -1.0, 1.2};
+  double connector_depth = 0;  ///< mm into each part; 0 = 2 × radius
+  std::string material = "pla";
+  AnnealParams anneal;
 };
 
 /// Runs the job and writes OUTDIR. @throws InputError for bad input, std::exception otherwise;

@@ -42,6 +42,13 @@ void Progress::draw(double fraction) {
   std::fflush(stderr);
 }
 
+void Progress::warn(const std::string& message) {
+  if (quiet_) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::fprintf(stderr, "%swarning: %s\n", tty_ && !stage_.empty() ? "\n" : "", message.c_str());
+  if (tty_ && !stage_.empty()) draw(0);
+}
+
 void Progress::finish() {
   std::lock_guard<std::mutex> lock(mutex_);
   if (stage_.empty()) return;

@@ -16,6 +16,8 @@ class Progress {
   void stage(const std::string& name);
   /// Fraction of the current stage done (0..1); thread-safe, rate-limited.
   void update(double fraction);
+  /// A warning line (unless quiet), printed on its own line even mid-bar.
+  void warn(const std::string& message);
   /// Finish the current stage (prints its time).
   void finish();
   ~Progress();

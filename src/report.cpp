@@ -61,6 +61,7 @@ void write_report(const std::string& path, const RunReport& r) {
     parts.push_back({{"id", p.id},
                      {"file", p.file},
                      {"assembled_file", p.assembled_file},
+                     {"thumbnail", p.thumbnail},
                      {"volume_mm3", p.volume_mm3},
                      {"bounding_box_mm", box(p.box)},
                      {"print_size_mm", vec(p.print_size)},
@@ -79,7 +80,23 @@ void write_report(const std::string& path, const RunReport& r) {
                           {"f_symmetry", t.symmetry},   {"total", t.total}};
   };
   nlohmann::json cuts = nlohmann::json::array();
-  for (const auto& c : r.cuts)
+  for (const auto& c : r.cuts) {
+    nlohmann::json conns = nlohmann::json::array(), comps = nlohmann::json::array();
+    for (const auto& k : c.connectors)
+      conns.push_back({{"type", k.type},
+                       {"position_mm", vec(k.position)},
+                       {"axis", vec(k.axis)},
+                       {"radius_mm", k.radius_mm},
+                       {"depth_mm", k.depth_mm},
+                       {"clearance_mm", k.clearance_mm},
+                       {"parts", {k.parts[0], k.parts[1]}},
+                       {"male_part", k.male_part >= 0 ? nlohmann::json(k.male_part) : nlohmann::json(nullptr)},
+                       {"interface", k.component}});
+    for (const auto& g : c.interfaces)
+      comps.push_back({{"parts", {g.parts[0], g.parts[1]}},
+                       {"area_mm2", g.area_mm2},
+                       {"connectors", g.connectors},
+                       {"problem", g.problem.empty() ? nlohmann::json(nullptr) : nlohmann::json(g.problem)}});
     cuts.push_back({{"parent", c.parent},
                     {"negative_child", c.negative_child},
                     {"positive_child", c.positive_child},
@@ -88,7 +105,31 @@ void write_report(const std::string& path, const RunReport& r) {
                     {"area_mm2", c.area_mm2},
                     {"components", c.components},
                     {"seam", c.seam},
-                    {"connector", c.connector}});
+                    {"connector", c.connector},
+                    {"interfaces", comps},
+                    {"connectors", conns}});
+  }
+  nlohmann::json pins = nlohmann::json::array();
+  for (const auto& p : r.pins)
+    pins.push_back({{"file", p.file},
+                    {"radius_mm", p.radius_mm},
+                    {"length_mm", p.length_mm},
+                    {"volume_mm3", p.volume_mm3},
+                    {"cut", p.cut},
+                    {"connector", p.connector}});
+  j["connectors"] = {{"type", r.connector_type},
+                     {"material", r.material},
+                     {"radius_mm", r.connector_radius_mm},
+                     {"depth_ratio", r.connector_depth_ratio},
+                     {"clearance_mm", r.connector_clearance_mm},
+                     {"count", r.connector_count},
+                     {"candidate_sites", r.connector_sites},
+                     {"interfaces_without_connector", r.components_without_connector},
+                     {"annealing_energy", r.anneal_energy},
+                     {"interfering_pairs", r.interfering_pairs},
+                     {"pegs_volume_mm3", r.pegs_volume_mm3},
+                     {"pockets_volume_mm3", r.pockets_volume_mm3},
+                     {"pins", pins}};
   nlohmann::json runner = nlohmann::json::array();
   for (const auto& t : r.runner_ups) runner.push_back(terms(t));
   j["search"] = {{"search_voxel_size_mm", r.search_voxel_size},

@@ -16,6 +16,7 @@ struct PartReport {
   int id = 0;                  ///< BSP node id
   std::string file;            ///< print pose, relative to OUTDIR
   std::string assembled_file;  ///< model coordinates
+  std::string thumbnail;       ///< PNG of the print pose
   double volume_mm3 = 0;
   vdbops::Box3 box;            ///< model coordinates
   vdbops::Vec3 print_size;     ///< mm, in the printer
@@ -27,6 +28,22 @@ struct PartReport {
   bool fits = false;
 };
 
+struct ConnectorReport {
+  std::string type;            ///< prism or dowel
+  vdbops::Vec3 position, axis;  ///< model mm; axis from parts[0] into parts[1]
+  double radius_mm = 0, depth_mm = 0, clearance_mm = 0;
+  int parts[2] = {-1, -1};     ///< part ids
+  int male_part = -1;          ///< prism: the part carrying the peg
+  int component = 0;
+};
+
+struct ComponentReport {
+  int parts[2] = {-1, -1};
+  double area_mm2 = 0;
+  int connectors = 0;
+  std::string problem;  ///< why it has none
+};
+
 struct CutReport {
   int parent = 0, negative_child = 0, positive_child = 0;
   vdbops::Vec3 normal;
@@ -34,6 +51,15 @@ struct CutReport {
   double area_mm2 = 0;
   int components = 0;
   double seam = 0, connector = 0;
+  std::vector<ConnectorReport> connectors;
+  std::vector<ComponentReport> interfaces;  ///< cross-section components between leaf pairs
+};
+
+struct PinReport {
+  std::string file;
+  double radius_mm = 0, length_mm = 0, volume_mm3 = 0;
+  int connector = 0;  ///< index into the cut's connectors of
+  int cut = 0;
 };
 
 struct TreeTerms {
@@ -78,6 +104,15 @@ struct RunReport {
   double symmetry_score = 0;       ///< 0 = no mirror plane found
   vdbops::Vec3 symmetry_normal;
   double symmetry_offset = 0;
+  // connectors
+  std::string material;
+  std::string connector_type;
+  double connector_radius_mm = 0, connector_clearance_mm = 0, connector_depth_ratio = 0;
+  int connector_count = 0, connector_sites = 0, components_without_connector = 0;
+  double anneal_energy = 0;
+  int interfering_pairs = 0;
+  double pegs_volume_mm3 = 0, pockets_volume_mm3 = 0;  ///< exact, of the connector solids
+  std::vector<PinReport> pins;
 };
 
 /// @throws std::runtime_error when the file cannot be written.

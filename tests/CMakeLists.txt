@@ -15,6 +15,7 @@ add_executable(chopper_tests
   src/test_readers.cpp
   src/test_printer.cpp
   src/test_search.cpp
+  src/test_connectors.cpp
   fem/test_hex_element.cpp
   e2e/test_cli.cpp
 )

@@ -4,6 +4,8 @@
 
 #include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/LevelSetMeasure.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "detail/openvdb_grid.h"
 
@@ -65,6 +67,18 @@ double SdfGrid::sample(const Vec3& world) const {
   if (!impl_) return 0.0;
   openvdb::tools::GridSampler<openvdb::FloatGrid, openvdb::tools::BoxSampler> sampler(*impl_->grid);
   return sampler.wsSample(openvdb::Vec3d(world.x, world.y, world.z));
+}
+
+std::vector<double> SdfGrid::sample(const std::vector<Vec3>& world) const {
+  std::vector<double> out(world.size(), 0.0);
+  if (!impl_) return out;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, world.size(), 1024), [&](const auto& r) {
+    openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler>
+        sampler(impl_->grid->getConstAccessor(), impl_->grid->transform());
+    for (size_t i = r.begin(); i < r.end(); ++i)
+      out[i] = sampler.wsSample(openvdb::Vec3d(world[i].x, world[i].y, world[i].z));
+  });
+  return out;
 }
 
 size_t estimate_active_voxels(double area_mm2, double voxel_mm, double band_voxels_total) {

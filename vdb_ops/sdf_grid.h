@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <vector>
 
 #include "geometry.h"
 
@@ -29,6 +30,8 @@ class SdfGrid {
   double area() const;                    ///< mm² of the zero level set
   /// Trilinear sample at a world point; clamps to ±band outside the narrow band.
   double sample(const Vec3& world) const;
+  /// Trilinear samples at many world points, in parallel (the fast path for query loops).
+  std::vector<double> sample(const std::vector<Vec3>& world) const;
 
   const Impl& impl() const { return *impl_; }
 

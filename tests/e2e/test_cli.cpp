@@ -127,6 +127,15 @@ TEST_CASE("cli: bad input gives one line naming the problem, exit 2, no output f
         CHECK_THAT(e.path().filename().string(), !Catch::Contains("partial"));
     }
   }
+  SECTION("bad connector options") {
+    for (const std::string o : {"--connector peg", "--clearance 5", "--material wood", "--connector-size -2"}) {
+      const auto r = test::run_chopper((dir / "ok.stl") + " --printer 200x200x200 " + o + " -o " + (dir / "out"));
+      INFO(o << ": " << r.output);
+      CHECK(r.exit_code == 2);
+      CHECK_THAT(last_line(r.output), Catch::Contains(o.substr(0, o.find(' '))));
+      CHECK_FALSE(fs::exists(dir / "out"));
+    }
+  }
   SECTION("printer of zero or negative size") {
     for (const std::string p : {"0x100x100", "100x-5x100", "100x100"}) {
       const auto r = test::run_chopper((dir / "ok.stl") + " --printer " + p + " -o " + (dir / "out"));
@@ -167,8 +176,24 @@ TEST_CASE("cli: a model bigger than the printer is cut into parts that fit", "[e
     CHECK(b.hi.z <= 100 + 1e-3);
     total += topo.signed_volume;
   }
+  // Conservation with the connectors accounted: pegs added, pockets removed (exact volumes).
   const double volume = 280.0 * 40 * 40 + 40.0 * 40 * 110;
-  CHECK(total == Approx(volume).epsilon(0.01));
+  const auto& conn = report["connectors"];
+  CHECK(conn["type"] == "prism");
+  CHECK(conn["count"].get<int>() >= int(parts.size()) - 1);
+  CHECK(conn["interfaces_without_connector"] == 0);
+  CHECK(total == Approx(volume + conn["pegs_volume_mm3"].get<double>() -
+                        conn["pockets_volume_mm3"].get<double>())
+                     .epsilon(0.005));
+  for (const auto& cut : report["tree"]["cuts"]) {
+    CHECK(cut["connectors"].size() >= 1);
+    for (const auto& g : cut["interfaces"]) CHECK(g["connectors"].get<int>() >= 1);
+    for (const auto& c : cut["connectors"]) {
+      CHECK(c["clearance_mm"] == 0.2);  // PLA
+      if (c["type"] == "prism") CHECK(c["male_part"] == c["parts"][0]);
+    }
+  }
+  for (const auto& p : parts) CHECK(fs::file_size(dir / ("o/" + p["thumbnail"].get<std::string>())) > 1000);
   CHECK(report["tree"]["cuts"].size() == parts.size() - 1);
   // The preview is a real PNG of some size.
   std::ifstream png(dir / "o/preview.png", std::ios::binary);
@@ -176,6 +201,64 @@ TEST_CASE("cli: a model bigger than the printer is cut into parts that fit", "[e
   png.read(head.data(), 8);
   CHECK(head == "\x89PNG\r\n\x1a\n");
   CHECK(fs::file_size(dir / "o/preview.png") > 5000);
+}
+
+TEST_CASE("cli: dowel connectors come with pins, flat faces and the volumes add up", "[e2e]") {
+  test::TempDir dir;
+  chopper::write_stl(dir / "bar.stl", test::box_mesh({0, 0, 0}, {170, 50, 50}));
+  const auto r = test::run_chopper((dir / "bar.stl") +
+                                   " --printer 100x100x100 -q --connector dowel --material petg -o " + (dir / "o"));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto report = read_json(dir / "o/report.json");
+  const auto& conn = report["connectors"];
+  CHECK(conn["clearance_mm"] == 0.25);
+  REQUIRE(conn["count"].get<int>() >= 1);
+  CHECK(conn["pins"].size() == conn["count"].get<size_t>());
+  double pins = 0;
+  for (const auto& p : conn["pins"]) {
+    const auto mesh = chopper::read_mesh(dir / ("o/" + p["file"].get<std::string>())).mesh;
+    CHECK(vdbops::analyze_topology(mesh).closed_manifold_oriented());
+    CHECK(vdbops::bounds(mesh).lo.z == Approx(0).margin(1e-6));
+    // A cylinder of the reported size, less its two small rim chamfers.
+    const double r = p["radius_mm"].get<double>(), len = p["length_mm"].get<double>();
+    const double v = vdbops::signed_volume(mesh);
+    CHECK(v < M_PI * r * r * len);
+    CHECK(v > 0.9 * M_PI * r * r * len);
+    pins += v;
+  }
+  double parts = 0;
+  for (const auto& p : report["parts"]) {
+    parts += p["volume_mm3"].get<double>();
+    CHECK(p["face_down_cut"].get<int>() >= 0);  // dowels keep the cut face flat for the bed
+  }
+  // Parts + pocket volume = the bar; the pins fill the pockets but for their clearance.
+  const double bar = 170.0 * 50 * 50;
+  CHECK(parts + conn["pockets_volume_mm3"].get<double>() == Approx(bar).epsilon(0.005));
+  CHECK(pins < conn["pockets_volume_mm3"].get<double>());
+}
+
+TEST_CASE("cli: fit-test writes a labelled clearance coupon", "[e2e]") {
+  test::TempDir dir;
+  const auto r = test::run_chopper("fit-test -o " + (dir / "ft") + " --clearances 0.1,0.2,0.3");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto info = read_json(dir / "ft/fit_test.json");
+  REQUIRE(info["pockets"].size() == 3);
+  CHECK(info["pockets"][1]["label"] == ".20");
+  for (const char* f : {"female.stl", "male.stl"}) {
+    const auto mesh = chopper::read_mesh(dir / (std::string("ft/") + f)).mesh;
+    CHECK(vdbops::analyze_topology(mesh).closed_manifold_oriented());
+  }
+  // The bar lost three pockets and three labels; the male gained one peg.
+  const auto female = chopper::read_mesh(dir / "ft/female.stl").mesh;
+  const vdbops::Box3 b = vdbops::bounds(female);
+  const double solid = b.size().x * b.size().y * b.size().z;
+  CHECK(vdbops::signed_volume(female) < solid - 3 * 200);
+  const auto bad = test::run_chopper("fit-test -o " + (dir / "ft2") + " --clearances 0.1,x");
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.output, Catch::Contains("--clearances"));
+  CHECK_FALSE(fs::exists(dir / "ft2"));
 }
 
 TEST_CASE("cli: the same run with 1 and 2 threads gives the same parts", "[e2e]") {

@@ -8,39 +8,15 @@
 #include "src/search/cut_evaluation.h"
 #include "src/search/obb.h"
 #include "src/search/symmetry.h"
+#include "search_fixture.h"
 #include "test_common.h"
 #include "vdb_ops/mesh_to_sdf.h"
 #include "vdb_ops/sdf_sampling.h"
 
 using namespace chopper;
+using test::Fixture;
 using vdbops::Vec3;
 
-namespace {
-
-/// Search inputs for a mesh at search voxel @p h.
-struct Fixture {
-  vdbops::SdfGrid grid;
-  vdbops::SolidSamples samples;
-  std::unique_ptr<SearchContext> ctx;
-  Fixture(const vdbops::TriangleMesh& m, double h, const std::string& printer) {
-    vdbops::MeshToSdfParams p;
-    p.voxel_size = h / 2;
-    grid = vdbops::resample_filled(vdbops::mesh_to_sdf(m, p), h);
-    samples = vdbops::sample_solid(grid);
-    SearchParams sp;
-    sp.printer = parse_printer(printer);
-    sp.connector_radius = 3;
-    sp.connector_depth = 6;
-    sp.fragility_tau = 9;
-    ctx.reset(new SearchContext{grid, samples, std::vector<float>(samples.surface.points.size(), 1.f),
-                                1.0, 1.0, sp, std::nullopt});
-    const BspTree root = root_tree(*ctx);
-    ctx->theta0 = root.leaves[0]->theta;
-    ctx->d0 = vdbops::norm(root.leaves[0]->obb.size());
-  }
-};
-
-}  // namespace
 
 TEST_CASE("search: 129 candidate normals, one of each opposite pair", "[search]") {
   const auto n = octahedron_normals(3);

@@ -8,6 +8,8 @@
 #include <boost/program_options.hpp>
 
 #include "src/errors.h"
+#include "src/fit_test.h"
+#include "src/material.h"
 #include "src/pipeline.h"
 
 namespace po = boost::program_options;
@@ -36,11 +38,79 @@ double parse_bytes(const std::string& text) {
   return v * mul;
 }
 
+/// `chopper-vdb fit-test -o DIR`: the clearance calibration coupon.
+int fit_test_main(int argc, char** argv) {
+  chopper::FitTestOptions opt;
+  std::string connector, clearances, material;
+  double depth = 0;
+  po::options_description visible(
+      "Usage: chopper-vdb fit-test -o OUTDIR [options]\n\n"
+      "Writes a coupon to calibrate --clearance: a male (peg tab or dowel pin) and a bar of\n"
+      "pockets, each labelled with its clearance in mm.\n\nOptions");
+  // clang-format off
+  visible.add_options()
+    ("help,h", "show this help")
+    ("output,o", po::value(&opt.output_dir), "output folder (must not exist unless --force)")
+    ("connector", po::value(&connector)->default_value("prism"), "prism or dowel")
+    ("connector-size", po::value(&opt.spec.radius)->default_value(3.75), "mm, connector circumradius")
+    ("connector-depth", po::value(&depth)->default_value(0.0), "mm into each part (0 = 2 x size)")
+    ("clearances", po::value(&clearances)->default_value("0.1,0.15,0.2,0.25,0.3,0.35,0.4"),
+       "mm, comma-separated, one pocket each")
+    ("voxel-size", po::value(&opt.voxel_size)->default_value(0.0), "mm (0 = size / 25, at most 0.15)")
+    ("force", po::bool_switch(&opt.overwrite), "replace OUTDIR if it exists");
+  // clang-format on
+  po::variables_map vm;
+  po::store(po::command_line_parser(argc, argv).options(visible).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << visible << '\n';
+    return kExitOk;
+  }
+  if (opt.output_dir.empty()) throw chopper::InputError("fit-test: -o OUTDIR is required");
+  opt.spec.type = chopper::parse_connector_type(connector);
+  if (!(opt.spec.radius >= 1 && opt.spec.radius <= 50))
+    throw chopper::InputError("--connector-size must be between 1 and 50 mm");
+  if (!(depth >= 0 && depth <= 100)) throw chopper::InputError("--connector-depth must be between 0 and 100 mm");
+  if (depth > 0) opt.spec.depth_ratio = depth / opt.spec.radius;
+  if (!(opt.voxel_size >= 0 && opt.voxel_size <= 1)) throw chopper::InputError("--voxel-size must be 0..1 mm");
+  opt.clearances = chopper::parse_clearances(clearances);
+  const chopper::FitTestResult r = chopper::write_fit_test(opt);
+  for (const auto& f : r.files) std::cout << opt.output_dir << '/' << f << '\n';
+  return kExitOk;
+}
+
+/// Runs @p body, mapping errors to one-line messages and exit codes.
+template <class F>
+int guarded(F body) {
+  try {
+    return body();
+  } catch (const po::error& e) {
+    std::cerr << "chopper-vdb: " << e.what() << " (see --help)\n";
+    return kExitBadInput;
+  } catch (const chopper::InputError& e) {
+    std::cerr << "chopper-vdb: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "chopper-vdb: error: " << e.what() << '\n';
+    return kExitFailure;
+  }
+}
+
+int chop_main(int argc, char** argv);
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  const std::string command = argc > 1 ? argv[1] : "";
+  if (command == "fit-test") return guarded([&] { return fit_test_main(argc - 1, argv + 1); });
+  return guarded([&] { return chop_main(argc, argv); });
+}
+
+namespace {
+
+int chop_main(int argc, char** argv) {
   chopper::RunOptions opt;
-  std::string printer, max_memory, max_file;
+  std::string printer, max_memory, max_file, connector;
   bool quiet = false, no_rotate = false;
   po::options_description visible(
       "Usage: chopper-vdb INPUT --printer XxYxZ -o OUTDIR [options]\n\n"
@@ -70,8 +140,21 @@ int main(int argc, char** argv) {
        "RMS plane distance (x printer diagonal) that makes two cuts different")
     ("search-voxels", po::value(&opt.search_voxels)->default_value(160.0),
        "search-grid voxels along the model's longest side")
-    ("connector-radius", po::value(&opt.connector_radius)->default_value(0.0),
-       "mm; connector radius for the feasibility test (0 = printer min side / 30, 2.5..8)")
+    ("connector", po::value(&connector)->default_value("prism"),
+       "connector type: prism (pentagonal peg + pocket), dowel (pockets + separate pins), none")
+    ("connector-size", po::value(&opt.connector.radius)->default_value(0.0),
+       "mm, connector circumradius (0 = printer min side / 40, 2..6); smaller sections get smaller ones")
+    ("connector-depth", po::value(&opt.connector_depth)->default_value(0.0),
+       "mm the connector reaches into each part (0 = 2 x size)")
+    ("clearance", po::value(&opt.connector.clearance)->default_value(-1.0, "from --material"),
+       "mm of play, radial and at the pocket bottom (calibrate with `chopper-vdb fit-test`)")
+    ("material", po::value(&opt.material)->default_value("pla"),
+       "pla (clearance 0.2), petg (0.25), abs (0.25), resin (0.1)")
+    ("anneal-init", po::value(&opt.anneal.init_iterations)->default_value(15000),
+       "zero-temperature iterations of connector placement")
+    ("anneal-iterations", po::value(&opt.anneal.iterations)->default_value(300000),
+       "simulated-annealing iterations of connector placement (linear cooling)")
+    ("seed", po::value(&opt.anneal.seed)->default_value(1), "random seed of connector placement")
     ("w-part", po::value(&opt.weights.part)->default_value(1.0), "weight of f_part")
     ("w-util", po::value(&opt.weights.util)->default_value(0.05), "weight of f_util")
     ("w-connector", po::value(&opt.weights.connector)->default_value(1.0), "weight of f_connector")
@@ -87,7 +170,7 @@ int main(int argc, char** argv) {
   po::positional_options_description pos;
   pos.add("input", 1);
 
-  try {
+  {
     po::variables_map vm;
     po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
     po::notify(vm);
@@ -108,6 +191,16 @@ int main(int argc, char** argv) {
     if (opt.output_dir.empty()) throw chopper::InputError("-o OUTDIR is required (see --help)");
     opt.printer = chopper::parse_printer(printer);
     opt.rotate = !no_rotate;
+    opt.connector.type = chopper::parse_connector_type(connector);
+    chopper::material_preset(opt.material);  // validates the name before any work
+    if (!(opt.connector.radius >= 0) || opt.connector.radius > 50)
+      throw chopper::InputError("--connector-size must be between 0 (automatic) and 50 mm");
+    if (!(opt.connector_depth >= 0) || opt.connector_depth > 100)
+      throw chopper::InputError("--connector-depth must be between 0 (automatic) and 100 mm");
+    if (vm["clearance"].defaulted() == false && !(opt.connector.clearance >= 0 && opt.connector.clearance <= 2))
+      throw chopper::InputError("--clearance must be between 0 and 2 mm");
+    if (opt.anneal.init_iterations < 0 || opt.anneal.iterations < 0)
+      throw chopper::InputError("--anneal-init and --anneal-iterations must be >= 0");
     if (!max_memory.empty()) opt.max_memory_bytes = parse_bytes(max_memory);
     if (!max_file.empty()) opt.max_file_bytes = parse_bytes(max_file);
     if (opt.voxel_size < 0 || !std::isfinite(opt.voxel_size))
@@ -138,14 +231,7 @@ int main(int argc, char** argv) {
                    report.parts.size() == 1 ? "" : "s", opt.output_dir.c_str());
     }
     return kExitOk;
-  } catch (const po::error& e) {
-    std::cerr << "chopper-vdb: " << e.what() << " (see --help)\n";
-    return kExitBadInput;
-  } catch (const chopper::InputError& e) {
-    std::cerr << "chopper-vdb: " << e.what() << '\n';
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "chopper-vdb: error: " << e.what() << '\n';
-    return kExitFailure;
   }
 }
+
+}  // namespace

@@ -1,0 +1,220 @@
+#include "annealing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace chopper {
+
+using vdbops::Vec3;
+
+double coverage_radius(double connector_radius, double component_area) {
+  return std::min(20 * connector_radius, 0.5 * std::sqrt(std::max(0.0, component_area)));
+}
+
+double segment_distance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
+  const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = vdbops::dot(d1, d1), e = vdbops::dot(d2, d2), f = vdbops::dot(d2, r);
+  double s = 0, t = 0;
+  if (a <= 1e-18 && e <= 1e-18) return vdbops::norm(r);
+  if (a <= 1e-18) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = vdbops::dot(d1, r);
+    if (e <= 1e-18) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = vdbops::dot(d1, d2), den = a * e - b * b;
+      s = den > 1e-18 ? std::clamp((b * f - c * e) / den, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) {
+        t = 0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1) {
+        t = 1;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return vdbops::norm((p0 + d1 * s) - (q0 + d2 * t));
+}
+
+namespace {
+
+bool interfere(const AnnealSite& x, const AnnealSite& y) {
+  const double need = x.radius + y.radius;
+  if (vdbops::norm(x.position - y.position) >
+      need + vdbops::norm(x.b - x.a) + vdbops::norm(y.b - y.a))
+    return false;
+  return segment_distance(x.a, x.b, y.a, y.b) < need;
+}
+
+/// Coverage two connectors of one component share: 2π (r_C − d/2)² when d < 2 r_C.
+double overlap(const AnnealSite& x, const AnnealSite& y, double rc) {
+  const double d = vdbops::norm(x.position - y.position);
+  return d < 2 * rc ? 2 * M_PI * (rc - 0.5 * d) * (rc - 0.5 * d) : 0.0;
+}
+
+double component_term(double area, double covered, double eps) {
+  double e = area / (eps + std::max(0.0, covered));
+  if (covered < 0) e += -covered / area;
+  return e;
+}
+
+/// The annealer's state with incremental updates of eq. 10.
+class State {
+ public:
+  State(const AnnealProblem& p, const AnnealParams& params)
+      : p_(p),
+        eps_(params.epsilon),
+        wi_(params.w_interference),
+        present_(p.sites.size(), 0),
+        where_(p.sites.size(), -1),
+        covered_(p.component_area.size(), 0.0),
+        term_(p.component_area.size(), 0.0),
+        members_(p.component_area.size()) {
+    for (size_t i = 0; i < term_.size(); ++i) {
+      term_[i] = component_term(p.component_area[i], 0, eps_);
+      sum_terms_ += term_[i];
+    }
+  }
+  double energy() const { return wi_ * interfering_ + sum_terms_; }
+  bool present(int k) const { return present_[k]; }
+  size_t count() const { return all_.size(); }
+  int chosen_at(size_t i) const { return all_[i]; }
+  int interfering() const { return interfering_; }
+
+  void toggle(int k) {
+    const AnnealSite& s = p_.sites[k];
+    const int g = s.component;
+    const double rc = p_.coverage_radius[g];
+    double d_cov = M_PI * rc * rc;
+    for (int l : members_[g])
+      if (l != k) d_cov -= overlap(s, p_.sites[l], rc);
+    int d_int = 0;
+    for (int l : all_)
+      if (l != k && interfere(s, p_.sites[l])) ++d_int;
+    if (present_[k]) {
+      remove_from(members_[g], k);
+      remove_all(k);
+      covered_[g] -= d_cov;
+      interfering_ -= d_int;
+    } else {
+      members_[g].push_back(k);
+      where_[k] = int(all_.size());
+      all_.push_back(k);
+      covered_[g] += d_cov;
+      interfering_ += d_int;
+    }
+    present_[k] ^= 1;
+    sum_terms_ -= term_[g];
+    term_[g] = component_term(p_.component_area[g], covered_[g], eps_);
+    sum_terms_ += term_[g];
+  }
+
+ private:
+  static void remove_from(std::vector<int>& v, int k) {
+    auto it = std::find(v.begin(), v.end(), k);
+    *it = v.back();
+    v.pop_back();
+  }
+  void remove_all(int k) {
+    const int i = where_[k];
+    all_[i] = all_.back();
+    where_[all_[i]] = i;
+    all_.pop_back();
+    where_[k] = -1;
+  }
+
+  const AnnealProblem& p_;
+  double eps_, wi_;
+  std::vector<char> present_;
+  std::vector<int> where_, all_;
+  std::vector<double> covered_, term_;
+  std::vector<std::vector<int>> members_;
+  double sum_terms_ = 0;
+  int interfering_ = 0;
+};
+
+}  // namespace
+
+double placement_energy(const AnnealProblem& problem, const std::vector<int>& chosen,
+                        const AnnealParams& params) {
+  State s(problem, params);
+  for (int k : chosen) s.toggle(k);
+  return s.energy();
+}
+
+AnnealResult anneal_connectors(const AnnealProblem& problem, const AnnealParams& params) {
+  AnnealResult out;
+  const size_t n = problem.sites.size();
+  State s(problem, params);
+  if (n == 0) {
+    out.energy = s.energy();
+    return out;
+  }
+  // Portable draws (std distributions differ between standard libraries).
+  std::mt19937_64 rng(params.seed);
+  auto below = [&](size_t m) { return size_t(rng() % m); };
+  auto unit = [&] { return double(rng() >> 11) * (1.0 / 9007199254740992.0); };
+
+  std::vector<int> best;
+  double best_e = s.energy();
+  auto remember = [&] {
+    if (s.energy() < best_e - 1e-12 * std::abs(best_e)) {
+      best_e = s.energy();
+      best.assign(size_t(s.count()), 0);
+      for (size_t i = 0; i < s.count(); ++i) best[i] = s.chosen_at(i);
+    }
+  };
+  // One mutation; returns the undo (one or two toggles) so a rejected move can be reverted.
+  auto mutate = [&](int undo[2]) {
+    undo[0] = undo[1] = -1;
+    if (s.count() == 0 || rng() % 2 == 0) {
+      undo[0] = int(below(n));
+      s.toggle(undo[0]);
+      return;
+    }
+    const int out_k = s.chosen_at(below(s.count()));
+    int in_k = int(below(n));
+    for (int tries = 0; s.present(in_k) && tries < 8; ++tries) in_k = int(below(n));
+    if (s.present(in_k)) {
+      undo[0] = out_k;
+      s.toggle(out_k);
+      return;
+    }
+    s.toggle(out_k);
+    s.toggle(in_k);
+    undo[0] = in_k;
+    undo[1] = out_k;
+  };
+  auto step = [&](double temperature) {
+    const double e0 = s.energy();
+    int undo[2];
+    mutate(undo);
+    const double e1 = s.energy();
+    const bool accept =
+        e1 <= e0 || (temperature > 0 && unit() < std::exp(-(e1 - e0) / temperature));
+    if (!accept) {
+      for (int k : undo)
+        if (k >= 0) s.toggle(k);
+    } else {
+      remember();
+    }
+  };
+  for (int it = 0; it < params.init_iterations; ++it) step(0.0);
+  // Start hot enough to move a connector across a component: a tenth of the mean term.
+  const double t0 =
+      0.1 * std::max(1e-9, (s.energy() - params.w_interference * s.interfering()) /
+                               double(std::max<size_t>(1, problem.component_area.size())));
+  for (int it = 0; it < params.iterations; ++it) step(t0 * (1.0 - double(it) / params.iterations));
+  std::sort(best.begin(), best.end());
+  out.chosen = best;
+  out.energy = best_e;
+  State check(problem, params);
+  for (int k : best) check.toggle(k);
+  out.interfering_pairs = check.interfering();
+  return out;
+}
+
+}  // namespace chopper

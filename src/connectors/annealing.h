@@ -1,0 +1,54 @@
+/// @file annealing.h
+/// @brief Connector placement by simulated annealing (Section 3.3, eq. 10): choose a subset of
+/// candidate sites that covers every cross-section component, with connectors spread about r_C
+/// apart and no two interfering. Pure: sites in, chosen indices out; seeded and deterministic.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "vdb_ops/geometry.h"
+
+namespace chopper {
+
+struct AnnealSite {
+  vdbops::Vec3 position;  ///< on its cut plane
+  vdbops::Vec3 a, b;      ///< the segment the connector occupies (pocket bottom to pocket bottom)
+  double radius = 0;      ///< half the clearance two connectors' axes need (pocket + wall / 2)
+  int component = 0;
+};
+
+struct AnnealProblem {
+  std::vector<AnnealSite> sites;
+  std::vector<double> component_area;   ///< C_i, mm²
+  std::vector<double> coverage_radius;  ///< r_C per component, mm
+};
+
+struct AnnealParams {
+  int init_iterations = 15000;  ///< at zero temperature
+  int iterations = 300000;      ///< with linear cooling
+  uint64_t seed = 1;
+  double w_interference = 1e10;  ///< w_I
+  double epsilon = 1e-5;         ///< ε
+};
+
+struct AnnealResult {
+  std::vector<int> chosen;  ///< indices into sites, ascending
+  double energy = 0;
+  int interfering_pairs = 0;
+};
+
+/// r_C of eq. 10: 20 × the connector radius, at most half the square root of the area.
+double coverage_radius(double connector_radius, double component_area);
+
+/// Eq. 10 for a given subset (the annealer's objective; exposed for tests).
+double placement_energy(const AnnealProblem& problem, const std::vector<int>& chosen,
+                        const AnnealParams& params = {});
+
+AnnealResult anneal_connectors(const AnnealProblem& problem, const AnnealParams& params = {});
+
+/// Shortest distance between segments [a0, a1] and [b0, b1].
+double segment_distance(const vdbops::Vec3& a0, const vdbops::Vec3& a1, const vdbops::Vec3& b0,
+                        const vdbops::Vec3& b1);
+
+}  // namespace chopper

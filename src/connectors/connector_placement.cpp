@@ -1,0 +1,318 @@
+#include "connector_placement.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "connector_shapes.h"
+#include "src/search/obb.h"
+
+namespace chopper {
+
+using vdbops::Vec3;
+
+namespace {
+
+bool same_plane(const vdbops::Plane& a, const vdbops::Plane& b) {
+  return a.normal == b.normal && a.offset == b.offset;
+}
+
+/// Distance to the nearest of the leaf's bounds other than @p skip (≤ 0 inside).
+double other_bounds(const Part& leaf, const vdbops::Plane& skip, const Vec3& p) {
+  double d = -1e300;
+  for (const auto& hs : leaf.bounds)
+    if (!same_plane(hs.plane, skip)) d = std::max(d, hs.distance(p));
+  return d;
+}
+
+std::string fmt(const char* f, double a, double b = 0, double c = 0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, f, a, b, c);
+  return buf;
+}
+
+/// One cut's cross-section on a pixel lattice of the plane.
+struct Section {
+  Vec3 origin, u, v;
+  int nu = 0, nv = 0;
+  double pixel = 0;
+  std::vector<int> owner;  ///< per pixel: index of (negative leaf, positive leaf) pair, −1 outside
+  std::vector<std::pair<int, int>> pairs;  ///< leaf indices into tree.leaves
+  Vec3 at(int i, int j) const { return origin + u * (i * pixel) + v * (j * pixel); }
+};
+
+Section sample_section(const PlacementInput& in, const Cut& cut, double pixel) {
+  Section s;
+  s.pixel = pixel;
+  const auto& leaves = in.tree.leaves;
+  std::vector<int> neg, pos;
+  for (int k = 0; k < int(leaves.size()); ++k)
+    for (const auto& hs : leaves[k]->bounds)
+      if (same_plane(hs.plane, cut.plane)) (hs.side > 0 ? neg : pos).push_back(k);
+  const Frame f = frame_on_normal(cut.plane.normal);
+  s.u = f.axis[1];
+  s.v = f.axis[2];
+  const double h = in.solid.voxel_size();
+  double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
+  for (const auto* side : {&neg, &pos})
+    for (int k : *side)
+      for (uint32_t i : leaves[k]->interior) {
+        const Vec3 p = in.samples.interior[i].d();
+        if (std::abs(cut.plane.signed_distance(p)) > h) continue;
+        u0 = std::min(u0, vdbops::dot(s.u, p));
+        u1 = std::max(u1, vdbops::dot(s.u, p));
+        v0 = std::min(v0, vdbops::dot(s.v, p));
+        v1 = std::max(v1, vdbops::dot(s.v, p));
+      }
+  if (u0 > u1) return s;
+  u0 -= 2 * h;
+  v0 -= 2 * h;
+  s.nu = int((u1 + 2 * h - u0) / pixel) + 1;
+  s.nv = int((v1 + 2 * h - v0) / pixel) + 1;
+  s.origin = cut.plane.normal * cut.plane.offset + s.u * u0 + s.v * v0;
+  std::vector<Vec3> pts(size_t(s.nu) * s.nv);
+  for (int j = 0; j < s.nv; ++j)
+    for (int i = 0; i < s.nu; ++i) pts[size_t(j) * s.nu + i] = s.at(i, j);
+  const std::vector<double> phi = in.solid.sample(pts);
+  s.owner.assign(pts.size(), -1);
+  std::map<std::pair<int, int>, int> pair_index;
+  for (size_t p = 0; p < pts.size(); ++p) {
+    if (phi[p] >= 0) continue;
+    int a = -1, b = -1;
+    for (int k : neg)
+      if (other_bounds(*leaves[k], cut.plane, pts[p]) <= 0) {
+        a = k;
+        break;
+      }
+    for (int k : pos)
+      if (other_bounds(*leaves[k], cut.plane, pts[p]) <= 0) {
+        b = k;
+        break;
+      }
+    if (a < 0 || b < 0) continue;
+    auto [it, fresh] = pair_index.emplace(std::make_pair(a, b), int(s.pairs.size()));
+    if (fresh) s.pairs.push_back({a, b});
+    s.owner[p] = it->second;
+  }
+  return s;
+}
+
+/// 4-connected pixel sets of the same owner pair.
+std::vector<std::vector<int>> components_of(const Section& s) {
+  std::vector<std::vector<int>> comps;
+  std::vector<char> seen(s.owner.size(), 0);
+  std::vector<int> stack;
+  for (int start = 0; start < int(s.owner.size()); ++start) {
+    if (s.owner[start] < 0 || seen[start]) continue;
+    comps.emplace_back();
+    seen[start] = 1;
+    stack.assign(1, start);
+    while (!stack.empty()) {
+      const int c = stack.back();
+      stack.pop_back();
+      comps.back().push_back(c);
+      const int i = c % s.nu, j = c / s.nu;
+      const int nb[4][2] = {{i + 1, j}, {i - 1, j}, {i, j + 1}, {i, j - 1}};
+      for (const auto& n : nb) {
+        if (n[0] < 0 || n[1] < 0 || n[0] >= s.nu || n[1] >= s.nv) continue;
+        const int k = n[1] * s.nu + n[0];
+        if (!seen[k] && s.owner[k] == s.owner[start]) {
+          seen[k] = 1;
+          stack.push_back(k);
+        }
+      }
+    }
+    std::sort(comps.back().begin(), comps.back().end());
+  }
+  return comps;
+}
+
+/// Pixels of @p comp where a connector of radius @p r fits on both sides.
+std::vector<int> feasible_sites(const PlacementInput& in, const Cut& cut, const Section& s,
+                                const std::vector<int>& comp, const ConnectorSpec& spec, double r) {
+  const Vec3 n = cut.plane.normal;
+  const double fp = spec.footprint(r), reach = spec.reach(r);
+  const double step = std::max(0.5 * in.solid.voxel_size(), 0.25 * reach);
+  const int steps = int(std::ceil(reach / step));
+  // φ is 1-Lipschitz: between axis samples it can rise by at most half a step.
+  const double need = -(fp + 0.5 * reach / steps);
+  const auto& [a, b] = s.pairs[size_t(s.owner[comp[0]])];
+  const Part& neg = *in.tree.leaves[a];
+  const Part& pos = *in.tree.leaves[b];
+  std::vector<int> candidates;
+  for (int c : comp) {
+    const Vec3 p = s.at(c % s.nu, c / s.nu);
+    if (other_bounds(neg, cut.plane, p) > -fp || other_bounds(pos, cut.plane, p) > -fp ||
+        other_bounds(neg, cut.plane, p - n * reach) > -fp ||
+        other_bounds(pos, cut.plane, p + n * reach) > -fp)
+      continue;
+    candidates.push_back(c);
+  }
+  std::vector<Vec3> q;
+  q.reserve(candidates.size() * size_t(2 * steps + 1));
+  for (int c : candidates) {
+    const Vec3 p = s.at(c % s.nu, c / s.nu);
+    for (int k = -steps; k <= steps; ++k) q.push_back(p + n * (reach * k / steps));
+  }
+  const std::vector<double> phi = in.solid.sample(q);
+  std::vector<int> out;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    bool ok = true;
+    for (int k = 0; k <= 2 * steps && ok; ++k) ok = phi[i * size_t(2 * steps + 1) + k] < need;
+    if (ok) out.push_back(candidates[i]);
+  }
+  return out;
+}
+
+/// Does the leaf, with these peg tips added, still fit the printer?
+bool fits_with(const PlacementInput& in, const Part& leaf, const std::vector<Vec3>& extra) {
+  std::vector<vdbops::Vec3f> pts;
+  pts.reserve(leaf.interior.size() + extra.size());
+  for (uint32_t i : leaf.interior) pts.push_back(in.samples.interior[i]);
+  for (const Vec3& p : extra) pts.emplace_back(p);
+  std::vector<uint32_t> all(pts.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = uint32_t(i);
+  const double h = in.solid.voxel_size();
+  const Vec3 grow(h, h, h);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    OrientedBox b = attempt == 0 ? box_in_frame(pts, all, leaf.obb.frame) : minimum_obb(pts, all);
+    if (fits_printer(b.size() + grow * 2.0, in.printer, in.rotate)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spec,
+                              const AnnealParams& anneal) {
+  ConnectorPlan plan;
+  if (spec.type == ConnectorType::none) return plan;
+  const auto& leaves = in.tree.leaves;
+  AnnealProblem problem;
+  std::vector<std::vector<int>> comp_site_ids;  // per component: indices into problem.sites
+  const double pixel = std::min(in.solid.voxel_size(), std::max(0.5, 0.5 * spec.radius));
+  for (int ci = 0; ci < int(in.tree.cuts.size()); ++ci) {
+    const Cut& cut = in.tree.cuts[ci];
+    const Section s = sample_section(in, cut, pixel);
+    for (const auto& comp : components_of(s)) {
+      InterfaceComponent ic;
+      ic.cut = ci;
+      const auto& [a, b] = s.pairs[size_t(s.owner[comp[0]])];
+      ic.parts[0] = leaves[a]->id;
+      ic.parts[1] = leaves[b]->id;
+      ic.area = double(comp.size()) * pixel * pixel;
+      for (int c : comp) ic.centroid += s.at(c % s.nu, c / s.nu);
+      ic.centroid = ic.centroid * (1.0 / double(comp.size()));
+      // Largest radius with room somewhere: from the spec's, scaled to the component, down.
+      std::vector<int> sites;
+      double r = std::min(spec.radius, std::max(spec.min_radius, 0.15 * std::sqrt(ic.area)));
+      while (true) {
+        sites = feasible_sites(in, cut, s, comp, spec, r);
+        if (!sites.empty() || r <= spec.min_radius) break;
+        r = std::max(spec.min_radius, 0.75 * r);
+      }
+      comp_site_ids.emplace_back();
+      if (sites.empty()) {
+        ic.problem = fmt("too thin for a %.1f mm connector with %.1f mm walls (%.0f mm² section)",
+                         spec.min_radius, spec.wall, ic.area);
+      } else {
+        ic.radius = r;
+        ic.sites = int(sites.size());
+        const double half = spec.depth(r) + spec.clearance;
+        for (int c : sites) {
+          AnnealSite site;
+          site.position = s.at(c % s.nu, c / s.nu);
+          site.a = site.position - cut.plane.normal * half;
+          site.b = site.position + cut.plane.normal * half;
+          site.radius = spec.footprint(r) - 0.5 * spec.wall;
+          site.component = int(problem.component_area.size());
+          comp_site_ids.back().push_back(int(problem.sites.size()));
+          problem.sites.push_back(site);
+        }
+      }
+      // Components without sites stay out of the energy: no placement can change their term.
+      problem.component_area.push_back(sites.empty() ? 1.0 : ic.area);
+      problem.coverage_radius.push_back(coverage_radius(r, ic.area));
+      plan.components.push_back(ic);
+    }
+  }
+  plan.candidate_sites = int(problem.sites.size());
+  const AnnealResult result = anneal_connectors(problem, anneal);
+  plan.energy = result.energy;
+  plan.interfering_pairs = result.interfering_pairs;
+
+  // Connectors per component, then which side carries the pegs.
+  std::map<int, std::vector<Vec3>> tips;  // part id → peg tips assigned so far
+  std::map<int, const Part*> by_id;
+  for (const auto& l : leaves) by_id[l->id] = l.get();
+  std::vector<int> chosen_of(problem.sites.size(), 0);
+  for (int k : result.chosen) chosen_of[k] = 1;
+  for (int g = 0; g < int(plan.components.size()); ++g) {
+    InterfaceComponent& ic = plan.components[g];
+    const Cut& cut = in.tree.cuts[ic.cut];
+    std::vector<Connector> mine;
+    for (int k : comp_site_ids[g]) {
+      if (!chosen_of[k]) continue;
+      Connector c;
+      c.cut = ic.cut;
+      c.component = g;
+      c.position = problem.sites[k].position;
+      c.radius = ic.radius;
+      c.type = spec.type;
+      c.parts[0] = ic.parts[0];
+      c.parts[1] = ic.parts[1];
+      c.axis = cut.plane.normal;
+      mine.push_back(c);
+    }
+    if (mine.empty()) {
+      if (ic.problem.empty())
+        ic.problem = "every feasible site interferes with a connector of another cut";
+      continue;
+    }
+    ic.connectors = int(mine.size());
+    ic.type = spec.type;
+    if (spec.type == ConnectorType::prism) {
+      // Pegs on the part with more cut faces first (it keeps a flat face for the bed; an end
+      // piece's only flat face is its cut), then the smaller (more room left in the printer);
+      // else the other; else dowels: both faces stay flat and nothing grows.
+      const Part* p0 = by_id[ic.parts[0]];
+      const Part* p1 = by_id[ic.parts[1]];
+      const bool first_neg = p0->bounds.size() != p1->bounds.size()
+                                 ? p0->bounds.size() > p1->bounds.size()
+                                 : p0->volume <= p1->volume;
+      bool placed = false;
+      for (int attempt = 0; attempt < 2 && !placed; ++attempt) {
+        const bool male_neg = (attempt == 0) == first_neg;
+        const Part* male = male_neg ? p0 : p1;
+        std::vector<Vec3> pts = tips[male->id];
+        std::vector<Connector> trial = mine;
+        for (Connector& c : trial) {
+          if (!male_neg) {
+            c.axis = cut.plane.normal * -1.0;
+            std::swap(c.parts[0], c.parts[1]);
+          }
+          c.male_part = c.parts[0];
+          c.female_part = c.parts[1];
+          c.spin = frame_on_normal(c.axis).axis[1];
+          for (const Vec3& t : peg_tip_points(c, spec)) pts.push_back(t);
+        }
+        if (fits_with(in, *male, pts)) {
+          tips[male->id] = pts;
+          mine = trial;
+          placed = true;
+        }
+      }
+      if (!placed) {
+        ic.type = ConnectorType::dowel;
+        for (Connector& c : mine) c.type = ConnectorType::dowel;
+      }
+    }
+    for (Connector& c : mine)
+      if (c.type == ConnectorType::dowel) c.spin = frame_on_normal(c.axis).axis[1];
+    plan.connectors.insert(plan.connectors.end(), mine.begin(), mine.end());
+  }
+  return plan;
+}
+
+}  // namespace chopper

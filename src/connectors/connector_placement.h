@@ -1,0 +1,52 @@
+/// @file connector_placement.h
+/// @brief Connectors for a finished BSP tree: every cut's cross-section is sampled on the search
+/// grid and split into interface components (4-connected pixels between the same two parts);
+/// a site is feasible where the pocket, its walls and its depth fit inside the solid on both
+/// sides, clear of the parts' other cuts; annealing picks the subset (eq. 10); prism pegs go on
+/// the side whose part still fits the printer with them, else the component falls back to dowels.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "annealing.h"
+#include "connector.h"
+#include "src/printer.h"
+#include "src/search/bsp_tree.h"
+#include "vdb_ops/sdf_grid.h"
+#include "vdb_ops/sdf_sampling.h"
+
+namespace chopper {
+
+struct InterfaceComponent {
+  int cut = 0;
+  int parts[2] = {-1, -1};  ///< part ids, [0] on the negative side of the cut plane
+  double area = 0;          ///< mm²
+  vdbops::Vec3 centroid;
+  double radius = 0;  ///< connector radius used (0: none fits)
+  int sites = 0;      ///< feasible candidate sites
+  int connectors = 0;
+  ConnectorType type = ConnectorType::none;
+  std::string problem;  ///< why it has no connector (empty when it has one)
+};
+
+struct ConnectorPlan {
+  std::vector<Connector> connectors;
+  std::vector<InterfaceComponent> components;
+  double energy = 0;
+  int interfering_pairs = 0;
+  int candidate_sites = 0;
+};
+
+struct PlacementInput {
+  const vdbops::SdfGrid& solid;         ///< interior-filled distance field (the search grid)
+  const vdbops::SolidSamples& samples;  ///< its samples (the parts' index sets refer to them)
+  const BspTree& tree;
+  PrinterBox printer;
+  bool rotate = true;
+};
+
+ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spec,
+                              const AnnealParams& anneal);
+
+}  // namespace chopper

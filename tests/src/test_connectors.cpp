@@ -1,0 +1,248 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "search_fixture.h"
+#include "src/connectors/annealing.h"
+#include "src/connectors/connector_placement.h"
+#include "src/connectors/connector_shapes.h"
+#include "src/labels/label_shape.h"
+#include "test_common.h"
+#include "vdb_ops/sdf_from_function.h"
+#include "vdb_ops/sdf_to_mesh.h"
+
+using namespace chopper;
+using vdbops::Vec3;
+
+namespace {
+
+double box_sdf(const Vec3& p, const Vec3& lo, const Vec3& hi) {
+  const Vec3 c = (lo + hi) * 0.5, e = (hi - lo) * 0.5;
+  const Vec3 q(std::abs(p.x - c.x) - e.x, std::abs(p.y - c.y) - e.y, std::abs(p.z - c.z) - e.z);
+  return vdbops::norm(vdbops::cwise_max(q, Vec3(0, 0, 0))) +
+         std::min(std::max({q.x, q.y, q.z}), 0.0);
+}
+
+vdbops::SdfGrid block(const Vec3& lo, const Vec3& hi, double h) {
+  vdbops::Box3 b;
+  b.add(lo - Vec3(1, 1, 1));
+  b.add(hi + Vec3(1, 1, 1));
+  return vdbops::sdf_from_function([&](const Vec3& p) { return box_sdf(p, lo, hi); }, b, h);
+}
+
+/// Where the level set crosses zero between @p inside and @p outside (bisection).
+double crossing(const vdbops::SdfGrid& g, const Vec3& inside, const Vec3& outside) {
+  Vec3 a = inside, b = outside;
+  for (int i = 0; i < 40; ++i) {
+    const Vec3 m = (a + b) * 0.5;
+    (g.sample(m) < 0 ? a : b) = m;
+  }
+  return vdbops::norm((a + b) * 0.5 - inside);
+}
+
+Connector upright(double r, const Vec3& at, const Vec3& axis) {
+  Connector c;
+  c.radius = r;
+  c.position = at;
+  c.axis = axis;
+  c.spin = Vec3(1, 0, 0);
+  c.parts[0] = c.male_part = 0;
+  c.parts[1] = c.female_part = 1;
+  return c;
+}
+
+AnnealSite site(double x, double y, int component, double radius = 4) {
+  AnnealSite s;
+  s.position = Vec3(x, y, 0);
+  s.a = Vec3(x, y, -8);
+  s.b = Vec3(x, y, 8);
+  s.radius = radius;
+  s.component = component;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("connectors: segment distance", "[connectors]") {
+  CHECK(segment_distance({0, 0, 0}, {10, 0, 0}, {5, 3, 0}, {5, 3, 10}) == Approx(3));
+  CHECK(segment_distance({0, 0, 0}, {10, 0, 0}, {13, 4, 0}, {20, 4, 0}) == Approx(5));
+  CHECK(segment_distance({0, 0, 0}, {0, 0, 0}, {0, 2, 0}, {0, 2, 0}) == Approx(2));
+  CHECK(segment_distance({0, 0, 0}, {10, 0, 0}, {0, 1, 0}, {10, 1, 0}) == Approx(1));  // parallel
+}
+
+TEST_CASE("connectors: eq. 10 by hand", "[connectors]") {
+  AnnealProblem p;
+  p.component_area = {10000};
+  p.coverage_radius = {coverage_radius(5, 10000)};
+  CHECK(p.coverage_radius[0] == Approx(50));  // min(20 × 5, 0.5 √10000)
+  p.sites = {site(0, 0, 0), site(60, 0, 0), site(3, 0, 0)};
+  const AnnealParams a;
+  const double one = 10000 / (M_PI * 2500);
+  CHECK(placement_energy(p, {0}, a) == Approx(one));
+  // Two at 60 mm: each covers π 50², they share 2π (50 − 30)².
+  const double covered = 2 * M_PI * 2500 - 2 * M_PI * 400;
+  CHECK(placement_energy(p, {0, 1}, a) == Approx(10000 / covered));
+  // Sites 3 mm apart with 4 mm footprints interfere: w_I dominates.
+  CHECK(placement_energy(p, {0, 2}, a) > 1e9);
+  // No connector: C / ε.
+  CHECK(placement_energy(p, {}, a) == Approx(10000 / 1e-5));
+}
+
+TEST_CASE("connectors: annealing covers every component without interference", "[connectors]") {
+  AnnealProblem p;
+  // Two components: a 100 × 100 grid of sites and a small one with two overlapping sites.
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) p.sites.push_back(site(5.0 * i, 5.0 * j, 0));
+  p.sites.push_back(site(300, 0, 1));
+  p.sites.push_back(site(302, 0, 1));
+  p.component_area = {10000, 100};
+  p.coverage_radius = {coverage_radius(3, 10000), coverage_radius(3, 100)};
+  AnnealParams a;
+  a.iterations = 60000;
+  const AnnealResult r = anneal_connectors(p, a);
+  CHECK(r.interfering_pairs == 0);
+  int in0 = 0, in1 = 0;
+  for (int k : r.chosen) (p.sites[k].component == 0 ? in0 : in1)++;
+  CHECK(in0 >= 2);  // a large section gets several, spread out
+  CHECK(in1 == 1);  // the two small sites interfere: exactly one
+  CHECK(r.energy == Approx(placement_energy(p, r.chosen, a)));
+  // Seeded: the same answer again; another seed still valid.
+  CHECK(anneal_connectors(p, a).chosen == r.chosen);
+  a.seed = 7;
+  CHECK(anneal_connectors(p, a).interfering_pairs == 0);
+}
+
+TEST_CASE("connectors: level-set CSG adds and removes exact volumes", "[connectors]") {
+  const double h = 0.25;
+  const vdbops::SdfGrid cube = block({0, 0, 0}, {30, 30, 30}, h);
+  const double v0 = cube.volume();
+  CHECK(v0 == Approx(27000).epsilon(0.005));
+  const Vec3 c(15, 15, 15);
+  vdbops::ShapeEdit hole{[c](const Vec3& p) { return vdbops::norm(p - c) - 8; }, {}, false};
+  hole.box.add(c - Vec3(8, 8, 8));
+  hole.box.add(c + Vec3(8, 8, 8));
+  const double sphere = 4.0 / 3 * M_PI * 512;
+  CHECK(vdbops::apply_shapes(cube, {hole}).volume() == Approx(v0 - sphere).epsilon(0.005));
+  // A peg on top adds its analytic volume.
+  ConnectorSpec spec;
+  const Connector peg = upright(4, {15, 15, 30}, {0, 0, 1});
+  const double with_peg = vdbops::apply_shapes(cube, {peg_edit(peg, spec)}).volume();
+  CHECK(with_peg - v0 == Approx(peg_volume(spec, 4)).epsilon(0.03));
+  // Its pocket in the top face removes the pocket's volume.
+  const Connector pocket = upright(4, {15, 15, 30}, {0, 0, -1});
+  const double with_pocket = vdbops::apply_shapes(cube, {pocket_edit(pocket, spec)}).volume();
+  CHECK(v0 - with_pocket == Approx(pocket_volume(spec, 4, ConnectorType::prism)).epsilon(0.03));
+}
+
+TEST_CASE("connectors: the clearance is kept at sub-voxel accuracy", "[connectors]") {
+  // Male peg and female pocket of the same connector: the gap between a peg flat and the pocket
+  // flat facing it is the clearance, radially and at the bottom, even on a coarse grid.
+  for (double h : {0.15, 0.5}) {
+    for (double clearance : {0.1, 0.3}) {
+      ConnectorSpec spec;
+      spec.clearance = clearance;
+      const double r = 4;
+      const vdbops::SdfGrid male =
+          vdbops::apply_shapes(block({7, 7, 12}, {23, 23, 20}, h),
+                               {peg_edit(upright(r, {15, 15, 20}, {0, 0, 1}), spec)});
+      const vdbops::SdfGrid female =
+          vdbops::apply_shapes(block({7, 7, 20}, {23, 23, 31}, h),
+                               {pocket_edit(upright(r, {15, 15, 20}, {0, 0, 1}), spec)});
+      // Flat normal of the first flat (between corners 0 and 1): angle 36°.
+      const Vec3 n(std::cos(M_PI / 5), std::sin(M_PI / 5), 0);
+      const Vec3 axis_mid(15, 15, 20 + 0.5 * spec.depth(r));
+      const double peg_flat = crossing(male, axis_mid, axis_mid + n * 10);
+      const double pocket_flat = 10 - crossing(female, axis_mid + n * 10, axis_mid);
+      INFO("h " << h << " clearance " << clearance);
+      CHECK(peg_flat == Approx(r * std::cos(M_PI / 5)).margin(0.05));
+      CHECK(pocket_flat - peg_flat == Approx(clearance).margin(0.05));
+      // Bottom: the pocket goes depth + clearance deep.
+      const Vec3 axis(15.5, 15.5, 0);
+      const double bottom = 30.5 - crossing(female, axis + Vec3(0, 0, 30.5), axis + Vec3(0, 0, 20));
+      CHECK(bottom == Approx(20 + spec.depth(r) + clearance).margin(0.05));
+    }
+  }
+}
+
+TEST_CASE("connectors: dowel pins are closed and of their analytic volume", "[connectors]") {
+  ConnectorSpec spec;
+  spec.type = ConnectorType::dowel;
+  const vdbops::TriangleMesh pin = pin_mesh(spec, 3, 0.15);
+  const vdbops::MeshTopology t = vdbops::analyze_topology(pin);
+  CHECK(t.closed_manifold_oriented());
+  CHECK(vdbops::signed_volume(pin) == Approx(pin_volume(spec, 3)).epsilon(0.02));
+  const vdbops::Box3 b = vdbops::bounds(pin);
+  CHECK(b.size().z == Approx(2 * spec.depth(3)).margin(0.1));
+  CHECK(b.size().x == Approx(6).margin(0.1));
+}
+
+TEST_CASE("connectors: a debossed label removes about stroke area × depth", "[connectors]") {
+  const vdbops::SdfGrid plate = block({0, 0, 0}, {60, 20, 5}, 0.1);
+  LabelPlacement at;
+  at.center = Vec3(30, 10, 5);
+  at.right = Vec3(1, 0, 0);
+  at.up = Vec3(0, 1, 0);
+  at.out = Vec3(0, 0, 1);
+  at.height = 8;
+  at.stroke = 1;
+  at.depth = 0.6;
+  // "1" is a 1 × 8 mm stem, a 2.26 mm diagonal and a 3.52 mm foot: about 13.8 mm² of ink.
+  const double removed =
+      plate.volume() - vdbops::apply_shapes(plate, {label_edit("1", at)}).volume();
+  CHECK(removed == Approx(13.8 * 0.6).epsilon(0.2));
+  at.emboss = true;
+  const double added = vdbops::apply_shapes(plate, {label_edit("1", at)}).volume() - plate.volume();
+  CHECK(added == Approx(13.8 * 0.6).epsilon(0.25));
+  CHECK(text_width("10", 8) > text_width("1", 8));
+  CHECK_THROWS(text_width("?", 8));
+}
+
+TEST_CASE("connectors: placed on a cut box, inside the solid, clear of the surface",
+          "[connectors]") {
+  // 160 long for a 100 mm printer: halves of 80 mm keep room for an 8 mm peg; at 180 the halves
+  // are 90 mm and a peg would push either over the printer, so the cut gets dowels.
+  const double length = GENERATE(160.0, 180.0);
+  test::Fixture f(test::box_mesh({0, 0, 0}, {length, 60, 60}), 2.0, "100x100x100");
+  const SearchResult found = beam_search(*f.ctx);
+  REQUIRE(found.best.cuts.size() == 1);
+  ConnectorSpec spec;
+  spec.radius = 4;
+  spec.clearance = 0.2;
+  AnnealParams a;
+  a.iterations = 50000;
+  const ConnectorPlan plan =
+      plan_connectors({f.grid, f.samples, found.best, f.ctx->params.printer, true}, spec, a);
+  REQUIRE(plan.components.size() == 1);
+  CHECK(plan.components[0].area == Approx(3600).epsilon(0.1));
+  CHECK(plan.components[0].problem.empty());
+  REQUIRE(plan.connectors.size() >= 2);  // a 60 × 60 face takes several
+  CHECK(plan.interfering_pairs == 0);
+  const auto& plane = found.best.cuts[0].plane;
+  for (const Connector& c : plan.connectors) {
+    CHECK(std::abs(plane.signed_distance(c.position)) < 1e-9);
+    CHECK(std::abs(vdbops::dot(c.axis, plane.normal)) == Approx(1));
+    if (length == 160) {
+      CHECK(c.type == ConnectorType::prism);
+      CHECK(c.male_part == c.parts[0]);
+    } else {
+      CHECK(c.type == ConnectorType::dowel);
+      CHECK(c.male_part == -1);
+    }
+    // The pocket and its wall stay inside the box.
+    for (double t : {0.0, spec.reach(c.radius)})
+      CHECK(f.grid.sample(c.position + c.axis * t) < -spec.footprint(c.radius) + 0.5);
+  }
+}
+
+TEST_CASE("connectors: a section too thin for any connector is reported", "[connectors]") {
+  // A 180 × 4 × 60 fin: the 4 mm section has no room for a 1.5 mm peg with 1.2 mm walls.
+  test::Fixture f(test::box_mesh({0, 0, 0}, {180, 4, 60}), 1.0, "100x100x100");
+  const SearchResult found = beam_search(*f.ctx);
+  REQUIRE(!found.best.cuts.empty());
+  const ConnectorPlan plan =
+      plan_connectors({f.grid, f.samples, found.best, f.ctx->params.printer, true}, ConnectorSpec{},
+                      AnnealParams{});
+  CHECK(plan.connectors.empty());
+  REQUIRE(!plan.components.empty());
+  CHECK(plan.components[0].problem.find("too thin") != std::string::npos);
+}
