@@ -14,7 +14,10 @@ add_library(chopper_core STATIC
   output_folder.cpp
   report.cpp
   print_placement.cpp
+  png_image.cpp
   preview_render.cpp
+  structure_analysis.cpp
+  stress_image.cpp
   search/candidate_normals.cpp
   search/obb.cpp
   search/objectives.cpp

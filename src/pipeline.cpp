@@ -16,6 +16,8 @@
 #include "print_placement.h"
 #include "search/beam_search.h"
 #include "search/symmetry.h"
+#include "stress_image.h"
+#include "structure_analysis.h"
 #include "vdb_ops/clip_by_planes.h"
 #include "vdb_ops/sdf_sampling.h"
 #include "vdb_ops/sdf_to_mesh.h"
@@ -71,6 +73,7 @@ TreeTerms tree_terms(const BspTree& t, const SearchContext& ctx) {
   r.fragility = t.terms.fragility;
   r.seam = t.terms.seam;
   r.symmetry = t.terms.symmetry;
+  r.structure = t.terms.structure;
   r.total = t.terms.total(ctx.params.weights);
   r.parts = int(t.leaves.size());
   return r;
@@ -129,6 +132,26 @@ void write_pins(const ConnectorPlan& plan, const ConnectorSpec& spec, double h,
     write_stl(out.path(pin.file), it->second);
     report.pins.push_back(pin);
   }
+}
+
+StructureReport structure_report(const StructureAnalysis& a, const RunOptions& opt) {
+  StructureReport r;
+  r.ran = true;
+  r.up = vdbops::normalized(*opt.up);
+  r.support = opt.support == fem::Support::plane ? "plane" : "lowest";
+  r.voxel_mm = a.fem_voxel;
+  r.voxels = a.fem_voxels;
+  r.dofs = a.fem.dofs;
+  r.levels = a.fem.levels;
+  r.iterations = a.fem.iterations;
+  r.residual = a.fem.residual;
+  r.converged = a.fem.converged;
+  r.seconds = a.fem.seconds;
+  r.fixed_nodes = a.fem.fixed_nodes;
+  r.unsupported_pieces = a.fem.unsupported_pieces;
+  r.max_displacement_mm = a.fem.max_displacement;
+  r.load_p95 = a.load_p95;
+  return r;
 }
 
 LoadedModel load_stage(const RunOptions& opt, RunReport& report) {
@@ -261,7 +284,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   if (samples.interior.empty())
     throw InputError(opt.input + ": the model is thinner than the search voxel " +
                      std::to_string(hs) + " mm; nothing to cut");
-  SearchContext ctx{search_grid, samples, penalty, 1.0, 1.0, sp, std::nullopt};
+  SearchContext ctx{search_grid, samples, penalty, 1.0, 1.0, sp, std::nullopt, {}, 0.0, 0.0};
   {
     StageTimer t(report, progress, "symmetry");
     if (const auto sym = detect_symmetry(search_grid, samples)) {
@@ -271,6 +294,32 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       report.symmetry_score = sym->score;
     }
   }
+  StructureAnalysis structure;
+  if (opt.up && opt.fem) {
+    StageTimer t(report, progress, "structure");
+    fem::FemSettings fs;
+    fs.material.young_modulus = material.young_mpa;
+    fs.material.poisson_ratio = material.poisson;
+    fs.material.density = material.density_g_cm3 * 1e-6;  // g/cm³ → kg/mm³
+    fs.up = Eigen::Vector3d(opt.up->x, opt.up->y, opt.up->z).normalized();
+    fs.support = opt.support;
+    structure = analyse_structure(samples, hs, fs, material, opt.fem_max_voxels);
+    if (!structure.fem.converged)
+      progress.warn("FEM did not converge (relative residual " + std::to_string(structure.fem.residual) +
+                    " after " + std::to_string(structure.fem.iterations) + " iterations); stresses are approximate");
+    if (structure.fem.unsupported_pieces > 0)
+      progress.warn(std::to_string(structure.fem.unsupported_pieces) +
+                    " piece(s) of the model touch no support; each is held at its own lowest points");
+    if (structure.load_p95 > 0) {
+      ctx.stress = structure.per_sample;
+      ctx.alpha_tension = 1.0 / (material.tensile_mpa * structure.load_p95);
+      ctx.alpha_shear = 1.0 / (material.shear_mpa * structure.load_p95);
+    }
+    report.structure = structure_report(structure, opt);
+  }
+  ctx.params.weights.structure =
+      opt.structure_weight >= 0 ? opt.structure_weight : (ctx.stress.empty() ? 0.0 : 0.25);
+  report.structure.weight = ctx.params.weights.structure;
   const BspTree root = root_tree(ctx);
   ctx.theta0 = root.leaves[0]->theta;
   ctx.d0 = root.leaves[0]->obb.size().x == 0 ? model.box.diagonal() : vdbops::norm(root.leaves[0]->obb.size());
@@ -288,7 +337,32 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   for (size_t k = 1; k < found.beam.size(); ++k) report.runner_ups.push_back(tree_terms(found.beam[k], ctx));
   for (const Cut& c : found.best.cuts)
     report.cuts.push_back({c.parent, c.negative_child, c.positive_child, c.plane.normal,
-                           c.plane.offset, c.area, c.components, c.seam, c.connector, {}, {}});
+                           c.plane.offset, c.area, c.components, c.seam, c.connector, {}, {},
+                           c.structure, {}});
+  if (!structure.per_sample.empty()) {
+    // Stress on each final cut, and the picture with the seams drawn in.
+    std::vector<char> on_seam(samples.interior.size(), 0);
+    for (size_t k = 0; k < found.best.cuts.size(); ++k) {
+      const Cut& c = found.best.cuts[k];
+      std::vector<uint32_t> on_cut;
+      for (const auto& leaf : found.best.leaves) {
+        if (std::none_of(leaf->bounds.begin(), leaf->bounds.end(), [&](const vdbops::HalfSpace& b) {
+              return b.plane.normal == c.plane.normal && b.plane.offset == c.plane.offset;
+            }))
+          continue;
+        for (uint32_t i : leaf->interior)
+          if (std::abs(c.plane.signed_distance(samples.interior[i].d())) < hs) on_cut.push_back(i);
+      }
+      for (uint32_t i : on_cut) on_seam[i] = 1;
+      const CutStress cs = cut_stress(structure.per_sample, on_cut, c.plane.normal, material);
+      report.cuts[k].stress = {true, cs.tension_mean, cs.tension_p95, cs.shear_mean, cs.shear_p95,
+                               cs.safety_factor};
+    }
+    std::vector<double> load(samples.interior.size());
+    for (size_t i = 0; i < load.size(); ++i)
+      load[i] = fem::utilisation(structure.per_sample[i], material.tensile_mpa, material.shear_mpa);
+    render_stress_image(samples, load, on_seam, *opt.up, hs, out.path("stress.png"));
+  }
 
   ConnectorPlan plan;
   {

@@ -3,6 +3,7 @@
 /// output folder. Each stage is a free function of values; run_pipeline composes them.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "printer.h"
@@ -10,6 +11,7 @@
 #include "report.h"
 #include "connectors/annealing.h"
 #include "connectors/connector.h"
+#include "fem/voxel_fem.h"
 #include "search/objectives.h"
 
 namespace chopper {
@@ -39,6 +41,12 @@ struct RunOptions {
   double connector_depth = 0;  ///< mm into each part; 0 = 2 × radius
   std::string material = "pla";
   AnnealParams anneal;
+  // structure (Section 3.2.3): the FEM runs when `up` is given, unless `fem` is false
+  std::optional<vdbops::Vec3> up;
+  bool fem = true;
+  fem::Support support = fem::Support::lowest;
+  size_t fem_max_voxels = 1000000;  ///< above this the FEM grid is coarsened 2× per axis
+  double structure_weight = -1;     ///< α_structure; < 0 = 0.25 with FEM, else 0
 };
 
 /// Runs the job and writes OUTDIR. @throws InputError for bad input, std::exception otherwise;

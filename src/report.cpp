@@ -77,7 +77,8 @@ void write_report(const std::string& path, const RunReport& r) {
     return nlohmann::json{{"parts", t.parts},       {"f_part", t.part},
                           {"f_util", t.util},       {"f_connector", t.connector},
                           {"f_fragility", t.fragility}, {"f_seam", t.seam},
-                          {"f_symmetry", t.symmetry},   {"total", t.total}};
+                          {"f_symmetry", t.symmetry},   {"f_structure", t.structure},
+                          {"total", t.total}};
   };
   nlohmann::json cuts = nlohmann::json::array();
   for (const auto& c : r.cuts) {
@@ -106,6 +107,14 @@ void write_report(const std::string& path, const RunReport& r) {
                     {"components", c.components},
                     {"seam", c.seam},
                     {"connector", c.connector},
+                    {"structure", c.structure},
+                    {"stress", c.stress.present
+                                   ? nlohmann::json{{"tension_mean_mpa", c.stress.tension_mean},
+                                                    {"tension_p95_mpa", c.stress.tension_p95},
+                                                    {"shear_mean_mpa", c.stress.shear_mean},
+                                                    {"shear_p95_mpa", c.stress.shear_p95},
+                                                    {"safety_factor", c.stress.safety_factor}}
+                                   : nlohmann::json(nullptr)},
                     {"interfaces", comps},
                     {"connectors", conns}});
   }
@@ -117,6 +126,24 @@ void write_report(const std::string& path, const RunReport& r) {
                     {"volume_mm3", p.volume_mm3},
                     {"cut", p.cut},
                     {"connector", p.connector}});
+  const auto& st = r.structure;
+  j["structure"] = st.ran ? nlohmann::json{{"up", vec(st.up)},
+                                           {"support", st.support},
+                                           {"weight", st.weight},
+                                           {"fem_voxel_mm", st.voxel_mm},
+                                           {"fem_voxels", st.voxels},
+                                           {"dofs", st.dofs},
+                                           {"multigrid_levels", st.levels},
+                                           {"cg_iterations", st.iterations},
+                                           {"relative_residual", st.residual},
+                                           {"converged", st.converged},
+                                           {"seconds", st.seconds},
+                                           {"fixed_nodes", st.fixed_nodes},
+                                           {"unsupported_pieces", st.unsupported_pieces},
+                                           {"max_displacement_mm", st.max_displacement_mm},
+                                           {"load_p95", st.load_p95},
+                                           {"image", "stress.png"}}
+                          : nlohmann::json(nullptr);
   j["connectors"] = {{"type", r.connector_type},
                      {"material", r.material},
                      {"radius_mm", r.connector_radius_mm},

@@ -44,6 +44,12 @@ struct ComponentReport {
   std::string problem;  ///< why it has none
 };
 
+struct CutStressReport {
+  bool present = false;
+  double tension_mean = 0, tension_p95 = 0, shear_mean = 0, shear_p95 = 0;  ///< MPa
+  double safety_factor = 0;
+};
+
 struct CutReport {
   int parent = 0, negative_child = 0, positive_child = 0;
   vdbops::Vec3 normal;
@@ -53,6 +59,19 @@ struct CutReport {
   double seam = 0, connector = 0;
   std::vector<ConnectorReport> connectors;
   std::vector<ComponentReport> interfaces;  ///< cross-section components between leaf pairs
+  double structure = 0;                     ///< eq. 5 summand (0 without FEM)
+  CutStressReport stress;
+};
+
+struct StructureReport {
+  bool ran = false;
+  vdbops::Vec3 up;
+  std::string support;
+  double voxel_mm = 0, load_p95 = 0, seconds = 0, residual = 0, max_displacement_mm = 0;
+  size_t voxels = 0, dofs = 0, fixed_nodes = 0;
+  int levels = 0, iterations = 0, unsupported_pieces = 0;
+  bool converged = false;
+  double weight = 0;
 };
 
 struct PinReport {
@@ -63,7 +82,8 @@ struct PinReport {
 };
 
 struct TreeTerms {
-  double part = 0, util = 0, connector = 0, fragility = 0, seam = 0, symmetry = 0, total = 0;
+  double part = 0, util = 0, connector = 0, fragility = 0, seam = 0, symmetry = 0, structure = 0,
+         total = 0;
   int parts = 0;
 };
 
@@ -113,6 +133,7 @@ struct RunReport {
   int interfering_pairs = 0;
   double pegs_volume_mm3 = 0, pockets_volume_mm3 = 0;  ///< exact, of the connector solids
   std::vector<PinReport> pins;
+  StructureReport structure;
 };
 
 /// @throws std::runtime_error when the file cannot be written.

@@ -17,6 +17,7 @@ add_executable(chopper_tests
   src/test_search.cpp
   src/test_connectors.cpp
   fem/test_hex_element.cpp
+  fem/test_voxel_fem.cpp
   e2e/test_cli.cpp
 )
 target_include_directories(chopper_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -31,7 +31,7 @@ struct Fixture {
     sp.fragility_tau = 9;
     ctx.reset(new SearchContext{grid, samples,
                                 std::vector<float>(samples.surface.points.size(), 1.f), 1.0, 1.0,
-                                sp, std::nullopt});
+                                sp, std::nullopt, {}, 0.0, 0.0});
     const BspTree root = root_tree(*ctx);
     ctx->theta0 = root.leaves[0]->theta;
     ctx->d0 = vdbops::norm(root.leaves[0]->obb.size());

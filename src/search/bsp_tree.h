@@ -30,6 +30,7 @@ struct Cut {
   vdbops::Plane plane;
   double seam = 0;       ///< ε(C), eq. 7
   double connector = 0;  ///< max over its components of max(A/a − T_c, 0), eq. 4
+  double structure = 0;  ///< mean structural load over the cross-section (eq. 5's summand)
   double area = 0;       ///< cross-section area, mm²
   int components = 0;
   std::vector<vdbops::Vec3> spread;  ///< cross-section centroid ± extent (for f_symmetry)

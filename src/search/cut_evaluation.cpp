@@ -23,6 +23,7 @@ double printer_volume(const PrinterBox& p) { return p.size.x * p.size.y * p.size
 struct TreeBase {
   std::vector<PartSummary> others;
   std::vector<double> seams, connectors;
+  double structure = 0;
 };
 
 TreeBase tree_base(const BspTree& tree, const Part& skip) {
@@ -32,6 +33,7 @@ TreeBase tree_base(const BspTree& tree, const Part& skip) {
   for (const auto& c : tree.cuts) {
     b.seams.push_back(c.seam);
     b.connectors.push_back(c.connector);
+    b.structure += c.structure;
   }
   return b;
 }
@@ -48,6 +50,7 @@ ObjectiveTerms cheap_terms(const SearchContext& ctx, const TreeBase& base, const
   t.seam = objective_seam(seams, parts, ctx.theta0);
   t.fragility = c.fragile ? kInfeasible : 0.0;
   t.connector = objective_connector(base.connectors);  // the new cut's term comes later
+  t.structure = base.structure + c.structure;
   return t;
 }
 
@@ -78,6 +81,11 @@ double plane_rms(const vdbops::Plane& a, const vdbops::Plane& b, const std::vect
 }
 
 }  // namespace
+
+double structural_load(const SearchContext& ctx, uint32_t sample, const Vec3& n) {
+  const fem::PlaneLoad l = fem::plane_load(ctx.stress[sample], Eigen::Vector3d(n.x, n.y, n.z));
+  return ctx.alpha_tension * l.tension + ctx.alpha_shear * l.shear;
+}
 
 std::shared_ptr<Part> make_part(const SearchContext& ctx, int id,
                                 std::vector<vdbops::HalfSpace> bounds,
@@ -149,7 +157,7 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
     const int nb = int((tmax - tmin) / h) + 2;
     auto bin_of = [&](double t) { return std::clamp(int((t - tmin) / h), 0, nb - 1); };
     const Frame frames[3] = {Frame{}, part.obb.frame, frame_on_normal(n)};
-    std::vector<double> count(nb, 0);
+    std::vector<double> count(nb, 0), load(ctx.stress.empty() ? 0 : nb, 0);
     std::vector<std::array<double, 18>> mm(nb);  // per frame axis: min, max
     for (auto& m : mm)
       for (int k = 0; k < 9; ++k) {
@@ -161,6 +169,7 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
       const double tn = vdbops::dot(n, p);
       const int b = bin_of(tn);
       count[b] += 1;
+      if (!load.empty()) load[b] += structural_load(ctx, part.interior[s], n);
       // World frame: the coordinates; part frame: precomputed; normal frame: t and two dots.
       const double proj[9] = {p.x,
                               p.y,
@@ -261,6 +270,9 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
       c.above = {side_theta(suf[b]), (vol_below[nb] - vol_below[b]) * ctx.samples.voxel_volume,
                  seam[k]};
       c.seam = seam[k];
+      // Eq. 5: the load averaged over the cross-section, from the two voxel slabs at the plane.
+      if (!load.empty() && count[b - 1] + count[b] > 0)
+        c.structure = (load[b - 1] + load[b]) / (count[b - 1] + count[b]);
       c.fragile = running > 0;
       c.terms = cheap_terms(ctx, base, c);
       c.lower_bound = c.terms.total(ctx.params.weights);
@@ -365,6 +377,7 @@ BspTree apply_cut(const SearchContext& ctx, const BspTree& tree, const Part& par
   cut.positive_child = halves[1]->id;
   cut.plane = c.plane;
   cut.seam = c.seam;
+  cut.structure = c.structure;
   const ConnectorFeasibility f = connector_feasibility(ctx, part, c.plane);
   cut.connector = f.value;
   cut.area = f.area;
@@ -385,6 +398,7 @@ BspTree apply_cut(const SearchContext& ctx, const BspTree& tree, const Part& par
                                            ctx.params.printer.size.z);
   t.terms.seam = objective_seam(seams, parts, ctx.theta0);
   t.terms.connector = objective_connector(conns);
+  t.terms.structure = tree.terms.structure + c.structure;
   t.terms.fragility = std::max(tree.terms.fragility, c.fragile ? kInfeasible : 0.0);
   t.score = t.terms.total(ctx.params.weights);
   return t;

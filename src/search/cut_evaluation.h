@@ -17,6 +17,7 @@ struct CutCandidate {
   vdbops::Plane plane;
   PartSummary below, above;  ///< below: n·x − d ≤ 0
   double seam = 0;           ///< ε of the new cut
+  double structure = 0;      ///< mean structural load on the new cut (0 without FEM)
   bool fragile = false;
   ObjectiveTerms terms;      ///< of the extended tree (connector filled in lazily)
   double lower_bound = 0;    ///< score without the connector term

@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "fem/voxel_fem.h"
 #include "objectives.h"
 #include "src/printer.h"
 #include "vdb_ops/sdf_grid.h"
@@ -38,6 +39,13 @@ struct SearchContext {
   double theta0 = 1;                      ///< Θ of the whole model
   SearchParams params;
   std::optional<vdbops::Plane> symmetry;  ///< the model's mirror plane, if it has one
+  /// Stress per interior sample (empty without FEM) and the weights of eq. 5 that turn a plane's
+  /// tension and shear into a unitless load: 1 / (strength × the model's 95th-percentile load).
+  std::vector<fem::Stress> stress;
+  double alpha_tension = 0, alpha_shear = 0;
 };
+
+/// Eq. 5's integrand at one interior sample for a plane of normal @p n.
+double structural_load(const SearchContext& ctx, uint32_t sample, const vdbops::Vec3& n);
 
 }  // namespace chopper

@@ -128,7 +128,8 @@ TEST_CASE("cli: bad input gives one line naming the problem, exit 2, no output f
     }
   }
   SECTION("bad connector options") {
-    for (const std::string o : {"--connector peg", "--clearance 5", "--material wood", "--connector-size -2"}) {
+    for (const std::string o : {"--connector peg", "--clearance 5", "--material wood", "--connector-size -2",
+                                "--up 0,0", "--up 0,0,0", "--support floor"}) {
       const auto r = test::run_chopper((dir / "ok.stl") + " --printer 200x200x200 " + o + " -o " + (dir / "out"));
       INFO(o << ": " << r.output);
       CHECK(r.exit_code == 2);
@@ -259,6 +260,49 @@ TEST_CASE("cli: fit-test writes a labelled clearance coupon", "[e2e]") {
   CHECK(bad.exit_code == 2);
   CHECK_THAT(bad.output, Catch::Contains("--clearances"));
   CHECK_FALSE(fs::exists(dir / "ft2"));
+}
+
+TEST_CASE("cli: with --up the FEM moves the cut off a thin, bent leg", "[e2e]") {
+  // A block standing on a thin leg at its edge: the leg bends under the block's weight. Without
+  // the stress the cheapest cut crosses the leg (the smallest seam); with it the cut leaves it.
+  test::TempDir dir;
+  vdbops::TriangleMesh m = test::box_mesh({0, 0, 0}, {60, 60, 10});
+  vdbops::append(m, test::box_mesh({0, 23, 10}, {14, 37, 82}));
+  vdbops::append(m, test::box_mesh({0, 0, 80}, {60, 60, 140}));
+  chopper::write_stl(dir / "figure.stl", m);
+  auto crosses_leg = [](const nlohmann::json& cut) {
+    const vdbops::Vec3 n(cut["normal"][0], cut["normal"][1], cut["normal"][2]);
+    const double d = cut["offset_mm"];
+    int below = 0;
+    for (int k = 0; k < 8; ++k) {
+      const vdbops::Vec3 p(k & 1 ? 14 : 0, k & 2 ? 37 : 23, k & 4 ? 78 : 12);
+      below += vdbops::dot(n, p) < d;
+    }
+    return below != 0 && below != 8;
+  };
+  for (const std::string mode : {"", "--up 0,0,1"}) {
+    const std::string out = dir / (mode.empty() ? "plain" : "fem");
+    const auto r = test::run_chopper((dir / "figure.stl") + " --printer 100x100x100 -q --search-voxels 100 " +
+                                     mode + " -o " + out);
+    INFO(mode << ": " << r.output);
+    REQUIRE(r.exit_code == 0);
+    const auto report = read_json(out + "/report.json");
+    const auto& cuts = report["tree"]["cuts"];
+    REQUIRE(cuts.size() == 1);
+    if (mode.empty()) {
+      CHECK(crosses_leg(cuts[0]));
+      CHECK(report["structure"].is_null());
+      CHECK_FALSE(fs::exists(out + "/stress.png"));
+    } else {
+      CHECK_FALSE(crosses_leg(cuts[0]));
+      const auto& st = report["structure"];
+      CHECK(st["converged"] == true);
+      CHECK(st["unsupported_pieces"] == 0);
+      CHECK(cuts[0]["stress"]["safety_factor"].get<double>() > 1);
+      CHECK(report["search"]["objective"]["f_structure"].get<double>() > 0);
+      CHECK(fs::file_size(out + "/stress.png") > 2000);
+    }
+  }
 }
 
 TEST_CASE("cli: the same run with 1 and 2 threads gives the same parts", "[e2e]") {

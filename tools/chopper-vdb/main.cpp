@@ -38,6 +38,26 @@ double parse_bytes(const std::string& text) {
   return v * mul;
 }
 
+vdbops::Vec3 parse_direction(const std::string& text, const std::string& option) {
+  double v[3];
+  size_t at = 0;
+  for (int k = 0; k < 3; ++k) {
+    const size_t end = k < 2 ? text.find(',', at) : text.size();
+    size_t used = 0;
+    try {
+      if (end == std::string::npos) throw std::invalid_argument("short");
+      v[k] = std::stod(text.substr(at, end - at), &used);
+      if (used != end - at || !std::isfinite(v[k])) throw std::invalid_argument("junk");
+    } catch (const std::exception&) {
+      throw chopper::InputError(option + " '" + text + "': expected a direction X,Y,Z, e.g. 0,0,1");
+    }
+    at = end + 1;
+  }
+  const vdbops::Vec3 d(v[0], v[1], v[2]);
+  if (!(vdbops::norm(d) > 1e-9)) throw chopper::InputError(option + " '" + text + "': the direction is zero");
+  return vdbops::normalized(d);
+}
+
 /// `chopper-vdb fit-test -o DIR`: the clearance calibration coupon.
 int fit_test_main(int argc, char** argv) {
   chopper::FitTestOptions opt;
@@ -110,7 +130,8 @@ namespace {
 
 int chop_main(int argc, char** argv) {
   chopper::RunOptions opt;
-  std::string printer, max_memory, max_file, connector;
+  std::string printer, max_memory, max_file, connector, up, support;
+  bool no_fem = false;
   bool quiet = false, no_rotate = false;
   po::options_description visible(
       "Usage: chopper-vdb INPUT --printer XxYxZ -o OUTDIR [options]\n\n"
@@ -161,6 +182,14 @@ int chop_main(int argc, char** argv) {
     ("w-fragility", po::value(&opt.weights.fragility)->default_value(1.0), "weight of f_fragility")
     ("w-seam", po::value(&opt.weights.seam)->default_value(0.1), "weight of f_seam")
     ("w-symmetry", po::value(&opt.weights.symmetry)->default_value(0.25), "weight of f_symmetry")
+    ("w-structure", po::value(&opt.structure_weight)->default_value(-1.0, "0.25 with --up"),
+       "weight of f_structure (the FEM stress on the cuts)")
+    ("up", po::value(&up), "X,Y,Z: the model's upright direction; runs the FEM under gravity along -up")
+    ("no-fem", po::bool_switch(&no_fem), "skip the stress analysis even with --up")
+    ("support", po::value(&support)->default_value("lowest"),
+       "FEM supports: lowest (lowest 5% of surface nodes, >= 20) or plane (all nodes at the lowest level)")
+    ("fem-max-voxels", po::value(&opt.fem_max_voxels)->default_value(1000000),
+       "FEM voxel budget; beyond it the FEM grid is coarsened 2x per axis")
     ("threads,j", po::value(&opt.threads)->default_value(0), "worker threads (0 = all cores)")
     ("force", po::bool_switch(&opt.overwrite), "replace OUTDIR if it exists")
     ("quiet,q", po::bool_switch(&quiet), "no progress output");
@@ -192,6 +221,12 @@ int chop_main(int argc, char** argv) {
     opt.printer = chopper::parse_printer(printer);
     opt.rotate = !no_rotate;
     opt.connector.type = chopper::parse_connector_type(connector);
+    if (!up.empty()) opt.up = parse_direction(up, "--up");
+    opt.fem = !no_fem;
+    if (support == "lowest") opt.support = fem::Support::lowest;
+    else if (support == "plane") opt.support = fem::Support::plane;
+    else throw chopper::InputError("--support '" + support + "': expected lowest or plane");
+    if (opt.fem_max_voxels < 1000) throw chopper::InputError("--fem-max-voxels must be at least 1000");
     chopper::material_preset(opt.material);  // validates the name before any work
     if (!(opt.connector.radius >= 0) || opt.connector.radius > 50)
       throw chopper::InputError("--connector-size must be between 0 (automatic) and 50 mm");
@@ -213,7 +248,8 @@ int chop_main(int argc, char** argv) {
       throw chopper::InputError("--search-voxels must be between 16 and 1024");
     if (!(opt.diversity >= 0)) throw chopper::InputError("--diversity must be >= 0");
     for (double w : {opt.weights.part, opt.weights.util, opt.weights.connector,
-                     opt.weights.fragility, opt.weights.seam, opt.weights.symmetry})
+                     opt.weights.fragility, opt.weights.seam, opt.weights.symmetry,
+                     std::max(0.0, opt.structure_weight)})
       if (!(w >= 0)) throw chopper::InputError("objective weights (--w-*) must be >= 0");
     if (!(opt.interior_band_mm >= 0)) throw chopper::InputError("--interior-band must be >= 0");
     if (!(opt.adaptivity >= 0 && opt.adaptivity <= 1))
