@@ -2,6 +2,7 @@
 add_library(chopper_fem STATIC
   hex_element.cpp
   voxel_fem.cpp
+  validation.cpp
 )
 add_library(chopper::fem ALIAS chopper_fem)
 target_include_directories(chopper_fem PUBLIC ${PROJECT_SOURCE_DIR})

@@ -13,7 +13,7 @@ namespace fem {
 struct Material {
   double young_modulus = 3.5e3;  ///< N/mm² (MPa); PLA
   double poisson_ratio = 0.36;
-  double density = 1.24e-6;      ///< kg/mm³; PLA
+  double density = 1.24e-6;  ///< kg/mm³; PLA
 };
 
 using ElementStiffness = Eigen::Matrix<double, 24, 24>;

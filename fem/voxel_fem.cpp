@@ -107,8 +107,14 @@ void compute_diagonal(Level& L) {
         L.inv_diag[3 * v + d] = diag[3 * v + d] > 0 ? 1.0 / diag[3 * v + d] : 0.0;
 }
 
-void smooth(const Level& L, const Vec& b, Vec& x, Vec& tmp, int sweeps) {
-  for (int s = 0; s < sweeps; ++s) {
+/// Damped Jacobi sweeps; from a zero guess the first sweep needs no product with K.
+void smooth(const Level& L, const Vec& b, Vec& x, Vec& tmp, int sweeps, bool zero_guess = false) {
+  int s = 0;
+  if (zero_guess && sweeps > 0) {
+    for (size_t i = 0; i < x.size(); ++i) x[i] = L.omega * L.inv_diag[i] * b[i];
+    s = 1;
+  }
+  for (; s < sweeps; ++s) {
     apply(L, x, tmp);
     for (size_t i = 0; i < x.size(); ++i) x[i] += L.omega * L.inv_diag[i] * (b[i] - tmp[i]);
   }
@@ -120,7 +126,7 @@ void choose_damping(Level& L) {
   Vec x(L.dofs()), y(L.dofs());
   for (size_t i = 0; i < x.size(); ++i) x[i] = L.inv_diag[i] > 0 ? 1.0 + double(i % 7) * 0.1 : 0.0;
   double lambda = 1;
-  for (int it = 0; it < 25; ++it) {
+  for (int it = 0; it < 12; ++it) {
     const double nx = std::sqrt(dot(x, x));
     if (!(nx > 0)) break;
     for (double& v : x) v /= nx;
@@ -220,13 +226,13 @@ void vcycle(const std::vector<std::unique_ptr<Level>>& levels, size_t l, const V
       for (size_t i = 0; i < free_dofs.size(); ++i) x[free_dofs[i]] = sol[i];
     } else {
       Vec tmp(L.dofs());
-      smooth(L, b, x, tmp, 30);
+      smooth(L, b, x, tmp, 30, true);
     }
     return;
   }
   const int sweeps = 2;
   Vec tmp(L.dofs());
-  smooth(L, b, x, tmp, sweeps);
+  smooth(L, b, x, tmp, sweeps, true);
   apply(L, x, tmp);
   const Level& C = *levels[l + 1];
   Vec rc(C.dofs(), 0.0);

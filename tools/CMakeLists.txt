@@ -5,3 +5,7 @@ target_link_libraries(chopper-vdb PRIVATE chopper::core Boost::program_options T
 
 add_executable(chopper-make-samples make-samples/main.cpp)
 target_link_libraries(chopper-make-samples PRIVATE chopper::core chopper_warnings)
+
+# Benchmarks that need C++ (the others are Python drivers of the real executable).
+add_executable(chopper-fem-bench bench/fem_bench.cpp)
+target_link_libraries(chopper-fem-bench PRIVATE chopper::core chopper_warnings)
