@@ -1,24 +1,27 @@
 #include "pipeline.h"
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
+
+#include <tbb/parallel_for.h>
 
 #include "connectors/connector_placement.h"
 #include "connectors/connector_shapes.h"
 #include "errors.h"
-#include "material.h"
 #include "io/mesh_writer.h"
+#include "material.h"
 #include "model_input.h"
 #include "output_folder.h"
-#include "resolution.h"
-#include "vdb_ops/mesh_to_sdf.h"
 #include "preview_render.h"
 #include "print_placement.h"
+#include "resolution.h"
 #include "search/beam_search.h"
 #include "search/symmetry.h"
 #include "stress_image.h"
 #include "structure_analysis.h"
 #include "vdb_ops/clip_by_planes.h"
+#include "vdb_ops/mesh_to_sdf.h"
 #include "vdb_ops/sdf_sampling.h"
 #include "vdb_ops/sdf_to_mesh.h"
 
@@ -90,16 +93,20 @@ int cut_index(const BspTree& t, const vdbops::HalfSpace& hs) {
 /// flat, slivers collapsed.
 vdbops::TriangleMesh remesh_part(const vdbops::SdfGrid& model,
                                  const std::vector<vdbops::HalfSpace>& bounds,
-                                 const std::vector<vdbops::ShapeEdit>& connectors, double adaptivity) {
+                                 const std::vector<vdbops::ShapeEdit>& connectors,
+                                 double adaptivity) {
   vdbops::SdfGrid part = vdbops::clip_by_planes(model, bounds);
   if (!connectors.empty()) part = vdbops::apply_shapes(part, connectors);
   vdbops::SdfToMeshParams mp;
   mp.adaptivity = adaptivity;
   vdbops::TriangleMesh mesh = vdbops::sdf_to_mesh(part, mp);
   const double h = model.voxel_size();
-  if (vdbops::snap_to_planes(mesh, model, bounds, 0.5 * h) > 0)
-    mesh = vdbops::collapse_short_edges(mesh, 1e-4 * h);
-  return mesh;
+  vdbops::snap_to_planes(mesh, model, bounds, 0.5 * h);
+  // Marching cubes and the snap leave a few near-coincident points and micron slivers; the
+  // threshold is 100 × above the one the closedness check counts as degenerate.
+  mesh = vdbops::collapse_short_edges(mesh, 1e-3 * h);
+  const double diag = vdbops::bounds(mesh).diagonal();
+  return vdbops::remove_degenerate_faces(mesh, 1e-12 * diag * diag);
 }
 
 /// Dowel pins: one print-ready file each, standing on the bed at the printer's corner.
@@ -110,7 +117,8 @@ void write_pins(const ConnectorPlan& plan, const ConnectorSpec& spec, double h,
   for (const Connector& c : plan.connectors) {
     const int index = per_cut[c.cut]++;
     if (c.type != ConnectorType::dowel) continue;
-    auto it = std::find_if(made.begin(), made.end(), [&](const auto& m) { return m.first == c.radius; });
+    auto it =
+        std::find_if(made.begin(), made.end(), [&](const auto& m) { return m.first == c.radius; });
     if (it == made.end()) {
       // Pins are small: mesh them at a fifth of their radius at least, whatever the model's voxel.
       vdbops::TriangleMesh m = pin_mesh(spec, c.radius, std::min(h, 0.2 * c.radius));
@@ -121,7 +129,8 @@ void write_pins(const ConnectorPlan& plan, const ConnectorSpec& spec, double h,
     }
     const vdbops::Box3 b = vdbops::bounds(it->second);
     if (!fits_printer(b.size(), printer, false))
-      throw InputError("a dowel pin (" + std::to_string(b.size().z) + " mm long) does not fit the printer");
+      throw InputError("a dowel pin (" + std::to_string(b.size().z) +
+                       " mm long) does not fit the printer");
     PinReport pin;
     pin.file = "parts/" + numbered("pin", report.pins.size());
     pin.radius_mm = c.radius;
@@ -305,11 +314,14 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     fs.support = opt.support;
     structure = analyse_structure(samples, hs, fs, material, opt.fem_max_voxels);
     if (!structure.fem.converged)
-      progress.warn("FEM did not converge (relative residual " + std::to_string(structure.fem.residual) +
-                    " after " + std::to_string(structure.fem.iterations) + " iterations); stresses are approximate");
+      progress.warn("FEM did not converge (relative residual " +
+                    std::to_string(structure.fem.residual) + " after " +
+                    std::to_string(structure.fem.iterations) +
+                    " iterations); stresses are approximate");
     if (structure.fem.unsupported_pieces > 0)
-      progress.warn(std::to_string(structure.fem.unsupported_pieces) +
-                    " piece(s) of the model touch no support; each is held at its own lowest points");
+      progress.warn(
+          std::to_string(structure.fem.unsupported_pieces) +
+          " piece(s) of the model touch no support; each is held at its own lowest points");
     if (structure.load_p95 > 0) {
       ctx.stress = structure.per_sample;
       ctx.alpha_tension = 1.0 / (material.tensile_mpa * structure.load_p95);
@@ -322,7 +334,8 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   report.structure.weight = ctx.params.weights.structure;
   const BspTree root = root_tree(ctx);
   ctx.theta0 = root.leaves[0]->theta;
-  ctx.d0 = root.leaves[0]->obb.size().x == 0 ? model.box.diagonal() : vdbops::norm(root.leaves[0]->obb.size());
+  ctx.d0 = root.leaves[0]->obb.size().x == 0 ? model.box.diagonal()
+                                             : vdbops::norm(root.leaves[0]->obb.size());
   report.theta0 = ctx.theta0;
   report.occupied_grid_cells = occupied_cells(samples, model.box, opt.printer);
   SearchResult found;
@@ -334,11 +347,22 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   report.candidates = found.stats.candidates;
   report.connector_evaluations = found.stats.connector_evaluations;
   report.objective = tree_terms(found.best, ctx);
-  for (size_t k = 1; k < found.beam.size(); ++k) report.runner_ups.push_back(tree_terms(found.beam[k], ctx));
+  for (size_t k = 1; k < found.beam.size(); ++k)
+    report.runner_ups.push_back(tree_terms(found.beam[k], ctx));
   for (const Cut& c : found.best.cuts)
-    report.cuts.push_back({c.parent, c.negative_child, c.positive_child, c.plane.normal,
-                           c.plane.offset, c.area, c.components, c.seam, c.connector, {}, {},
-                           c.structure, {}});
+    report.cuts.push_back({c.parent,
+                           c.negative_child,
+                           c.positive_child,
+                           c.plane.normal,
+                           c.plane.offset,
+                           c.area,
+                           c.components,
+                           c.seam,
+                           c.connector,
+                           {},
+                           {},
+                           c.structure,
+                           {}});
   if (!structure.per_sample.empty()) {
     // Stress on each final cut, and the picture with the seams drawn in.
     std::vector<char> on_seam(samples.interior.size(), 0);
@@ -355,8 +379,8 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       }
       for (uint32_t i : on_cut) on_seam[i] = 1;
       const CutStress cs = cut_stress(structure.per_sample, on_cut, c.plane.normal, material);
-      report.cuts[k].stress = {true, cs.tension_mean, cs.tension_p95, cs.shear_mean, cs.shear_p95,
-                               cs.safety_factor};
+      report.cuts[k].stress = {true,          cs.tension_mean, cs.tension_p95,
+                               cs.shear_mean, cs.shear_p95,    cs.safety_factor};
     }
     std::vector<double> load(samples.interior.size());
     for (size_t i = 0; i < load.size(); ++i)
@@ -375,7 +399,8 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   report.interfering_pairs = plan.interfering_pairs;
   report.connector_count = int(plan.connectors.size());
   for (const InterfaceComponent& g : plan.components) {
-    report.cuts[g.cut].interfaces.push_back({{g.parts[0], g.parts[1]}, g.area, g.connectors, g.problem});
+    report.cuts[g.cut].interfaces.push_back(
+        {{g.parts[0], g.parts[1]}, g.area, g.connectors, g.problem});
     if (g.connectors == 0) {
       ++report.components_without_connector;
       if (spec.type != ConnectorType::none)
@@ -385,9 +410,15 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     }
   }
   for (const Connector& c : plan.connectors) {
-    report.cuts[c.cut].connectors.push_back({connector_type_name(c.type), c.position, c.axis,
-                                             c.radius, spec.depth(c.radius), spec.clearance,
-                                             {c.parts[0], c.parts[1]}, c.male_part, c.component});
+    report.cuts[c.cut].connectors.push_back({connector_type_name(c.type),
+                                             c.position,
+                                             c.axis,
+                                             c.radius,
+                                             spec.depth(c.radius),
+                                             spec.clearance,
+                                             {c.parts[0], c.parts[1]},
+                                             c.male_part,
+                                             c.component});
     if (c.type == ConnectorType::prism) report.pegs_volume_mm3 += peg_volume(spec, c.radius);
     report.pockets_volume_mm3 += pocket_volume(spec, c.radius, c.type);
   }
@@ -398,13 +429,42 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     out.make_dir("parts");
     out.make_dir("assembled");
     std::vector<std::shared_ptr<const Part>> leaves = found.best.leaves;
-    std::sort(leaves.begin(), leaves.end(), [](const auto& a, const auto& b) { return a->id < b->id; });
+    std::sort(leaves.begin(), leaves.end(),
+              [](const auto& a, const auto& b) { return a->id < b->id; });
+    // Leaves are independent: remeshed, checked and placed in parallel, written in order.
+    struct Finished {
+      vdbops::TriangleMesh mesh, printable;
+      vdbops::MeshTopology topo;
+      Placement place;
+    };
+    std::vector<Finished> done(leaves.size());
+    std::atomic<size_t> finished{0};
+    tbb::parallel_for(size_t(0), leaves.size(), [&](size_t k) {
+      const Part& leaf = *leaves[k];
+      Finished& f = done[k];
+      f.mesh = remesh_part(sdf, leaf.bounds, connector_edits(plan.connectors, spec, leaf.id),
+                           opt.adaptivity);
+      progress.update(double(++finished) / double(leaves.size()));
+      if (f.mesh.triangles.empty()) return;  // a sliver below the output resolution
+      f.topo = vdbops::analyze_topology(f.mesh);
+      if (!f.topo.closed_manifold_oriented() || f.topo.signed_volume <= 0) return;
+      std::vector<double> areas = cut_face_areas(f.mesh, leaf.bounds, 1e-3 * res.voxel_size);
+      // A face carrying pegs cannot go down on the bed.
+      for (const Connector& c : plan.connectors)
+        if (c.male_part == leaf.id)
+          for (size_t b = 0; b < leaf.bounds.size(); ++b)
+            if (std::abs(std::abs(vdbops::dot(leaf.bounds[b].plane.normal, c.axis)) - 1) < 1e-12 &&
+                std::abs(leaf.bounds[b].plane.signed_distance(c.position)) < 1e-6)
+              areas[b] = 0;
+      f.place = place_for_print(f.mesh, leaf.bounds, areas, opt.printer, opt.rotate,
+                                &leaf.obb.frame.axis);
+      f.printable = transformed(f.mesh, f.place);
+    });
     for (size_t k = 0; k < leaves.size(); ++k) {
       const Part& leaf = *leaves[k];
-      vdbops::TriangleMesh mesh =
-          remesh_part(sdf, leaf.bounds, connector_edits(plan.connectors, spec, leaf.id), opt.adaptivity);
-      if (mesh.triangles.empty()) continue;  // a sliver below the output resolution
-      const vdbops::MeshTopology topo = vdbops::analyze_topology(mesh);
+      Finished& f = done[k];
+      if (f.mesh.triangles.empty()) continue;
+      const vdbops::MeshTopology& topo = f.topo;
       if (!topo.closed_manifold_oriented() || topo.signed_volume <= 0)
         throw std::runtime_error("internal error: part " + std::to_string(k) +
                                  " is not closed, manifold and outward-oriented (" +
@@ -413,42 +473,31 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
                                  std::to_string(topo.nonmanifold_vertices) + " pinched vertices, " +
                                  std::to_string(topo.inconsistent_edges) + " flipped edges, " +
                                  std::to_string(topo.degenerate_faces) + " degenerate faces)");
-      std::vector<double> areas = cut_face_areas(mesh, leaf.bounds, 1e-3 * res.voxel_size);
-      // A face carrying pegs cannot go down on the bed.
-      for (const Connector& c : plan.connectors)
-        if (c.male_part == leaf.id)
-          for (size_t b = 0; b < leaf.bounds.size(); ++b)
-            if (std::abs(std::abs(vdbops::dot(leaf.bounds[b].plane.normal, c.axis)) - 1) < 1e-12 &&
-                std::abs(leaf.bounds[b].plane.signed_distance(c.position)) < 1e-6)
-              areas[b] = 0;
-      const Placement place =
-          place_for_print(mesh, leaf.bounds, areas, opt.printer, opt.rotate, &leaf.obb.frame.axis);
       PartReport pr;
       pr.id = leaf.id;
       const std::string name = numbered("part", report.parts.size());
       pr.file = "parts/" + name;
       pr.assembled_file = "assembled/" + name;
-      const vdbops::TriangleMesh printable = transformed(mesh, place);
-      write_stl(out.path(pr.file), printable);
+      write_stl(out.path(pr.file), f.printable);
       RenderView thumb;
       thumb.width = thumb.height = 360;
       thumb.first_colour = report.parts.size();
       pr.thumbnail = "parts/" + numbered("part", report.parts.size()).replace(7, 4, ".png");
-      render_preview({printable}, out.path(pr.thumbnail), thumb);
-      write_stl(out.path(pr.assembled_file), mesh);
+      render_preview({f.printable}, out.path(pr.thumbnail), thumb);
+      write_stl(out.path(pr.assembled_file), f.mesh);
       pr.volume_mm3 = topo.signed_volume;
-      pr.box = vdbops::bounds(mesh);
-      pr.print_size = place.print_size;
-      pr.rotation = place.rows;
-      pr.translation = place.translation;
-      pr.face_down_cut = place.face_down < 0 ? -1 : cut_index(found.best, leaf.bounds[place.face_down]);
-      pr.fits = place.fits;
-      pr.triangles = mesh.triangles.size();
+      pr.box = vdbops::bounds(f.mesh);
+      pr.print_size = f.place.print_size;
+      pr.rotation = f.place.rows;
+      pr.translation = f.place.translation;
+      pr.face_down_cut =
+          f.place.face_down < 0 ? -1 : cut_index(found.best, leaf.bounds[f.place.face_down]);
+      pr.fits = f.place.fits;
+      pr.triangles = f.mesh.triangles.size();
       pr.closed_manifold = true;
       report.parts_volume_mm3 += pr.volume_mm3;
       report.parts.push_back(pr);
-      assembled.push_back(std::move(mesh));
-      progress.update(double(k + 1) / double(leaves.size()));
+      assembled.push_back(std::move(f.mesh));
     }
     write_pins(plan, spec, res.voxel_size, opt.printer, out, report);
   }

@@ -82,6 +82,36 @@ TriangleMesh collapse_short_edges(const TriangleMesh& mesh, double eps) {
   return weld_exact(merged);
 }
 
+TriangleMesh remove_degenerate_faces(const TriangleMesh& mesh, double area_eps) {
+  TriangleMesh w = weld_exact(mesh);
+  for (int round = 0; round < 8; ++round) {
+    UnionFind uf(w.vertices.size());
+    bool any = false;
+    for (const auto& t : w.triangles) {
+      const Vec3 &a = w.vertices[t[0]], &b = w.vertices[t[1]], &c = w.vertices[t[2]];
+      if (norm(cross(b - a, c - a)) > area_eps) continue;
+      int shortest = 0;
+      double len = 1e300;
+      for (int i = 0; i < 3; ++i) {
+        const double l = norm(w.vertices[t[i]] - w.vertices[t[(i + 1) % 3]]);
+        if (l < len) {
+          len = l;
+          shortest = i;
+        }
+      }
+      uf.unite(t[shortest], t[(shortest + 1) % 3]);
+      any = true;
+    }
+    if (!any) break;
+    TriangleMesh merged;
+    merged.vertices = w.vertices;
+    for (const auto& t : w.triangles)
+      merged.triangles.push_back({uf.find(t[0]), uf.find(t[1]), uf.find(t[2])});
+    w = weld_exact(merged);
+  }
+  return w;
+}
+
 MeshTopology analyze_topology(const TriangleMesh& mesh) {
   MeshTopology topo;
   topo.triangles = mesh.triangles.size();
@@ -137,9 +167,12 @@ MeshTopology analyze_topology(const TriangleMesh& mesh) {
     size_t j = i;
     while (j < edges.size() && edges[j].key == edges[i].key) ++j;
     const size_t n = j - i;
-    if (n == 1) ++topo.boundary_edges;
-    else if (n > 2) ++topo.nonmanifold_edges;
-    else if (edges[i].forward == edges[i + 1].forward) ++topo.inconsistent_edges;
+    if (n == 1)
+      ++topo.boundary_edges;
+    else if (n > 2)
+      ++topo.nonmanifold_edges;
+    else if (edges[i].forward == edges[i + 1].forward)
+      ++topo.inconsistent_edges;
     i = j;
   }
 
@@ -309,4 +342,3 @@ std::vector<std::array<uint32_t, 2>> open_edges(const TriangleMesh& welded) {
 }
 
 }  // namespace vdbops
-

@@ -42,6 +42,11 @@ TriangleMesh weld_exact(const TriangleMesh& mesh);
 /// through a lattice point.
 TriangleMesh collapse_short_edges(const TriangleMesh& mesh, double eps);
 
+/// Collapse the shortest edge of every face whose area is at most @p area_eps (mm²), repeated
+/// until none is left (or a few rounds): marching-cubes output can hold micron-sized slivers that
+/// no single edge-length threshold catches.
+TriangleMesh remove_degenerate_faces(const TriangleMesh& mesh, double area_eps);
+
 }  // namespace vdbops
 
 namespace vdbops {

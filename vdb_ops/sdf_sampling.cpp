@@ -38,11 +38,13 @@ SolidSamples sample_solid(const SdfGrid& sdf) {
     if (it.isVoxelValue()) {
       const openvdb::Vec3d p = xf.indexToWorld(it.getCoord());
       out.interior.emplace_back(float(p.x()), float(p.y()), float(p.z()));
+      out.interior_phi.push_back(*it);
     } else {
       const openvdb::CoordBBox b = it.getBoundingBox();
       for (auto c = b.begin(); c; ++c) {
         const openvdb::Vec3d p = xf.indexToWorld(*c);
         out.interior.emplace_back(float(p.x()), float(p.y()), float(p.z()));
+        out.interior_phi.push_back(*it);
       }
     }
   }

@@ -27,6 +27,7 @@ struct SurfaceSamples {
 
 struct SolidSamples {
   std::vector<Vec3f> interior;  ///< centres of voxels with φ < 0
+  std::vector<float> interior_phi;  ///< φ at each interior centre (mm, < 0)
   double voxel_volume = 0;      ///< mm³ per interior sample
   SurfaceSamples surface;
 };

@@ -34,23 +34,34 @@ ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part&
   };
   const double r = ctx.params.connector_radius, depth = ctx.params.connector_depth;
   std::vector<char> inside(size_t(nu) * nv, 0), feasible(size_t(nu) * nv, 0);
+  // Distances sampled in two batches: the section, then the axis points of the deep pixels.
+  std::vector<Vec3> pts(inside.size());
   for (int j = 0; j < nv; ++j)
-    for (int i = 0; i < nu; ++i) {
-      const Vec3 p = at(i, j);
-      const double phi = ctx.grid.sample(p), b = bound(p);
-      if (phi >= 0 || b >= 0) continue;
-      inside[size_t(j) * nu + i] = 1;
-      if (phi > -r || b > -r) continue;
-      bool ok = true;
-      for (double k : {0.5 * depth, depth, -0.5 * depth, -depth}) {
-        const Vec3 q = p + plane.normal * k;
-        if (ctx.grid.sample(q) > -r || bound(q) > -r) {
-          ok = false;
-          break;
-        }
-      }
-      feasible[size_t(j) * nu + i] = ok;
+    for (int i = 0; i < nu; ++i) pts[size_t(j) * nu + i] = at(i, j);
+  const std::vector<double> phi = ctx.grid.sample(pts);
+  std::vector<size_t> deep;
+  std::vector<Vec3> axis;
+  const double offsets[4] = {0.5 * depth, depth, -0.5 * depth, -depth};
+  for (size_t c = 0; c < pts.size(); ++c) {
+    const double b = bound(pts[c]);
+    if (phi[c] >= 0 || b >= 0) continue;
+    inside[c] = 1;
+    if (phi[c] > -r || b > -r) continue;
+    // Distances are 1-Lipschitz: this deep, every axis point within the depth is deep enough.
+    if (phi[c] < -(r + depth) && b < -(r + depth)) {
+      feasible[c] = 1;
+      continue;
     }
+    deep.push_back(c);
+    for (double k : offsets) axis.push_back(pts[c] + plane.normal * k);
+  }
+  const std::vector<double> phi_axis = ctx.grid.sample(axis);
+  for (size_t d = 0; d < deep.size(); ++d) {
+    bool ok = true;
+    for (int k = 0; k < 4 && ok; ++k)
+      ok = phi_axis[4 * d + k] <= -r && bound(axis[4 * d + k]) <= -r;
+    feasible[deep[d]] = ok;
+  }
   // 4-connected components.
   std::vector<int> label(inside.size(), -1);
   std::vector<int> stack;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <unordered_map>
 
 #include <tbb/parallel_for.h>
 
@@ -17,7 +18,9 @@ using vdbops::Vec3;
 
 namespace {
 
-double printer_volume(const PrinterBox& p) { return p.size.x * p.size.y * p.size.z; }
+double printer_volume(const PrinterBox& p) {
+  return p.size.x * p.size.y * p.size.z;
+}
 
 /// Summaries of the tree's leaves other than @p skip, and its cuts' seams and connectors.
 struct TreeBase {
@@ -136,18 +139,35 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
   const double h = ctx.grid.voxel_size();
   const double spacing = std::max(ctx.params.plane_spacing, h);
   std::vector<std::vector<CutCandidate>> per_normal(normals.size());
+  // The extremes of either side in any direction lie on its boundary: the model surface or a
+  // cut face, whose rim is again on a surface. So the boxes need only the part's samples within
+  // two voxels of the surface or of one of its cuts; the volumes need them all.
+  std::vector<uint32_t> rim;
+  {
+    std::vector<char> on_rim(part.interior.size(), 0);
+    tbb::parallel_for(size_t(0), part.interior.size(), [&](size_t s) {
+      const uint32_t i = part.interior[s];
+      bool r = ctx.samples.interior_phi[i] > -2 * h;
+      for (const auto& hs : part.bounds) r = r || hs.distance(V[i].d()) > -2 * h;
+      on_rim[s] = r;
+    });
+    for (size_t s = 0; s < on_rim.size(); ++s)
+      if (on_rim[s]) rim.push_back(uint32_t(s));
+  }
+  std::vector<vdbops::Vec3f> positions(part.interior.size());
+  for (size_t s = 0; s < positions.size(); ++s) positions[s] = V[part.interior[s]];
   // Projections on the part's own box frame do not depend on the normal: once per part.
-  std::vector<double> part_proj(part.interior.size() * 3);
-  tbb::parallel_for(size_t(0), part.interior.size(), [&](size_t s) {
-    const Vec3 p = V[part.interior[s]].d();
-    for (int a = 0; a < 3; ++a) part_proj[3 * s + a] = vdbops::dot(part.obb.frame.axis[a], p);
+  std::vector<double> part_proj(rim.size() * 3);
+  tbb::parallel_for(size_t(0), rim.size(), [&](size_t r) {
+    const Vec3 p = V[part.interior[rim[r]]].d();
+    for (int a = 0; a < 3; ++a) part_proj[3 * r + a] = vdbops::dot(part.obb.frame.axis[a], p);
   });
 
   tbb::parallel_for(size_t(0), normals.size(), [&](size_t ni) {
     const Vec3 n = normals[ni];
     double tmin = 1e300, tmax = -1e300;
-    for (uint32_t i : part.interior) {
-      const double t = vdbops::dot(n, V[i].d());
+    for (uint32_t r : rim) {
+      const double t = vdbops::dot(n, V[part.interior[r]].d());
       tmin = std::min(tmin, t);
       tmax = std::max(tmax, t);
     }
@@ -155,7 +175,8 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
     // Fine bins of one voxel: volumes, and side boxes in three frames from the interior
     // voxels (they cover the cut face as well as the model surface).
     const int nb = int((tmax - tmin) / h) + 2;
-    auto bin_of = [&](double t) { return std::clamp(int((t - tmin) / h), 0, nb - 1); };
+    const double inv_bin = 1.0 / h;
+    auto bin_of = [&](double t) { return std::clamp(int((t - tmin) * inv_bin), 0, nb - 1); };
     const Frame frames[3] = {Frame{}, part.obb.frame, frame_on_normal(n)};
     std::vector<double> count(nb, 0), load(ctx.stress.empty() ? 0 : nb, 0);
     std::vector<std::array<double, 18>> mm(nb);  // per frame axis: min, max
@@ -164,19 +185,35 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
         m[2 * k] = 1e300;
         m[2 * k + 1] = -1e300;
       }
-    for (size_t s = 0; s < part.interior.size(); ++s) {
-      const Vec3 p = V[part.interior[s]].d();
+    {
+      // The hottest loop of the search: contiguous float positions, four interleaved counters
+      // (consecutive samples tend to hit the same bin), a multiply instead of a divide.
+      const float nx = float(n.x), ny = float(n.y), nz = float(n.z), t0 = float(tmin);
+      const float inv_h = float(1.0 / h);
+      std::vector<uint32_t> c4(4 * size_t(nb), 0);
+      const size_t m = positions.size();
+      for (size_t s = 0; s < m; ++s) {
+        const vdbops::Vec3f& p = positions[s];
+        const int b = std::clamp(int((nx * p.x + ny * p.y + nz * p.z - t0) * inv_h), 0, nb - 1);
+        ++c4[4 * size_t(b) + (s & 3)];
+      }
+      for (int b = 0; b < nb; ++b)
+        count[b] = c4[4 * b] + c4[4 * b + 1] + c4[4 * b + 2] + c4[4 * b + 3];
+      if (!load.empty())
+        for (uint32_t i : part.interior)
+          load[bin_of(vdbops::dot(n, V[i].d()))] += structural_load(ctx, i, n);
+    }
+    for (size_t r = 0; r < rim.size(); ++r) {
+      const Vec3 p = V[part.interior[rim[r]]].d();
       const double tn = vdbops::dot(n, p);
       const int b = bin_of(tn);
-      count[b] += 1;
-      if (!load.empty()) load[b] += structural_load(ctx, part.interior[s], n);
       // World frame: the coordinates; part frame: precomputed; normal frame: t and two dots.
       const double proj[9] = {p.x,
                               p.y,
                               p.z,
-                              part_proj[3 * s],
-                              part_proj[3 * s + 1],
-                              part_proj[3 * s + 2],
+                              part_proj[3 * r],
+                              part_proj[3 * r + 1],
+                              part_proj[3 * r + 2],
                               tn,
                               vdbops::dot(frames[2].axis[1], p),
                               vdbops::dot(frames[2].axis[2], p)};
@@ -239,10 +276,12 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
         const double s = c > 0 ? 1.0 : -1.0;
         const Vec3 dir = n * -s;
         const double run = 0.5 * h + vdbops::inside_run(ctx.grid, p + dir * (0.5 * h), dir,
-                                                       ctx.params.fragility_tau);
+                                                        ctx.params.fragility_tau);
         const double reach = std::min(run, ctx.params.fragility_tau);
-        if (s > 0) offset_range(t - reach, t - 0.5 * h, a, b);
-        else offset_range(t + 0.5 * h, t + reach, a, b);
+        if (s > 0)
+          offset_range(t - reach, t - 0.5 * h, a, b);
+        else
+          offset_range(t + 0.5 * h, t + reach, a, b);
         if (a <= b) {
           fragile[a] += 1;
           fragile[b + 1] -= 1;
@@ -252,15 +291,16 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
     // Slivers are never worth a part: both sides must hold at least 2 % of the smaller of the
     // part and a printer volume (the utilization term alone is too weak against the seam term
     // to stop them, as the paper warns).
-    const double min_side = 0.02 * std::min(part.volume, printer_volume(ctx.params.printer)) /
-                            ctx.samples.voxel_volume;
+    const double min_side =
+        0.02 * std::min(part.volume, printer_volume(ctx.params.printer)) / ctx.samples.voxel_volume;
     int running = 0;
     auto& out = per_normal[ni];
     for (int k = 0; k < k_count; ++k) {
       running += fragile[k];
       const double d = offsets[k];
       const int b = std::clamp(int((d - tmin) / h + 0.5), 1, nb - 1);
-      if (vol_below[b] < std::max(8.0, min_side) || vol_below[nb] - vol_below[b] < std::max(8.0, min_side))
+      if (vol_below[b] < std::max(8.0, min_side) ||
+          vol_below[nb] - vol_below[b] < std::max(8.0, min_side))
         continue;
       CutCandidate c;
       c.normal_index = int(ni);
@@ -301,6 +341,14 @@ std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& t
   const double threshold = ctx.params.diversity * ctx.params.printer.diagonal();
   const size_t b = size_t(std::max(1, ctx.params.beam_width));
 
+  // RMS distances between candidates, computed once per pair.
+  std::unordered_map<uint64_t, double> rms_cache;
+  auto rms = [&](size_t i, size_t j) {
+    const uint64_t key = uint64_t(std::min(i, j)) * cands.size() + std::max(i, j);
+    auto it = rms_cache.find(key);
+    if (it != rms_cache.end()) return it->second;
+    return rms_cache[key] = plane_rms(cands[i].plane, cands[j].plane, pts);
+  };
   std::vector<size_t> evaluated;  // indices into cands, in evaluation order
   auto diverse_top = [&]() {
     std::vector<size_t> idx(evaluated);
@@ -312,7 +360,7 @@ std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& t
     for (size_t i : idx) {
       bool different = true;
       for (size_t j : chosen)
-        if (plane_rms(cands[i].plane, cands[j].plane, pts) < threshold) {
+        if (rms(i, j) < threshold) {
           different = false;
           break;
         }
@@ -321,28 +369,43 @@ std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& t
     }
     return chosen;
   };
-  // Evaluate in ascending lower bound, a batch at a time (in parallel), until the b-th diverse
-  // full score is no worse than the next lower bound: nothing unevaluated can enter the top b.
-  size_t next = 0;
+  // A candidate cannot be chosen while a chosen one close to it scores no worse than its lower
+  // bound: the greedy diverse pick reaches that one first and then rejects this one.
+  auto blocked = [&](size_t i, const std::vector<size_t>& chosen) {
+    for (size_t j : chosen) {
+      const bool first = cands[j].score < cands[i].lower_bound ||
+                         (cands[j].score == cands[i].lower_bound && order_lb(cands[j], cands[i]));
+      if (first && rms(i, j) < threshold) return true;
+    }
+    return false;
+  };
+  // Evaluate unblocked candidates in ascending lower bound, a batch at a time (in parallel),
+  // until every unevaluated one either has a lower bound no better than the b-th diverse full
+  // score or is blocked: then nothing unevaluated can enter the top b (same as evaluating all).
   const size_t batch = 8;
   std::vector<size_t> chosen;
-  while (next < cands.size()) {
-    const size_t end = std::min(cands.size(), next + batch);
-    tbb::parallel_for(next, end, [&](size_t i) {
-      CutCandidate& c = cands[i];
+  size_t first_open = 0;  // candidates before it are all evaluated
+  while (true) {
+    const double bth = chosen.size() == b ? cands[chosen.back()].score : 1e300;
+    std::vector<size_t> todo;
+    while (first_open < cands.size() && cands[first_open].evaluated) ++first_open;
+    for (size_t i = first_open; i < cands.size() && todo.size() < batch; ++i) {
+      if (cands[i].evaluated) continue;
+      if (cands[i].lower_bound >= bth) break;
+      if (!blocked(i, chosen)) todo.push_back(i);
+    }
+    if (todo.empty()) break;
+    tbb::parallel_for(size_t(0), todo.size(), [&](size_t k) {
+      CutCandidate& c = cands[todo[k]];
       const ConnectorFeasibility f = connector_feasibility(ctx, part, c.plane);
       c.terms.connector = std::max(c.terms.connector, f.value);
       c.terms.symmetry = symmetry_term(ctx, tree, f.spread);
       c.score = c.terms.total(ctx.params.weights);
       c.evaluated = true;
     });
-    for (size_t i = next; i < end; ++i) evaluated.push_back(i);
-    if (connector_evaluations) *connector_evaluations += end - next;
-    next = end;
+    for (size_t i : todo) evaluated.push_back(i);
+    if (connector_evaluations) *connector_evaluations += todo.size();
     chosen = diverse_top();
-    if (chosen.size() == b && next < cands.size() &&
-        cands[chosen.back()].score <= cands[next].lower_bound)
-      break;
   }
   std::vector<CutCandidate> out;
   for (size_t i : chosen) out.push_back(cands[i]);
@@ -363,8 +426,9 @@ BspTree apply_cut(const SearchContext& ctx, const BspTree& tree, const Part& par
   for (int side = 0; side < 2; ++side) {
     std::vector<vdbops::HalfSpace> bounds = part.bounds;
     bounds.push_back({c.plane, side == 0 ? 1 : -1});
-    halves[side] = make_part(ctx, t.next_id++, std::move(bounds), std::move(vin[side]),
-                             std::move(sin[side]), {part.obb.frame, frame_on_normal(c.plane.normal)});
+    halves[side] =
+        make_part(ctx, t.next_id++, std::move(bounds), std::move(vin[side]), std::move(sin[side]),
+                  {part.obb.frame, frame_on_normal(c.plane.normal)});
     halves[side]->last_seam = c.seam;
   }
   for (const auto& p : tree.leaves)
@@ -394,8 +458,8 @@ BspTree apply_cut(const SearchContext& ctx, const BspTree& tree, const Part& par
     conns.push_back(k.connector);
   }
   t.terms.part = objective_part(parts, ctx.theta0);
-  t.terms.util = objective_util(parts, ctx.params.printer.size.x * ctx.params.printer.size.y *
-                                           ctx.params.printer.size.z);
+  t.terms.util = objective_util(
+      parts, ctx.params.printer.size.x * ctx.params.printer.size.y * ctx.params.printer.size.z);
   t.terms.seam = objective_seam(seams, parts, ctx.theta0);
   t.terms.connector = objective_connector(conns);
   t.terms.structure = tree.terms.structure + c.structure;

@@ -72,7 +72,8 @@ TEST_CASE("mesh_topology: defects are counted", "[vdb_ops]") {
   }
 }
 
-TEST_CASE("mesh_topology: orient_consistently repairs flipped faces and inverted shells", "[vdb_ops]") {
+TEST_CASE("mesh_topology: orient_consistently repairs flipped faces and inverted shells",
+          "[vdb_ops]") {
   auto sphere = test::flip_random_faces(test::icosphere(10, 3), 0.3, 7);
   CHECK(analyze_topology(sphere).inconsistent_edges > 0);
   const auto fixed = orient_consistently(weld_exact(sphere));
@@ -90,4 +91,20 @@ TEST_CASE("mesh_topology: open_edges finds the rim of a hole", "[vdb_ops]") {
   CHECK(open_edges(box).empty());
   box.triangles.pop_back();
   CHECK(open_edges(box).size() == 3);
+}
+
+TEST_CASE("mesh_topology: micron slivers are collapsed, the mesh stays closed", "[vdb_ops]") {
+  // An icosphere with one vertex moved to within 1e-11 mm of a neighbour: the two faces on that
+  // edge have (numerically) zero area, as marching cubes sometimes leaves.
+  vdbops::TriangleMesh m = test::icosphere(10, 3);
+  const auto& t = m.triangles[0];
+  m.vertices[t[1]] = m.vertices[t[0]] + (m.vertices[t[1]] - m.vertices[t[0]]) * 1e-12;
+  const vdbops::MeshTopology before = vdbops::analyze_topology(m);
+  CHECK(before.degenerate_faces == 2);
+  const vdbops::TriangleMesh fixed = vdbops::remove_degenerate_faces(m, 1e-9);
+  const vdbops::MeshTopology after = vdbops::analyze_topology(fixed);
+  CHECK(after.degenerate_faces == 0);
+  CHECK(after.closed_manifold_oriented());
+  CHECK(fixed.triangles.size() == m.triangles.size() - 2);
+  CHECK(after.signed_volume == Approx(before.signed_volume).epsilon(1e-6));
 }

@@ -42,14 +42,19 @@ def run(exe, path, printer, scale=1.0, extra=()):
 
 def row(name, tris, rep, wall, rss, err):
     if rep is None:
-        return f"| {name} | {tris} | FAILED: {err} | | | | | | |"
+        return f"| {name} | {tris} | FAILED: {err} | | | | | | | | |"
     s, t = rep["search"], rep["timings_s"]
     fits = all(p["fits_printer"] for p in rep["parts"])
-    stages = " / ".join(f"{t.get(k, 0):.1f}" for k in ["level set", "search grid", "search", "parts"])
-    vol = rep["search"]["parts_volume_mm3"] / rep["level_set"]["volume_mm3"]
+    stages = " / ".join(f"{t.get(k, 0):.1f}" for k in ["level set", "search grid", "search",
+                                                        "connectors", "parts"])
+    c = rep["connectors"]
+    # Parts carry pegs and pockets: compare the model with Σ parts − pegs + pockets.
+    vol = (rep["search"]["parts_volume_mm3"] - c["pegs_volume_mm3"] + c["pockets_volume_mm3"]) \
+        / rep["level_set"]["volume_mm3"]
+    missing = f", {c['interfaces_without_connector']} bare" if c["interfaces_without_connector"] else ""
     return (f"| {name} | {tris} | {len(rep['parts'])}{'' if fits else ' (NOT ALL FIT)'} | "
             f"{s['theta0']:.0f} | {s['occupied_grid_cells']} | {s['objective']['total']:.3f} | "
-            f"{stages} | {wall:.1f} | {rss:.0f} | {vol:.4f} |")
+            f"{c['count']}{missing} | {stages} | {wall:.1f} | {rss:.0f} | {vol:.4f} |")
 
 
 def main():
@@ -57,9 +62,10 @@ def main():
     ap.add_argument("--exe", default=os.path.join(ROOT, "build", "chopper-vdb"))
     ap.add_argument("--quick", action="store_true", help="fewer models, no beam study")
     a = ap.parse_args()
-    print("| model | triangles | parts | Θ0 | occupied grid cells | objective | "
-          "s: level set / search grid / search / parts | total s | peak RSS MB | Σ parts / model volume |")
-    print("| --- | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: |")
+    print("| model | triangles | parts | Θ0 | occupied grid cells | objective | connectors | "
+          "s: level set / search grid / search / connectors / parts | total s | peak RSS MB | "
+          "(Σ parts − pegs + pockets) / model volume |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: |")
     jobs = [(f"samples/{n}", os.path.join(ROOT, "samples", n), "150x150x150", None)
             for n in ["sculpture.stl", "scan_holes.obj", "assembly_nonmanifold.ply"]]
     if os.path.isdir(MODELS):
