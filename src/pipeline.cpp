@@ -101,12 +101,16 @@ vdbops::TriangleMesh remesh_part(const vdbops::SdfGrid& model,
   mp.adaptivity = adaptivity;
   vdbops::TriangleMesh mesh = vdbops::sdf_to_mesh(part, mp);
   const double h = model.voxel_size();
-  vdbops::snap_to_planes(mesh, model, bounds, 0.5 * h);
-  // Marching cubes and the snap leave a few near-coincident points and micron slivers; the
-  // threshold is 100 × above the one the closedness check counts as degenerate.
-  mesh = vdbops::collapse_short_edges(mesh, 1e-3 * h);
-  const double diag = vdbops::bounds(mesh).diagonal();
-  return vdbops::remove_degenerate_faces(mesh, 1e-12 * diag * diag);
+  if (vdbops::snap_to_planes(mesh, model, bounds, 0.5 * h) > 0)
+    mesh = vdbops::collapse_short_edges(mesh, 1e-4 * h);
+  // Marching cubes can leave micron slivers: collapse them when that keeps the mesh closed.
+  if (vdbops::analyze_topology(mesh).degenerate_faces > 0) {
+    const double diag = vdbops::bounds(mesh).diagonal();
+    vdbops::TriangleMesh fixed = vdbops::remove_degenerate_faces(mesh, 1e-12 * diag * diag);
+    const vdbops::MeshTopology t = vdbops::analyze_topology(fixed);
+    if (t.closed_manifold_oriented() && t.degenerate_faces == 0) mesh = std::move(fixed);
+  }
+  return mesh;
 }
 
 /// Dowel pins: one print-ready file each, standing on the bed at the printer's corner.

@@ -54,6 +54,19 @@ Placement finish(const std::vector<vdbops::Vec3f>& pts, const std::array<Vec3, 3
   return p;
 }
 
+/// The first in-plane angle (half-degree steps) about @p up at which the points fit the printer.
+Placement turned_to_fit(const std::vector<vdbops::Vec3f>& pts, const Vec3& x0, const Vec3& y0,
+                        const Vec3& up, const PrinterBox& printer) {
+  Placement p;
+  for (int step = 0; step < 360; ++step) {
+    const double ang = step * M_PI / 360.0;
+    const Vec3 x = x0 * std::cos(ang) + y0 * std::sin(ang);
+    p = finish(pts, {x, vdbops::cross(up, x), up}, printer);
+    if (p.fits) return p;
+  }
+  return p;
+}
+
 }  // namespace
 
 Placement place_for_print(const vdbops::TriangleMesh& mesh,
@@ -99,6 +112,12 @@ Placement place_for_print(const vdbops::TriangleMesh& mesh,
         return p;
       }
     }
+    // The smallest footprint does not fit the bed's shape: any angle that does (a long part
+    // across the diagonal).
+    if (Placement p = turned_to_fit(pts, f.axis[1], f.axis[2], -down, printer); p.fits) {
+      p.face_down = int(k);
+      return p;
+    }
   }
   // No face-down pose fits: a box frame (the search's, then the mesh's own minimum box) in
   // whichever axis order fits.
@@ -110,7 +129,8 @@ Placement place_for_print(const vdbops::TriangleMesh& mesh,
   bool have_fallback = false;
   for (const auto& axes : frames)
     for (const auto& pm : perms) {
-      const std::array<Vec3, 3> rows = {axes[pm[0]], axes[pm[1]], vdbops::cross(axes[pm[0]], axes[pm[1]])};
+      const std::array<Vec3, 3> rows = {axes[pm[0]], axes[pm[1]],
+                                        vdbops::cross(axes[pm[0]], axes[pm[1]])};
       Placement p = finish(pts, rows, printer);
       if (p.fits) return p;
       if (!have_fallback) {
@@ -118,6 +138,13 @@ Placement place_for_print(const vdbops::TriangleMesh& mesh,
         have_fallback = true;
       }
     }
+  // Turned about one of the box's axes standing up.
+  for (const auto& axes : frames)
+    for (int up = 0; up < 3; ++up)
+      if (Placement p =
+              turned_to_fit(pts, axes[(up + 1) % 3], axes[(up + 2) % 3], axes[up], printer);
+          p.fits)
+        return p;
   return fallback;
 }
 

@@ -43,13 +43,31 @@ double unit_scale(const std::string& units) {
   throw InputError("--units '" + units + "': expected mm, cm, m or in");
 }
 
+bool rectangle_fits_rotated(double a, double b, double A, double B) {
+  // Carver's condition by sweep: the a × b rectangle turned by θ needs a cosθ + b sinθ by
+  // a sinθ + b cosθ. Half-degree steps; the sweep is exact at 0° and 90°.
+  for (int step = 0; step <= 180; ++step) {
+    const double t = step * M_PI / 360.0, c = std::cos(t), s = std::sin(t);
+    if (a * c + b * s <= A && a * s + b * c <= B) return true;
+  }
+  return false;
+}
+
 bool fits_printer(const vdbops::Vec3& extent, const PrinterBox& printer, bool rotate) {
   for (const auto& perm : kPermutations) {
     if (extent[perm[0]] <= printer.size.x && extent[perm[1]] <= printer.size.y &&
         extent[perm[2]] <= printer.size.z)
       return true;
-    if (!rotate) break;
+    if (!rotate) return false;
   }
+  // Turned about one printer axis: a long thin part can lie across the bed's diagonal.
+  for (int k = 0; k < 3; ++k)         // the part's side that stays axis-aligned
+    for (int ax = 0; ax < 3; ++ax) {  // the printer axis it goes along
+      if (extent[k] > printer.size[ax]) continue;
+      const double a = extent[(k + 1) % 3], b = extent[(k + 2) % 3];
+      if (rectangle_fits_rotated(a, b, printer.size[(ax + 1) % 3], printer.size[(ax + 2) % 3]))
+        return true;
+    }
   return false;
 }
 
@@ -57,7 +75,8 @@ double tiling_count(const vdbops::Vec3& extent, const PrinterBox& printer, bool 
   double best = HUGE_VAL;
   for (const auto& perm : kPermutations) {
     double n = 1;
-    for (int k = 0; k < 3; ++k) n *= std::max(1.0, std::ceil(extent[perm[k]] / printer.size[k] - 1e-9));
+    for (int k = 0; k < 3; ++k)
+      n *= std::max(1.0, std::ceil(extent[perm[k]] / printer.size[k] - 1e-9));
     best = std::min(best, n);
     if (!rotate) break;
   }

@@ -19,8 +19,12 @@ PrinterBox parse_printer(const std::string& text, const std::string& option = "-
 /// Millimetres per unit for "mm", "cm", "m", "in". @throws InputError.
 double unit_scale(const std::string& units);
 
-/// Does a box of @p extent fit the printer, trying the 6 axis permutations when @p rotate?
+/// Does a box of @p extent fit the printer? With @p rotate: in any of the 6 axis orders, or
+/// turned about one printer axis (a bar across the bed's diagonal).
 bool fits_printer(const vdbops::Vec3& extent, const PrinterBox& printer, bool rotate);
+
+/// Does an a × b rectangle fit an A × B one at some angle?
+bool rectangle_fits_rotated(double a, double b, double A, double B);
 
 /// Number of printer boxes that tile @p extent in a regular grid (Θ of the paper), using the
 /// best axis permutation when @p rotate.

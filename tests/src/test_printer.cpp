@@ -21,7 +21,13 @@ TEST_CASE("printer: fit with and without rotation, tiling count", "[core]") {
   const PrinterBox p = parse_printer("100x50x30");
   CHECK(fits_printer({30, 100, 50}, p, true));
   CHECK_FALSE(fits_printer({30, 100, 50}, p, false));
-  CHECK_FALSE(fits_printer({101, 10, 10}, p, true));
+  // A bar longer than the printer lies across the bed's diagonal, as far as it reaches.
+  CHECK(fits_printer({101, 10, 10}, p, true));
+  CHECK_FALSE(fits_printer({101, 10, 10}, p, false));
+  CHECK_FALSE(fits_printer({120, 10, 10}, p, true));
+  CHECK(rectangle_fits_rotated(140, 1, 100, 100));  // the diagonal is 141.4
+  CHECK_FALSE(rectangle_fits_rotated(142, 1, 100, 100));
+  CHECK_FALSE(rectangle_fits_rotated(101, 60, 100, 100));
   CHECK(tiling_count({100, 50, 30}, p, true) == 1);
   CHECK(tiling_count({201, 50, 30}, p, false) == 3);
   CHECK(tiling_count({30, 50, 200}, p, true) == 2);  // 200 along x: two printer lengths
