@@ -32,6 +32,7 @@ add_library(chopper_core STATIC
   connectors/connector_placement.cpp
   labels/stroke_font.cpp
   labels/label_shape.cpp
+  labels/label_placement.cpp
   fit_test.cpp
   pipeline.cpp
 )

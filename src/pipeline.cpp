@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <map>
 
 #include <tbb/parallel_for.h>
 
@@ -10,6 +11,7 @@
 #include "connectors/connector_shapes.h"
 #include "errors.h"
 #include "io/mesh_writer.h"
+#include "labels/label_placement.h"
 #include "material.h"
 #include "model_input.h"
 #include "output_folder.h"
@@ -413,6 +415,19 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
                       ": no connector: " + g.problem);
     }
   }
+  // Parts are numbered by id order; every cut face gets "this-partner" debossed.
+  std::vector<std::shared_ptr<const Part>> leaves = found.best.leaves;
+  std::sort(leaves.begin(), leaves.end(),
+            [](const auto& a, const auto& b) { return a->id < b->id; });
+  std::map<int, int> number;
+  for (size_t k = 0; k < leaves.size(); ++k) number[leaves[k]->id] = int(k);
+  std::vector<PartLabel> labels;
+  if (opt.labels) {
+    LabelSettings ls;
+    ls.depth = opt.label_depth;
+    labels = place_labels(search_grid, samples, found.best, plan.connectors, spec, number, ls,
+                          &report.unlabelled_faces);
+  }
   for (const Connector& c : plan.connectors) {
     report.cuts[c.cut].connectors.push_back({connector_type_name(c.type),
                                              c.position,
@@ -432,9 +447,6 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     StageTimer t(report, progress, "parts");
     out.make_dir("parts");
     out.make_dir("assembled");
-    std::vector<std::shared_ptr<const Part>> leaves = found.best.leaves;
-    std::sort(leaves.begin(), leaves.end(),
-              [](const auto& a, const auto& b) { return a->id < b->id; });
     // Leaves are independent: remeshed, checked and placed in parallel, written in order.
     struct Finished {
       vdbops::TriangleMesh mesh, printable;
@@ -446,8 +458,10 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     tbb::parallel_for(size_t(0), leaves.size(), [&](size_t k) {
       const Part& leaf = *leaves[k];
       Finished& f = done[k];
-      f.mesh = remesh_part(sdf, leaf.bounds, connector_edits(plan.connectors, spec, leaf.id),
-                           opt.adaptivity);
+      std::vector<vdbops::ShapeEdit> edits = connector_edits(plan.connectors, spec, leaf.id);
+      for (const PartLabel& l : labels)
+        if (l.part == leaf.id) edits.push_back(label_edit(l.text, l.at));
+      f.mesh = remesh_part(sdf, leaf.bounds, edits, opt.adaptivity);
       progress.update(double(++finished) / double(leaves.size()));
       if (f.mesh.triangles.empty()) return;  // a sliver below the output resolution
       f.topo = vdbops::analyze_topology(f.mesh);
@@ -479,14 +493,17 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
                                  std::to_string(topo.degenerate_faces) + " degenerate faces)");
       PartReport pr;
       pr.id = leaf.id;
-      const std::string name = numbered("part", report.parts.size());
+      // File numbers are the label numbers (a sliver that meshed empty leaves a gap).
+      const std::string name = numbered("part", k);
+      for (const PartLabel& l : labels)
+        if (l.part == leaf.id) pr.labels.push_back({l.text, l.cut});
       pr.file = "parts/" + name;
       pr.assembled_file = "assembled/" + name;
       write_stl(out.path(pr.file), f.printable);
       RenderView thumb;
       thumb.width = thumb.height = 360;
-      thumb.first_colour = report.parts.size();
-      pr.thumbnail = "parts/" + numbered("part", report.parts.size()).replace(7, 4, ".png");
+      thumb.first_colour = k;
+      pr.thumbnail = "parts/" + numbered("part", k).replace(7, 4, ".png");
       render_preview({f.printable}, out.path(pr.thumbnail), thumb);
       write_stl(out.path(pr.assembled_file), f.mesh);
       pr.volume_mm3 = topo.signed_volume;

@@ -41,6 +41,8 @@ struct RunOptions {
   double connector_depth = 0;  ///< mm into each part; 0 = 2 × radius
   std::string material = "pla";
   AnnealParams anneal;
+  bool labels = true;           ///< deboss "N-M" on every cut face
+  double label_depth = 0.6;     ///< mm
   // structure (Section 3.2.3): the FEM runs when `up` is given, unless `fem` is false
   std::optional<vdbops::Vec3> up;
   bool fem = true;

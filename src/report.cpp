@@ -57,8 +57,11 @@ void write_report(const std::string& path, const RunReport& r) {
   timings["total"] = total;
   j["timings_s"] = timings;
   nlohmann::json parts = nlohmann::json::array();
-  for (const auto& p : r.parts)
+  for (const auto& p : r.parts) {
+    nlohmann::json labels = nlohmann::json::array();
+    for (const auto& [text, cut] : p.labels) labels.push_back({{"text", text}, {"cut", cut}});
     parts.push_back({{"id", p.id},
+                     {"labels", labels},
                      {"file", p.file},
                      {"assembled_file", p.assembled_file},
                      {"thumbnail", p.thumbnail},
@@ -72,7 +75,9 @@ void write_report(const std::string& path, const RunReport& r) {
                      {"fits_printer", p.fits},
                      {"triangles", p.triangles},
                      {"closed_manifold", p.closed_manifold}});
+  }
   j["parts"] = parts;
+  j["unlabelled_faces"] = r.unlabelled_faces;
   auto terms = [](const TreeTerms& t) {
     return nlohmann::json{{"parts", t.parts},       {"f_part", t.part},
                           {"f_util", t.util},       {"f_connector", t.connector},

@@ -17,6 +17,7 @@ struct PartReport {
   std::string file;            ///< print pose, relative to OUTDIR
   std::string assembled_file;  ///< model coordinates
   std::string thumbnail;       ///< PNG of the print pose
+  std::vector<std::pair<std::string, int>> labels;  ///< text, cut index
   double volume_mm3 = 0;
   vdbops::Box3 box;            ///< model coordinates
   vdbops::Vec3 print_size;     ///< mm, in the printer
@@ -133,6 +134,7 @@ struct RunReport {
   int interfering_pairs = 0;
   double pegs_volume_mm3 = 0, pockets_volume_mm3 = 0;  ///< exact, of the connector solids
   std::vector<PinReport> pins;
+  std::vector<std::string> unlabelled_faces;  ///< faces with no room for a label, and why
   StructureReport structure;
 };
 

@@ -27,7 +27,8 @@ std::string last_line(const std::string& s) {
   size_t end = s.find_last_not_of('\n');
   if (end == std::string::npos) return "";
   const size_t begin = s.rfind('\n', end);
-  return s.substr(begin == std::string::npos ? 0 : begin + 1, end - (begin == std::string::npos ? 0 : begin + 1) + 1);
+  return s.substr(begin == std::string::npos ? 0 : begin + 1,
+                  end - (begin == std::string::npos ? 0 : begin + 1) + 1);
 }
 
 }  // namespace
@@ -37,7 +38,8 @@ TEST_CASE("cli: a model that fits comes out as one closed part with a report", "
   const std::string input = dir / "sphere.stl";
   chopper::write_stl(input, test::punch_hole(test::icosphere(20, 4), {0, 0, 20}, 6));
   const std::string out = dir / "out";
-  const auto r = test::run_chopper(input + " --printer 100x100x100 -o " + out + " -q --voxel-size 0.5");
+  const auto r =
+      test::run_chopper(input + " --printer 100x100x100 -o " + out + " -q --voxel-size 0.5");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const auto report = read_json(out + "/report.json");
@@ -59,7 +61,8 @@ TEST_CASE("cli: a model that fits comes out as one closed part with a report", "
 TEST_CASE("cli: missing parent folders of OUTDIR are created", "[e2e]") {
   test::TempDir dir;
   chopper::write_stl(dir / "box.stl", test::box_mesh({0, 0, 0}, {10, 10, 10}));
-  const auto r = test::run_chopper((dir / "box.stl") + " --printer 100x100x100 -q -o " + (dir / "a/b/out"));
+  const auto r =
+      test::run_chopper((dir / "box.stl") + " --printer 100x100x100 -q -o " + (dir / "a/b/out"));
   CHECK(r.exit_code == 0);
   CHECK(fs::exists(dir / "a/b/out/report.json"));
 }
@@ -96,19 +99,24 @@ TEST_CASE("cli: bad input gives one line naming the problem, exit 2, no output f
   const std::vector<Case> cases = {
       {"missing file", dir / "nope.stl", "", "cannot open"},
       {"empty file", write_text(dir, "empty.stl", ""), "", "empty"},
-      {"zero triangles", write_text(dir, "zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "", "no triangles"},
+      {"zero triangles", write_text(dir, "zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "",
+       "no triangles"},
       {"truncated binary STL", write_text(dir, "trunc.stl", trunc), "", "truncated binary STL"},
       {"ASCII garbage", write_text(dir, "garbage.stl", std::string(400, 'q')), "", "not an STL"},
-      {"OBJ index out of range", write_text(dir, "idx.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"), "",
-       "out of range"},
-      {"NaN coordinate", write_text(dir, "nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n"), "", "NaN"},
+      {"OBJ index out of range", write_text(dir, "idx.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"),
+       "", "out of range"},
+      {"NaN coordinate", write_text(dir, "nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n"), "",
+       "NaN"},
       {"all faces degenerate",
-       write_text(dir, "deg.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n"), "", "degenerate"},
-      {"flat model", write_text(dir, "flat.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n"),
-       "", "flat"},
-      {"1 km model at 0.1 mm", dir / "ok.stl", "--scale 100000 --voxel-size 0.1", "100,000 printer volumes"},
-      {"voxel size beyond the memory budget", dir / "ok.stl", "--scale 10 --voxel-size 0.001 --max-memory 1G",
-       "would fit"},
+       write_text(dir, "deg.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n"), "",
+       "degenerate"},
+      {"flat model",
+       write_text(dir, "flat.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n"), "",
+       "flat"},
+      {"1 km model at 0.1 mm", dir / "ok.stl", "--scale 100000 --voxel-size 0.1",
+       "100,000 printer volumes"},
+      {"voxel size beyond the memory budget", dir / "ok.stl",
+       "--scale 10 --voxel-size 0.001 --max-memory 1G", "would fit"},
       {"directory as input", dir.path.string(), "", "directory"},
       {"file over the size limit", dir / "ok.stl", "--max-file-size 100", "over the limit"},
   };
@@ -128,9 +136,11 @@ TEST_CASE("cli: bad input gives one line naming the problem, exit 2, no output f
     }
   }
   SECTION("bad connector options") {
-    for (const std::string o : {"--connector peg", "--clearance 5", "--material wood", "--connector-size -2",
-                                "--up 0,0", "--up 0,0,0", "--support floor"}) {
-      const auto r = test::run_chopper((dir / "ok.stl") + " --printer 200x200x200 " + o + " -o " + (dir / "out"));
+    for (const std::string o :
+         {"--connector peg", "--clearance 5", "--material wood", "--connector-size -2", "--up 0,0",
+          "--up 0,0,0", "--support floor"}) {
+      const auto r = test::run_chopper((dir / "ok.stl") + " --printer 200x200x200 " + o + " -o " +
+                                       (dir / "out"));
       INFO(o << ": " << r.output);
       CHECK(r.exit_code == 2);
       CHECK_THAT(last_line(r.output), Catch::Contains(o.substr(0, o.find(' '))));
@@ -139,7 +149,8 @@ TEST_CASE("cli: bad input gives one line naming the problem, exit 2, no output f
   }
   SECTION("printer of zero or negative size") {
     for (const std::string p : {"0x100x100", "100x-5x100", "100x100"}) {
-      const auto r = test::run_chopper((dir / "ok.stl") + " --printer " + p + " -o " + (dir / "out"));
+      const auto r =
+          test::run_chopper((dir / "ok.stl") + " --printer " + p + " -o " + (dir / "out"));
       CHECK(r.exit_code == 2);
       CHECK_THAT(r.output, Catch::Contains("--printer"));
       CHECK_FALSE(fs::exists(dir / "out"));
@@ -194,7 +205,22 @@ TEST_CASE("cli: a model bigger than the printer is cut into parts that fit", "[e
       if (c["type"] == "prism") CHECK(c["male_part"] == c["parts"][0]);
     }
   }
-  for (const auto& p : parts) CHECK(fs::file_size(dir / ("o/" + p["thumbnail"].get<std::string>())) > 1000);
+  for (const auto& p : parts)
+    CHECK(fs::file_size(dir / ("o/" + p["thumbnail"].get<std::string>())) > 1000);
+  // Labels: "this-partner" on cut faces; every face is labelled or listed with the reason.
+  size_t faces = 0, labelled = 0;
+  for (const auto& p : parts) {
+    const std::string file = p["file"];
+    const std::string own = std::to_string(std::stoi(file.substr(file.size() - 6, 2)));
+    for (const auto& l : p["labels"]) {
+      const std::string text = l["text"];
+      CHECK_THAT(text, Catch::StartsWith(own + "-"));
+      ++labelled;
+    }
+  }
+  faces = 2 * report["tree"]["cuts"].size();  // at least the two sides of every cut
+  CHECK(labelled + report["unlabelled_faces"].size() >= faces);
+  CHECK(labelled >= 1);
   CHECK(report["tree"]["cuts"].size() == parts.size() - 1);
   // The preview is a real PNG of some size.
   std::ifstream png(dir / "o/preview.png", std::ios::binary);
@@ -207,8 +233,9 @@ TEST_CASE("cli: a model bigger than the printer is cut into parts that fit", "[e
 TEST_CASE("cli: dowel connectors come with pins, flat faces and the volumes add up", "[e2e]") {
   test::TempDir dir;
   chopper::write_stl(dir / "bar.stl", test::box_mesh({0, 0, 0}, {170, 50, 50}));
-  const auto r = test::run_chopper((dir / "bar.stl") +
-                                   " --printer 100x100x100 -q --connector dowel --material petg -o " + (dir / "o"));
+  const auto r = test::run_chopper(
+      (dir / "bar.stl") + " --printer 100x100x100 -q --connector dowel --material petg -o " +
+      (dir / "o"));
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const auto report = read_json(dir / "o/report.json");
@@ -282,8 +309,9 @@ TEST_CASE("cli: with --up the FEM moves the cut off a thin, bent leg", "[e2e]") 
   };
   for (const std::string mode : {"", "--up 0,0,1"}) {
     const std::string out = dir / (mode.empty() ? "plain" : "fem");
-    const auto r = test::run_chopper((dir / "figure.stl") + " --printer 100x100x100 -q --search-voxels 100 " +
-                                     mode + " -o " + out);
+    const auto r =
+        test::run_chopper((dir / "figure.stl") + " --printer 100x100x100 -q --search-voxels 100 " +
+                          mode + " -o " + out);
     INFO(mode << ": " << r.output);
     REQUIRE(r.exit_code == 0);
     const auto report = read_json(out + "/report.json");
@@ -311,8 +339,9 @@ TEST_CASE("cli: the same run with 1 and 2 threads gives the same parts", "[e2e]"
   vdbops::append(m, test::box_mesh({100, 0, 40}, {140, 40, 120}));
   chopper::write_stl(dir / "m.stl", m);
   for (int j : {1, 2}) {
-    const auto r = test::run_chopper((dir / "m.stl") + " --printer 90x90x90 -q -j " +
-                                     std::to_string(j) + " -o " + (dir / ("o" + std::to_string(j))));
+    const auto r =
+        test::run_chopper((dir / "m.stl") + " --printer 90x90x90 -q -j " + std::to_string(j) +
+                          " -o " + (dir / ("o" + std::to_string(j))));
     REQUIRE(r.exit_code == 0);
   }
   const auto a = read_json(dir / "o1/report.json"), b = read_json(dir / "o2/report.json");
@@ -343,7 +372,8 @@ TEST_CASE("cli: an existing output folder is kept unless --force", "[e2e]") {
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.output, Catch::Contains("--force"));
   CHECK(fs::exists(dir / "o/keep.txt"));
-  const auto f = test::run_chopper((dir / "box.stl") + " --printer 100x100x100 -q --force -o " + (dir / "o"));
+  const auto f =
+      test::run_chopper((dir / "box.stl") + " --printer 100x100x100 -q --force -o " + (dir / "o"));
   CHECK(f.exit_code == 0);
   CHECK_FALSE(fs::exists(dir / "o/keep.txt"));
   CHECK(fs::exists(dir / "o/report.json"));

@@ -1,9 +1,9 @@
 // chopper-vdb: cut a model that is too big for a 3D printer into printable parts.
 // A thin main: parse the command line into RunOptions, run the pipeline, map errors to exit
 // codes (0 ok, 2 bad usage or bad input, 1 anything else).
+#include <tbb/global_control.h>
 #include <cstdio>
 #include <iostream>
-#include <tbb/global_control.h>
 
 #include <boost/program_options.hpp>
 
@@ -28,7 +28,7 @@ double parse_bytes(const std::string& text) {
     throw chopper::InputError("--max-memory '" + text + "': not a size (e.g. 8G, 512M)");
   }
   const std::string unit = text.substr(used);
-  const double mul = unit.empty() || unit == "B" ? 1
+  const double mul = unit.empty() || unit == "B"   ? 1
                      : unit == "K" || unit == "KB" ? 1e3
                      : unit == "M" || unit == "MB" ? 1e6
                      : unit == "G" || unit == "GB" ? 1e9
@@ -54,7 +54,8 @@ vdbops::Vec3 parse_direction(const std::string& text, const std::string& option)
     at = end + 1;
   }
   const vdbops::Vec3 d(v[0], v[1], v[2]);
-  if (!(vdbops::norm(d) > 1e-9)) throw chopper::InputError(option + " '" + text + "': the direction is zero");
+  if (!(vdbops::norm(d) > 1e-9))
+    throw chopper::InputError(option + " '" + text + "': the direction is zero");
   return vdbops::normalized(d);
 }
 
@@ -90,9 +91,11 @@ int fit_test_main(int argc, char** argv) {
   opt.spec.type = chopper::parse_connector_type(connector);
   if (!(opt.spec.radius >= 1 && opt.spec.radius <= 50))
     throw chopper::InputError("--connector-size must be between 1 and 50 mm");
-  if (!(depth >= 0 && depth <= 100)) throw chopper::InputError("--connector-depth must be between 0 and 100 mm");
+  if (!(depth >= 0 && depth <= 100))
+    throw chopper::InputError("--connector-depth must be between 0 and 100 mm");
   if (depth > 0) opt.spec.depth_ratio = depth / opt.spec.radius;
-  if (!(opt.voxel_size >= 0 && opt.voxel_size <= 1)) throw chopper::InputError("--voxel-size must be 0..1 mm");
+  if (!(opt.voxel_size >= 0 && opt.voxel_size <= 1))
+    throw chopper::InputError("--voxel-size must be 0..1 mm");
   opt.clearances = chopper::parse_clearances(clearances);
   const chopper::FitTestResult r = chopper::write_fit_test(opt);
   for (const auto& f : r.files) std::cout << opt.output_dir << '/' << f << '\n';
@@ -223,16 +226,21 @@ int chop_main(int argc, char** argv) {
     opt.connector.type = chopper::parse_connector_type(connector);
     if (!up.empty()) opt.up = parse_direction(up, "--up");
     opt.fem = !no_fem;
-    if (support == "lowest") opt.support = fem::Support::lowest;
-    else if (support == "plane") opt.support = fem::Support::plane;
-    else throw chopper::InputError("--support '" + support + "': expected lowest or plane");
-    if (opt.fem_max_voxels < 1000) throw chopper::InputError("--fem-max-voxels must be at least 1000");
+    if (support == "lowest")
+      opt.support = fem::Support::lowest;
+    else if (support == "plane")
+      opt.support = fem::Support::plane;
+    else
+      throw chopper::InputError("--support '" + support + "': expected lowest or plane");
+    if (opt.fem_max_voxels < 1000)
+      throw chopper::InputError("--fem-max-voxels must be at least 1000");
     chopper::material_preset(opt.material);  // validates the name before any work
     if (!(opt.connector.radius >= 0) || opt.connector.radius > 50)
       throw chopper::InputError("--connector-size must be between 0 (automatic) and 50 mm");
     if (!(opt.connector_depth >= 0) || opt.connector_depth > 100)
       throw chopper::InputError("--connector-depth must be between 0 (automatic) and 100 mm");
-    if (vm["clearance"].defaulted() == false && !(opt.connector.clearance >= 0 && opt.connector.clearance <= 2))
+    if (vm["clearance"].defaulted() == false &&
+        !(opt.connector.clearance >= 0 && opt.connector.clearance <= 2))
       throw chopper::InputError("--clearance must be between 0 and 2 mm");
     if (opt.anneal.init_iterations < 0 || opt.anneal.iterations < 0)
       throw chopper::InputError("--anneal-init and --anneal-iterations must be >= 0");
@@ -247,9 +255,9 @@ int chop_main(int argc, char** argv) {
     if (!(opt.search_voxels >= 16 && opt.search_voxels <= 1024))
       throw chopper::InputError("--search-voxels must be between 16 and 1024");
     if (!(opt.diversity >= 0)) throw chopper::InputError("--diversity must be >= 0");
-    for (double w : {opt.weights.part, opt.weights.util, opt.weights.connector,
-                     opt.weights.fragility, opt.weights.seam, opt.weights.symmetry,
-                     std::max(0.0, opt.structure_weight)})
+    for (double w :
+         {opt.weights.part, opt.weights.util, opt.weights.connector, opt.weights.fragility,
+          opt.weights.seam, opt.weights.symmetry, std::max(0.0, opt.structure_weight)})
       if (!(w >= 0)) throw chopper::InputError("objective weights (--w-*) must be >= 0");
     if (!(opt.interior_band_mm >= 0)) throw chopper::InputError("--interior-band must be >= 0");
     if (!(opt.adaptivity >= 0 && opt.adaptivity <= 1))
@@ -257,8 +265,8 @@ int chop_main(int argc, char** argv) {
 
     std::unique_ptr<tbb::global_control> threads;
     if (opt.threads > 0)
-      threads = std::make_unique<tbb::global_control>(
-          tbb::global_control::max_allowed_parallelism, size_t(opt.threads));
+      threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                      size_t(opt.threads));
 
     chopper::Progress progress(quiet);
     const chopper::RunReport report = chopper::run_pipeline(opt, progress);
