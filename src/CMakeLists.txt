@@ -14,6 +14,7 @@ add_library(chopper_core STATIC
   output_folder.cpp
   report.cpp
   print_placement.cpp
+  print_estimate.cpp
   png_image.cpp
   preview_render.cpp
   structure_analysis.cpp

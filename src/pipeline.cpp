@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <set>
 
 #include <tbb/parallel_for.h>
 
@@ -16,6 +17,7 @@
 #include "model_input.h"
 #include "output_folder.h"
 #include "preview_render.h"
+#include "print_estimate.h"
 #include "print_placement.h"
 #include "resolution.h"
 #include "search/beam_search.h"
@@ -443,6 +445,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   }
 
   std::vector<vdbops::TriangleMesh> assembled;
+  std::set<int> done_ids;  // leaves that became parts (a sliver can mesh empty)
   {
     StageTimer t(report, progress, "parts");
     out.make_dir("parts");
@@ -515,16 +518,45 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
           f.place.face_down < 0 ? -1 : cut_index(found.best, leaf.bounds[f.place.face_down]);
       pr.fits = f.place.fits;
       pr.triangles = f.mesh.triangles.size();
+      pr.area_mm2 = vdbops::surface_area(f.mesh);
+      const PrintEstimate est =
+          estimate_print(pr.volume_mm3, pr.area_mm2, f.place.print_size.z, material.density_g_cm3);
+      pr.deposited_cm3 = est.deposited_cm3;
+      pr.grams = est.grams;
+      pr.filament_m = est.filament_m;
+      pr.hours = est.hours;
       pr.closed_manifold = true;
       report.parts_volume_mm3 += pr.volume_mm3;
       report.parts.push_back(pr);
       assembled.push_back(std::move(f.mesh));
+      done_ids.insert(leaf.id);
     }
     write_pins(plan, spec, res.voxel_size, opt.printer, out, report);
+    for (PinReport& p : report.pins) {
+      const PrintEstimate est = estimate_print(p.volume_mm3, 2 * M_PI * p.radius_mm * p.length_mm,
+                                               p.length_mm, material.density_g_cm3);
+      p.grams = est.grams;
+      p.filament_m = est.filament_m;
+      p.hours = est.hours;
+    }
   }
   {
     StageTimer t(report, progress, "preview");
     render_preview(assembled, out.path("preview.png"));
+    // Exploded: each part pushed away from every one of its cut faces.
+    const double push = 0.15 * model.box.diagonal();
+    std::vector<vdbops::TriangleMesh> exploded;
+    for (size_t k = 0, m = 0; k < leaves.size() && m < assembled.size(); ++k) {
+      if (done_ids.count(leaves[k]->id) == 0) continue;
+      vdbops::Vec3 shift;
+      for (const auto& b : leaves[k]->bounds) shift -= b.outward() * push;  // away from the face
+      vdbops::TriangleMesh moved = assembled[m++];
+      for (auto& v : moved.vertices) v += shift;
+      exploded.push_back(std::move(moved));
+    }
+    RenderView side;
+    side.elevation_deg = 12;  // from nearly level: the gaps between the parts show
+    render_preview(exploded, out.path("exploded.png"), side);
   }
   progress.finish();
   write_report(out.path("report.json"), report);

@@ -6,33 +6,51 @@
 namespace chopper {
 namespace {
 
-nlohmann::json vec(const vdbops::Vec3& v) { return {v.x, v.y, v.z}; }
-nlohmann::json box(const vdbops::Box3& b) { return {{"min", vec(b.lo)}, {"max", vec(b.hi)}}; }
+nlohmann::json vec(const vdbops::Vec3& v) {
+  return {v.x, v.y, v.z};
+}
+nlohmann::json box(const vdbops::Box3& b) {
+  return {{"min", vec(b.lo)}, {"max", vec(b.hi)}};
+}
 
 nlohmann::json input_json(const RunReport& r) {
   const auto& t = r.topology;
   return {{"file", r.input_path},
-                {"format", r.input_format},
-                {"triangles", t.triangles},
-                {"vertices", t.vertices},
-                {"bounding_box_mm", box(r.input_box)},
-                {"boundary_edges", t.boundary_edges},
-                {"nonmanifold_edges", t.nonmanifold_edges},
-                {"inconsistent_orientation_edges", t.inconsistent_edges},
-                {"nonmanifold_vertices", t.nonmanifold_vertices},
-                {"degenerate_faces", t.degenerate_faces},
-                {"duplicate_faces", t.duplicate_faces},
-                {"shells", t.shells},
-                {"closed", t.closed()},
-                {"signed_volume_mm3", r.input_signed_volume},
-                {"repaired_face_records", r.repaired_faces}};
+          {"format", r.input_format},
+          {"triangles", t.triangles},
+          {"vertices", t.vertices},
+          {"bounding_box_mm", box(r.input_box)},
+          {"boundary_edges", t.boundary_edges},
+          {"nonmanifold_edges", t.nonmanifold_edges},
+          {"inconsistent_orientation_edges", t.inconsistent_edges},
+          {"nonmanifold_vertices", t.nonmanifold_vertices},
+          {"degenerate_faces", t.degenerate_faces},
+          {"duplicate_faces", t.duplicate_faces},
+          {"shells", t.shells},
+          {"closed", t.closed()},
+          {"signed_volume_mm3", r.input_signed_volume},
+          {"repaired_face_records", r.repaired_faces}};
 }
 
 }  // namespace
 
-std::string input_report_json(const RunReport& report) { return input_json(report).dump(2); }
+std::string input_report_json(const RunReport& report) {
+  return input_json(report).dump(2);
+}
 
-void write_report(const std::string& path, const RunReport& r) {
+KitTotals kit_totals(const RunReport& r) {
+  KitTotals t;
+  auto add = [&](double g, double m, double h) {
+    t.grams += g;
+    t.filament_m += m;
+    t.hours += h;
+  };
+  for (const auto& p : r.parts) add(p.grams, p.filament_m, p.hours);
+  for (const auto& p : r.pins) add(p.grams, p.filament_m, p.hours);
+  return t;
+}
+
+std::string report_json(const RunReport& r) {
   nlohmann::json j;
   j["chopper_vdb_version"] = r.version;
   j["input"] = input_json(r);
@@ -60,77 +78,90 @@ void write_report(const std::string& path, const RunReport& r) {
   for (const auto& p : r.parts) {
     nlohmann::json labels = nlohmann::json::array();
     for (const auto& [text, cut] : p.labels) labels.push_back({{"text", text}, {"cut", cut}});
-    parts.push_back({{"id", p.id},
-                     {"labels", labels},
-                     {"file", p.file},
-                     {"assembled_file", p.assembled_file},
-                     {"thumbnail", p.thumbnail},
-                     {"volume_mm3", p.volume_mm3},
-                     {"bounding_box_mm", box(p.box)},
-                     {"print_size_mm", vec(p.print_size)},
-                     {"print_from_model",
-                      {{"rotation_rows", {vec(p.rotation[0]), vec(p.rotation[1]), vec(p.rotation[2])}},
-                       {"translation_mm", vec(p.translation)}}},
-                     {"face_down_cut", p.face_down_cut},
-                     {"fits_printer", p.fits},
-                     {"triangles", p.triangles},
-                     {"closed_manifold", p.closed_manifold}});
+    parts.push_back(
+        {{"id", p.id},
+         {"labels", labels},
+         {"area_mm2", p.area_mm2},
+         {"estimate",
+          {{"deposited_cm3", p.deposited_cm3},
+           {"grams", p.grams},
+           {"filament_m", p.filament_m},
+           {"hours", p.hours}}},
+         {"file", p.file},
+         {"assembled_file", p.assembled_file},
+         {"thumbnail", p.thumbnail},
+         {"volume_mm3", p.volume_mm3},
+         {"bounding_box_mm", box(p.box)},
+         {"print_size_mm", vec(p.print_size)},
+         {"print_from_model",
+          {{"rotation_rows", {vec(p.rotation[0]), vec(p.rotation[1]), vec(p.rotation[2])}},
+           {"translation_mm", vec(p.translation)}}},
+         {"face_down_cut", p.face_down_cut},
+         {"fits_printer", p.fits},
+         {"triangles", p.triangles},
+         {"closed_manifold", p.closed_manifold}});
   }
   j["parts"] = parts;
+  const KitTotals t = kit_totals(r);
+  j["totals"] = {{"parts", r.parts.size()},    {"pins", r.pins.size()}, {"grams", t.grams},
+                 {"filament_m", t.filament_m}, {"hours", t.hours},      {"material", r.material}};
   j["unlabelled_faces"] = r.unlabelled_faces;
   auto terms = [](const TreeTerms& t) {
-    return nlohmann::json{{"parts", t.parts},       {"f_part", t.part},
-                          {"f_util", t.util},       {"f_connector", t.connector},
-                          {"f_fragility", t.fragility}, {"f_seam", t.seam},
-                          {"f_symmetry", t.symmetry},   {"f_structure", t.structure},
-                          {"total", t.total}};
+    return nlohmann::json{
+        {"parts", t.parts},           {"f_part", t.part},           {"f_util", t.util},
+        {"f_connector", t.connector}, {"f_fragility", t.fragility}, {"f_seam", t.seam},
+        {"f_symmetry", t.symmetry},   {"f_structure", t.structure}, {"total", t.total}};
   };
   nlohmann::json cuts = nlohmann::json::array();
   for (const auto& c : r.cuts) {
     nlohmann::json conns = nlohmann::json::array(), comps = nlohmann::json::array();
     for (const auto& k : c.connectors)
-      conns.push_back({{"type", k.type},
-                       {"position_mm", vec(k.position)},
-                       {"axis", vec(k.axis)},
-                       {"radius_mm", k.radius_mm},
-                       {"depth_mm", k.depth_mm},
-                       {"clearance_mm", k.clearance_mm},
-                       {"parts", {k.parts[0], k.parts[1]}},
-                       {"male_part", k.male_part >= 0 ? nlohmann::json(k.male_part) : nlohmann::json(nullptr)},
-                       {"interface", k.component}});
+      conns.push_back(
+          {{"type", k.type},
+           {"position_mm", vec(k.position)},
+           {"axis", vec(k.axis)},
+           {"radius_mm", k.radius_mm},
+           {"depth_mm", k.depth_mm},
+           {"clearance_mm", k.clearance_mm},
+           {"parts", {k.parts[0], k.parts[1]}},
+           {"male_part", k.male_part >= 0 ? nlohmann::json(k.male_part) : nlohmann::json(nullptr)},
+           {"interface", k.component}});
     for (const auto& g : c.interfaces)
-      comps.push_back({{"parts", {g.parts[0], g.parts[1]}},
-                       {"area_mm2", g.area_mm2},
-                       {"connectors", g.connectors},
-                       {"problem", g.problem.empty() ? nlohmann::json(nullptr) : nlohmann::json(g.problem)}});
-    cuts.push_back({{"parent", c.parent},
-                    {"negative_child", c.negative_child},
-                    {"positive_child", c.positive_child},
-                    {"normal", vec(c.normal)},
-                    {"offset_mm", c.offset},
-                    {"area_mm2", c.area_mm2},
-                    {"components", c.components},
-                    {"seam", c.seam},
-                    {"connector", c.connector},
-                    {"structure", c.structure},
-                    {"stress", c.stress.present
-                                   ? nlohmann::json{{"tension_mean_mpa", c.stress.tension_mean},
-                                                    {"tension_p95_mpa", c.stress.tension_p95},
-                                                    {"shear_mean_mpa", c.stress.shear_mean},
-                                                    {"shear_p95_mpa", c.stress.shear_p95},
-                                                    {"safety_factor", c.stress.safety_factor}}
-                                   : nlohmann::json(nullptr)},
-                    {"interfaces", comps},
-                    {"connectors", conns}});
+      comps.push_back(
+          {{"parts", {g.parts[0], g.parts[1]}},
+           {"area_mm2", g.area_mm2},
+           {"connectors", g.connectors},
+           {"problem", g.problem.empty() ? nlohmann::json(nullptr) : nlohmann::json(g.problem)}});
+    cuts.push_back(
+        {{"parent", c.parent},
+         {"negative_child", c.negative_child},
+         {"positive_child", c.positive_child},
+         {"normal", vec(c.normal)},
+         {"offset_mm", c.offset},
+         {"area_mm2", c.area_mm2},
+         {"components", c.components},
+         {"seam", c.seam},
+         {"connector", c.connector},
+         {"structure", c.structure},
+         {"stress", c.stress.present ? nlohmann::json{{"tension_mean_mpa", c.stress.tension_mean},
+                                                      {"tension_p95_mpa", c.stress.tension_p95},
+                                                      {"shear_mean_mpa", c.stress.shear_mean},
+                                                      {"shear_p95_mpa", c.stress.shear_p95},
+                                                      {"safety_factor", c.stress.safety_factor}}
+                                     : nlohmann::json(nullptr)},
+         {"interfaces", comps},
+         {"connectors", conns}});
   }
   nlohmann::json pins = nlohmann::json::array();
   for (const auto& p : r.pins)
-    pins.push_back({{"file", p.file},
-                    {"radius_mm", p.radius_mm},
-                    {"length_mm", p.length_mm},
-                    {"volume_mm3", p.volume_mm3},
-                    {"cut", p.cut},
-                    {"connector", p.connector}});
+    pins.push_back(
+        {{"file", p.file},
+         {"estimate", {{"grams", p.grams}, {"filament_m", p.filament_m}, {"hours", p.hours}}},
+         {"radius_mm", p.radius_mm},
+         {"length_mm", p.length_mm},
+         {"volume_mm3", p.volume_mm3},
+         {"cut", p.cut},
+         {"connector", p.connector}});
   const auto& st = r.structure;
   j["structure"] = st.ran ? nlohmann::json{{"up", vec(st.up)},
                                            {"support", st.support},
@@ -164,26 +195,30 @@ void write_report(const std::string& path, const RunReport& r) {
                      {"pins", pins}};
   nlohmann::json runner = nlohmann::json::array();
   for (const auto& t : r.runner_ups) runner.push_back(terms(t));
-  j["search"] = {{"search_voxel_size_mm", r.search_voxel_size},
-                 {"theta0", r.theta0},
-                 {"occupied_grid_cells", r.occupied_grid_cells},
-                 {"beam_width", r.beam_width},
-                 {"steps", r.search_steps},
-                 {"candidates", r.candidates},
-                 {"connector_evaluations", r.connector_evaluations},
-                 {"objective", terms(r.objective)},
-                 {"runner_ups", runner},
-                 {"parts_volume_mm3", r.parts_volume_mm3},
-                 {"symmetry_plane", r.symmetry_score > 0
-                                        ? nlohmann::json{{"normal", vec(r.symmetry_normal)},
-                                                         {"offset_mm", r.symmetry_offset},
-                                                         {"score", r.symmetry_score}}
-                                        : nlohmann::json(nullptr)}};
+  j["search"] = {
+      {"search_voxel_size_mm", r.search_voxel_size},
+      {"theta0", r.theta0},
+      {"occupied_grid_cells", r.occupied_grid_cells},
+      {"beam_width", r.beam_width},
+      {"steps", r.search_steps},
+      {"candidates", r.candidates},
+      {"connector_evaluations", r.connector_evaluations},
+      {"objective", terms(r.objective)},
+      {"runner_ups", runner},
+      {"parts_volume_mm3", r.parts_volume_mm3},
+      {"symmetry_plane", r.symmetry_score > 0 ? nlohmann::json{{"normal", vec(r.symmetry_normal)},
+                                                               {"offset_mm", r.symmetry_offset},
+                                                               {"score", r.symmetry_score}}
+                                              : nlohmann::json(nullptr)}};
   j["tree"] = {{"cuts", cuts},
                {"assembly_order", "reverse of cuts: join the children of the last cut first"}};
+  return j.dump(2);
+}
+
+void write_report(const std::string& path, const RunReport& r) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot create file");
-  out << j.dump(2) << '\n';
+  out << report_json(r) << '\n';
   if (!out) throw std::runtime_error(path + ": write failed");
 }
 

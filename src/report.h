@@ -13,28 +13,30 @@
 namespace chopper {
 
 struct PartReport {
-  int id = 0;                  ///< BSP node id
-  std::string file;            ///< print pose, relative to OUTDIR
-  std::string assembled_file;  ///< model coordinates
-  std::string thumbnail;       ///< PNG of the print pose
+  int id = 0;                                       ///< BSP node id
+  std::string file;                                 ///< print pose, relative to OUTDIR
+  std::string assembled_file;                       ///< model coordinates
+  std::string thumbnail;                            ///< PNG of the print pose
   std::vector<std::pair<std::string, int>> labels;  ///< text, cut index
+  double area_mm2 = 0;
+  double deposited_cm3 = 0, grams = 0, filament_m = 0, hours = 0;  ///< print_estimate.h
   double volume_mm3 = 0;
-  vdbops::Box3 box;            ///< model coordinates
-  vdbops::Vec3 print_size;     ///< mm, in the printer
+  vdbops::Box3 box;                        ///< model coordinates
+  vdbops::Vec3 print_size;                 ///< mm, in the printer
   std::array<vdbops::Vec3, 3> rotation{};  ///< print ← model, rows
   vdbops::Vec3 translation;
-  int face_down_cut = -1;      ///< index into cuts, or −1
+  int face_down_cut = -1;  ///< index into cuts, or −1
   size_t triangles = 0;
   bool closed_manifold = false;
   bool fits = false;
 };
 
 struct ConnectorReport {
-  std::string type;            ///< prism or dowel
+  std::string type;             ///< prism or dowel
   vdbops::Vec3 position, axis;  ///< model mm; axis from parts[0] into parts[1]
   double radius_mm = 0, depth_mm = 0, clearance_mm = 0;
-  int parts[2] = {-1, -1};     ///< part ids
-  int male_part = -1;          ///< prism: the part carrying the peg
+  int parts[2] = {-1, -1};  ///< part ids
+  int male_part = -1;       ///< prism: the part carrying the peg
   int component = 0;
 };
 
@@ -77,6 +79,7 @@ struct StructureReport {
 
 struct PinReport {
   std::string file;
+  double grams = 0, filament_m = 0, hours = 0;
   double radius_mm = 0, length_mm = 0, volume_mm3 = 0;
   int connector = 0;  ///< index into the cut's connectors of
   int cut = 0;
@@ -118,11 +121,11 @@ struct RunReport {
   int beam_width = 0;
   int search_steps = 0;
   size_t candidates = 0, connector_evaluations = 0;
-  std::vector<CutReport> cuts;     ///< BSP order; assembly order is the reverse
-  TreeTerms objective;             ///< of the chosen tree
+  std::vector<CutReport> cuts;  ///< BSP order; assembly order is the reverse
+  TreeTerms objective;          ///< of the chosen tree
   std::vector<TreeTerms> runner_ups;
-  double parts_volume_mm3 = 0;     ///< Σ part volumes (meshes)
-  double symmetry_score = 0;       ///< 0 = no mirror plane found
+  double parts_volume_mm3 = 0;  ///< Σ part volumes (meshes)
+  double symmetry_score = 0;    ///< 0 = no mirror plane found
   vdbops::Vec3 symmetry_normal;
   double symmetry_offset = 0;
   // connectors
@@ -137,6 +140,15 @@ struct RunReport {
   std::vector<std::string> unlabelled_faces;  ///< faces with no room for a label, and why
   StructureReport structure;
 };
+
+/// Material and time of the whole kit (parts and pins).
+struct KitTotals {
+  double grams = 0, filament_m = 0, hours = 0;
+};
+KitTotals kit_totals(const RunReport& report);
+
+/// The whole report as JSON text (what report.json holds; `--json` prints it).
+std::string report_json(const RunReport& report);
 
 /// @throws std::runtime_error when the file cannot be written.
 void write_report(const std::string& path, const RunReport& report);

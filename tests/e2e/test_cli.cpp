@@ -58,6 +58,27 @@ TEST_CASE("cli: a model that fits comes out as one closed part with a report", "
   CHECK(r.output.empty());  // --quiet
 }
 
+TEST_CASE("cli: info subcommand, --json, and the summary table", "[e2e]") {
+  test::TempDir dir;
+  chopper::write_stl(dir / "box.stl", test::box_mesh({0, 0, 0}, {30, 20, 10}));
+  const auto a = test::run_chopper("info " + (dir / "box.stl"));
+  const auto b = test::run_chopper((dir / "box.stl") + " --info");
+  REQUIRE(a.exit_code == 0);
+  CHECK(a.output == b.output);
+  CHECK(nlohmann::json::parse(a.output)["triangles"] == 12);
+  // --json: the report on stdout (-q keeps stderr silent, so the output is pure JSON).
+  const auto j =
+      test::run_chopper((dir / "box.stl") + " -p 100x100x100 -q --json -o " + (dir / "o"));
+  REQUIRE(j.exit_code == 0);
+  const auto rep = nlohmann::json::parse(j.output);
+  CHECK(rep["parts"].size() == 1);
+  CHECK(rep == read_json(dir / "o/report.json"));
+  // Without -q the summary names the part and the totals.
+  const auto s = test::run_chopper((dir / "box.stl") + " -p 100x100x100 -o " + (dir / "o2"));
+  REQUIRE(s.exit_code == 0);
+  CHECK_THAT(s.output, Catch::Contains("parts/part_00.stl") && Catch::Contains("1.75 mm pla"));
+}
+
 TEST_CASE("cli: missing parent folders of OUTDIR are created", "[e2e]") {
   test::TempDir dir;
   chopper::write_stl(dir / "box.stl", test::box_mesh({0, 0, 0}, {10, 10, 10}));
@@ -221,6 +242,9 @@ TEST_CASE("cli: a model bigger than the printer is cut into parts that fit", "[e
   faces = 2 * report["tree"]["cuts"].size();  // at least the two sides of every cut
   CHECK(labelled + report["unlabelled_faces"].size() >= faces);
   CHECK(labelled >= 1);
+  CHECK(fs::file_size(dir / "o/exploded.png") > 5000);
+  CHECK(report["totals"]["grams"].get<double>() > 0);
+  CHECK(report["totals"]["parts"] == parts.size());
   CHECK(report["tree"]["cuts"].size() == parts.size() - 1);
   // The preview is a real PNG of some size.
   std::ifstream png(dir / "o/preview.png", std::ios::binary);

@@ -51,3 +51,16 @@ TEST_CASE("units and the voxel size rule", "[core]") {
   rp.requested_voxel = 0.01;
   CHECK_THROWS_WITH(choose_resolution(box, 1e5, rp), Catch::Contains("would fit"));
 }
+
+#include "src/print_estimate.h"
+
+TEST_CASE("print estimate: a 20 mm cube by hand", "[core]") {
+  // Volume 8000, area 2400: shells 2880 mm³, infill 15 % of 5120 = 768, deposited 3648 mm³.
+  const PrintEstimate e = estimate_print(8000, 2400, 20, 1.24);
+  CHECK(e.deposited_cm3 == Approx(3.648));
+  CHECK(e.grams == Approx(3.648 * 1.24));
+  CHECK(e.filament_m == Approx(3648 / (M_PI * 0.875 * 0.875) / 1000));
+  CHECK(e.hours == Approx((3648 / 8.0 + 100 * 2.0) / 3600));
+  // A thin part is all shell.
+  CHECK(estimate_print(100, 1000, 1, 1).deposited_cm3 == Approx(0.1));
+}

@@ -4,6 +4,7 @@
 #include <tbb/global_control.h>
 #include <cstdio>
 #include <iostream>
+#include <vector>
 
 #include <boost/program_options.hpp>
 
@@ -102,6 +103,31 @@ int fit_test_main(int argc, char** argv) {
   return kExitOk;
 }
 
+/// The end-of-run table on stderr: every part with its size and estimate, then the totals.
+void print_summary(const chopper::RunReport& r, const std::string& dir) {
+  std::fprintf(stderr, "\n%-24s %-22s %8s %7s  %s\n", "file", "print size (mm)", "grams", "hours",
+               "labels");
+  for (const auto& p : r.parts) {
+    std::string labels;
+    for (const auto& [text, cut] : p.labels) labels += (labels.empty() ? "" : " ") + text;
+    char size[64];
+    std::snprintf(size, sizeof size, "%.0f x %.0f x %.0f", p.print_size.x, p.print_size.y,
+                  p.print_size.z);
+    std::fprintf(stderr, "%-24s %-22s %8.1f %7.1f  %s\n", p.file.c_str(), size, p.grams, p.hours,
+                 labels.c_str());
+  }
+  const chopper::KitTotals t = chopper::kit_totals(r);
+  std::fprintf(
+      stderr,
+      "\n%zu part%s, %zu pin%s, %d connector%s (%s); about %.0f g, %.1f m of 1.75 mm %s, %.1f h\n",
+      r.parts.size(), r.parts.size() == 1 ? "" : "s", r.pins.size(), r.pins.size() == 1 ? "" : "s",
+      r.connector_count, r.connector_count == 1 ? "" : "s", r.connector_type.c_str(), t.grams,
+      t.filament_m, r.material.c_str(), t.hours);
+  std::fprintf(stderr,
+               "written to %s/: parts/, assembled/, report.json, preview.png, exploded.png%s\n",
+               dir.c_str(), r.structure.ran ? ", stress.png" : "");
+}
+
 /// Runs @p body, mapping errors to one-line messages and exit codes.
 template <class F>
 int guarded(F body) {
@@ -126,6 +152,14 @@ int chop_main(int argc, char** argv);
 int main(int argc, char** argv) {
   const std::string command = argc > 1 ? argv[1] : "";
   if (command == "fit-test") return guarded([&] { return fit_test_main(argc - 1, argv + 1); });
+  if (command == "info") {
+    // `chopper-vdb info INPUT` is `chopper-vdb INPUT --info`.
+    std::vector<char*> args{argv[0]};
+    for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+    static char info_flag[] = "--info";
+    args.push_back(info_flag);
+    return guarded([&] { return chop_main(int(args.size()), args.data()); });
+  }
   return guarded([&] { return chop_main(argc, argv); });
 }
 
@@ -135,7 +169,7 @@ int chop_main(int argc, char** argv) {
   chopper::RunOptions opt;
   std::string printer, max_memory, max_file, connector, up, support;
   bool no_fem = false;
-  bool quiet = false, no_rotate = false;
+  bool quiet = false, no_rotate = false, json = false;
   po::options_description visible(
       "Usage: chopper-vdb INPUT --printer XxYxZ -o OUTDIR [options]\n\n"
       "Cuts INPUT (STL, OBJ, PLY, OFF; broken meshes and scans welcome) into parts that fit the\n"
@@ -195,7 +229,8 @@ int chop_main(int argc, char** argv) {
        "FEM voxel budget; beyond it the FEM grid is coarsened 2x per axis")
     ("threads,j", po::value(&opt.threads)->default_value(0), "worker threads (0 = all cores)")
     ("force", po::bool_switch(&opt.overwrite), "replace OUTDIR if it exists")
-    ("quiet,q", po::bool_switch(&quiet), "no progress output");
+    ("quiet,q", po::bool_switch(&quiet), "no progress output and no summary")
+    ("json", po::bool_switch(&json), "print report.json to stdout as well");
   // clang-format on
   po::options_description all;
   all.add(visible).add_options()("input", po::value(&opt.input));
@@ -270,10 +305,8 @@ int chop_main(int argc, char** argv) {
 
     chopper::Progress progress(quiet);
     const chopper::RunReport report = chopper::run_pipeline(opt, progress);
-    if (!quiet) {
-      std::fprintf(stderr, "%zu part%s written to %s (report.json)\n", report.parts.size(),
-                   report.parts.size() == 1 ? "" : "s", opt.output_dir.c_str());
-    }
+    if (json) std::cout << chopper::report_json(report) << '\n';
+    if (!quiet) print_summary(report, opt.output_dir);
     return kExitOk;
   }
 }
