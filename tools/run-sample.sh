@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs dependencies, builds, and runs chopper-vdb on the bundled sculpture sample.
-# Output: out/sculpture/ (parts/ ready to print, assembled/, report.json, preview.png).
+# Output: out/sculpture/ (parts/ ready to print, assembled/, report.json, preview.png,
+# exploded.png).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/build.sh
