@@ -26,6 +26,8 @@ find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIB3MF REQUIRED IMPORTED_TARGET lib3MF)
 
 # Warnings for our own code only; third-party headers are SYSTEM.
 add_library(chopper_warnings INTERFACE)

@@ -7,6 +7,7 @@ add_library(chopper_core STATIC
   io/read_ply.cpp
   io/read_off.cpp
   io/mesh_writer.cpp
+  io/write_3mf.cpp
   printer.cpp
   progress.cpp
   model_input.cpp
@@ -42,4 +43,4 @@ target_include_directories(chopper_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(chopper_core PRIVATE CHOPPER_VERSION="${PROJECT_VERSION}")
 target_link_libraries(chopper_core
   PUBLIC chopper::vdb_ops chopper::fem
-  PRIVATE nlohmann_json::nlohmann_json TBB::tbb PNG::PNG chopper_warnings)
+  PRIVATE nlohmann_json::nlohmann_json TBB::tbb PNG::PNG PkgConfig::LIB3MF chopper_warnings)

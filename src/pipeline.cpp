@@ -11,7 +11,9 @@
 #include "connectors/connector_placement.h"
 #include "connectors/connector_shapes.h"
 #include "errors.h"
+#include "io/mesh_reader.h"
 #include "io/mesh_writer.h"
+#include "io/write_3mf.h"
 #include "labels/label_placement.h"
 #include "material.h"
 #include "model_input.h"
@@ -169,6 +171,11 @@ StructureReport structure_report(const StructureAnalysis& a, const RunOptions& o
   r.max_displacement_mm = a.fem.max_displacement;
   r.load_p95 = a.load_p95;
   return r;
+}
+
+/// A part file we just wrote, read back (the 3MF gets exactly the bytes' geometry).
+vdbops::TriangleMesh read_printable(const std::string& path) {
+  return read_mesh(path).mesh;
 }
 
 LoadedModel load_stage(const RunOptions& opt, RunReport& report) {
@@ -539,6 +546,27 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       p.filament_m = est.filament_m;
       p.hours = est.hours;
     }
+  }
+  {
+    // parts.3mf: the print-ready parts (and pins) in a row, 10 mm apart, each a named object.
+    std::vector<vdbops::TriangleMesh> printable;
+    std::vector<std::string> names;
+    for (const PartReport& p : report.parts) {
+      printable.push_back(read_printable(out.path(p.file)));
+      names.push_back(p.file.substr(6, p.file.size() - 10));
+    }
+    for (const PinReport& p : report.pins) {
+      printable.push_back(read_printable(out.path(p.file)));
+      names.push_back(p.file.substr(6, p.file.size() - 10));
+    }
+    std::vector<NamedMesh> objects;
+    double x = 0;
+    for (size_t k = 0; k < printable.size(); ++k) {
+      const vdbops::Box3 b = vdbops::bounds(printable[k]);
+      objects.push_back({names[k], &printable[k], vdbops::Vec3(x - b.lo.x, 0, 0)});
+      x += b.size().x + 10;
+    }
+    write_3mf(out.path("parts.3mf"), objects);
   }
   {
     StageTimer t(report, progress, "preview");

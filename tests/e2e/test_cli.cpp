@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "src/io/mesh_reader.h"
+#include "src/io/write_3mf.h"
 #include "test_common.h"
 
 namespace fs = std::filesystem;
@@ -243,6 +244,15 @@ TEST_CASE("cli: a model bigger than the printer is cut into parts that fit", "[e
   CHECK(labelled + report["unlabelled_faces"].size() >= faces);
   CHECK(labelled >= 1);
   CHECK(fs::file_size(dir / "o/exploded.png") > 5000);
+  // parts.3mf read back by lib3mf: the same parts, triangle counts and volumes.
+  const auto objects = chopper::read_3mf_objects(dir / "o/parts.3mf");
+  REQUIRE(objects.size() == parts.size() + report["connectors"]["pins"].size());
+  for (size_t k = 0; k < parts.size(); ++k) {
+    const auto mesh = chopper::read_mesh(dir / ("o/" + parts[k]["file"].get<std::string>())).mesh;
+    CHECK(objects[k].name == "part_" + std::string(k < 10 ? "0" : "") + std::to_string(k));
+    CHECK(objects[k].triangles == mesh.triangles.size());
+    CHECK(objects[k].volume_mm3 == Approx(vdbops::signed_volume(mesh)).epsilon(1e-4));
+  }
   CHECK(report["totals"]["grams"].get<double>() > 0);
   CHECK(report["totals"]["parts"] == parts.size());
   CHECK(report["tree"]["cuts"].size() == parts.size() - 1);

@@ -123,9 +123,10 @@ void print_summary(const chopper::RunReport& r, const std::string& dir) {
       r.parts.size(), r.parts.size() == 1 ? "" : "s", r.pins.size(), r.pins.size() == 1 ? "" : "s",
       r.connector_count, r.connector_count == 1 ? "" : "s", r.connector_type.c_str(), t.grams,
       t.filament_m, r.material.c_str(), t.hours);
-  std::fprintf(stderr,
-               "written to %s/: parts/, assembled/, report.json, preview.png, exploded.png%s\n",
-               dir.c_str(), r.structure.ran ? ", stress.png" : "");
+  std::fprintf(
+      stderr,
+      "written to %s/: parts/, parts.3mf, assembled/, report.json, preview.png, exploded.png%s\n",
+      dir.c_str(), r.structure.ran ? ", stress.png" : "");
 }
 
 /// Runs @p body, mapping errors to one-line messages and exit codes.
