@@ -25,11 +25,12 @@ using vdbops::Vec3;
 inline TriangleMesh icosphere(double r, int levels, const Vec3& c = {}) {
   const double t = (1 + std::sqrt(5.0)) / 2;
   TriangleMesh m;
-  m.vertices = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  m.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-                 {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  m.vertices = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  m.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                 {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                 {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                 {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
   for (int l = 0; l < levels; ++l) {
     std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
     auto midpoint = [&](uint32_t a, uint32_t b) {
@@ -61,8 +62,8 @@ inline TriangleMesh torus_mesh(double R, double r, int nu = 96, int nv = 48) {
   for (int i = 0; i < nu; ++i)
     for (int j = 0; j < nv; ++j) {
       const double u = 2 * M_PI * i / nu, v = 2 * M_PI * j / nv;
-      m.vertices.emplace_back((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u),
-                              r * std::sin(v));
+      m.vertices.emplace_back((R + r * std::cos(v)) * std::cos(u),
+                              (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
     }
   auto id = [&](int i, int j) { return uint32_t((i % nu) * nv + (j % nv)); };
   for (int i = 0; i < nu; ++i)
@@ -142,9 +143,9 @@ struct CommandResult {
   std::string output;  ///< stdout + stderr
 };
 
-/// Run the real chopper-vdb with @p args (a shell-quoted string).
-inline CommandResult run_chopper(const std::string& args) {
-  const std::string cmd = std::string(CHOPPER_EXE) + " " + args + " 2>&1";
+/// Run a shell command line, capturing stdout and stderr.
+inline CommandResult run_command(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   CommandResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -156,9 +157,15 @@ inline CommandResult run_chopper(const std::string& args) {
   return r;
 }
 
+/// Run the real chopper-vdb with @p args (a shell-quoted string).
+inline CommandResult run_chopper(const std::string& args) {
+  return run_command(std::string(CHOPPER_EXE) + " " + args);
+}
+
 /// ../shared/models next to the project, or "" when absent.
 inline std::string shared_models_dir() {
-  const std::filesystem::path p = std::filesystem::path(CHOPPER_SOURCE_DIR) / ".." / "shared" / "models";
+  const std::filesystem::path p =
+      std::filesystem::path(CHOPPER_SOURCE_DIR) / ".." / "shared" / "models";
   return std::filesystem::is_directory(p) ? p.lexically_normal().string() : "";
 }
 

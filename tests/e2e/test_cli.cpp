@@ -244,6 +244,15 @@ TEST_CASE("cli: a model bigger than the printer is cut into parts that fit", "[e
   CHECK(labelled + report["unlabelled_faces"].size() >= faces);
   CHECK(labelled >= 1);
   CHECK(fs::file_size(dir / "o/exploded.png") > 5000);
+  // Every part passes admesh (a real client's checker): no disconnected or degenerate facets.
+  for (const auto& p : parts) {
+    const auto a = test::run_command("admesh " + (dir / ("o/" + p["file"].get<std::string>())));
+    INFO(a.output);
+    REQUIRE(a.exit_code == 0);
+    CHECK_THAT(a.output,
+               Catch::Matches("[\\s\\S]*Total disconnected facets\\s*:\\s*0\\s+0[\\s\\S]*"));
+    CHECK_THAT(a.output, Catch::Matches("[\\s\\S]*Degenerate facets\\s*:\\s*0[\\s\\S]*"));
+  }
   // parts.3mf read back by lib3mf: the same parts, triangle counts and volumes.
   const auto objects = chopper::read_3mf_objects(dir / "o/parts.3mf");
   REQUIRE(objects.size() == parts.size() + report["connectors"]["pins"].size());
