@@ -1,8 +1,8 @@
 #include "progress.h"
 
+#include <unistd.h>
 #include <algorithm>
 #include <cstdio>
-#include <unistd.h>
 
 namespace chopper {
 
@@ -36,9 +36,14 @@ void Progress::draw(double fraction) {
   const int filled = int(std::clamp(fraction, 0.0, 1.0) * width);
   const double secs =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  std::fprintf(stderr, "\r%-18s [%s%s] %3d%%  %.1f s", stage_.c_str(),
+  // ETA once the stage is far enough along for the rate to mean something.
+  char eta[32] = "";
+  if (fraction > 0.05 && fraction < 1)
+    std::snprintf(eta, sizeof eta, ", ~%.0f s left", secs * (1 - fraction) / fraction);
+  std::fprintf(stderr, "\r%-18s [%s%s] %3d%%  %.1f s%s   ", stage_.c_str(),
                std::string(size_t(filled), '#').c_str(),
-               std::string(size_t(width - filled), '.').c_str(), int(fraction * 100 + 0.5), secs);
+               std::string(size_t(width - filled), '.').c_str(), int(fraction * 100 + 0.5), secs,
+               eta);
   std::fflush(stderr);
 }
 
@@ -52,15 +57,9 @@ void Progress::warn(const std::string& message) {
 void Progress::finish() {
   std::lock_guard<std::mutex> lock(mutex_);
   if (stage_.empty()) return;
-  const double secs =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  if (!quiet_) {
-    if (tty_) {
-      draw(1.0);
-      std::fprintf(stderr, "\n");
-    } else {
-      std::fprintf(stderr, "%-18s done  %.1f s\n", stage_.c_str(), secs);
-    }
+  if (!quiet_ && tty_) {
+    draw(1.0);
+    std::fprintf(stderr, "\n");
   }
   stage_.clear();
 }

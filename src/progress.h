@@ -1,6 +1,6 @@
 /// @file progress.h
-/// @brief A one-line progress bar on stderr ("[stage] ####....  42%  3.1 s"), silent when quiet
-/// or when stderr is not a terminal (then one line per finished stage).
+/// @brief A one-line progress bar on stderr ("stage [####....]  42%  3.1 s, ~4 s left"), silent
+/// when quiet or when stderr is not a terminal (logs and pipes get no bar noise).
 #pragma once
 
 #include <chrono>

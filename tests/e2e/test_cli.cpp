@@ -78,6 +78,8 @@ TEST_CASE("cli: info subcommand, --json, and the summary table", "[e2e]") {
   const auto s = test::run_chopper((dir / "box.stl") + " -p 100x100x100 -o " + (dir / "o2"));
   REQUIRE(s.exit_code == 0);
   CHECK_THAT(s.output, Catch::Contains("parts/part_00.stl") && Catch::Contains("1.75 mm pla"));
+  // Piped: the summary, but no progress bar.
+  CHECK_THAT(s.output, !Catch::Contains("[###") && !Catch::Contains("\r"));
 }
 
 TEST_CASE("cli: missing parent folders of OUTDIR are created", "[e2e]") {
