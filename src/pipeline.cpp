@@ -451,7 +451,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     report.pockets_volume_mm3 += pocket_volume(spec, c.radius, c.type);
   }
 
-  std::vector<vdbops::TriangleMesh> assembled;
+  std::vector<vdbops::TriangleMesh> assembled, printables;  // model and print poses
   std::set<int> done_ids;  // leaves that became parts (a sliver can mesh empty)
   {
     StageTimer t(report, progress, "parts");
@@ -510,6 +510,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       pr.file = "parts/" + name;
       pr.assembled_file = "assembled/" + name;
       write_stl(out.path(pr.file), f.printable);
+      printables.push_back(f.printable);
       RenderView thumb;
       thumb.width = thumb.height = 360;
       thumb.first_colour = k;
@@ -548,13 +549,11 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     }
   }
   {
+    StageTimer t(report, progress, "3mf");
     // parts.3mf: the print-ready parts (and pins) in a row, 10 mm apart, each a named object.
-    std::vector<vdbops::TriangleMesh> printable;
+    std::vector<vdbops::TriangleMesh> printable = std::move(printables);
     std::vector<std::string> names;
-    for (const PartReport& p : report.parts) {
-      printable.push_back(read_printable(out.path(p.file)));
-      names.push_back(p.file.substr(6, p.file.size() - 10));
-    }
+    for (const PartReport& p : report.parts) names.push_back(p.file.substr(6, p.file.size() - 10));
     for (const PinReport& p : report.pins) {
       printable.push_back(read_printable(out.path(p.file)));
       names.push_back(p.file.substr(6, p.file.size() - 10));
