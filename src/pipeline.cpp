@@ -88,13 +88,6 @@ TreeTerms tree_terms(const BspTree& t, const SearchContext& ctx) {
   return r;
 }
 
-int cut_index(const BspTree& t, const vdbops::HalfSpace& hs) {
-  for (size_t k = 0; k < t.cuts.size(); ++k)
-    if (t.cuts[k].plane.normal == hs.plane.normal && t.cuts[k].plane.offset == hs.plane.offset)
-      return int(k);
-  return -1;
-}
-
 /// A leaf on the fine grid: clipped, connectors grown and carved, remeshed, cut faces snapped
 /// flat, slivers collapsed.
 vdbops::TriangleMesh remesh_part(const vdbops::SdfGrid& model,
@@ -385,9 +378,8 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       const Cut& c = found.best.cuts[k];
       std::vector<uint32_t> on_cut;
       for (const auto& leaf : found.best.leaves) {
-        if (std::none_of(leaf->bounds.begin(), leaf->bounds.end(), [&](const vdbops::HalfSpace& b) {
-              return b.plane.normal == c.plane.normal && b.plane.offset == c.plane.offset;
-            }))
+        if (std::none_of(leaf->bounds.begin(), leaf->bounds.end(),
+                         [&](const vdbops::HalfSpace& b) { return b.plane == c.plane; }))
           continue;
         for (uint32_t i : leaf->interior)
           if (std::abs(c.plane.signed_distance(samples.interior[i].d())) < hs) on_cut.push_back(i);
@@ -523,7 +515,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       pr.rotation = f.place.rows;
       pr.translation = f.place.translation;
       pr.face_down_cut =
-          f.place.face_down < 0 ? -1 : cut_index(found.best, leaf.bounds[f.place.face_down]);
+          f.place.face_down < 0 ? -1 : found.best.cut_index(leaf.bounds[f.place.face_down].plane);
       pr.fits = f.place.fits;
       pr.triangles = f.mesh.triangles.size();
       pr.area_mm2 = vdbops::surface_area(f.mesh);

@@ -45,12 +45,18 @@ struct Vec3 {
   bool operator!=(const Vec3& o) const { return !(*this == o); }
 };
 
-inline Vec3 operator*(double s, const Vec3& v) { return v * s; }
-inline double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec3 operator*(double s, const Vec3& v) {
+  return v * s;
+}
+inline double dot(const Vec3& a, const Vec3& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 inline Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-inline double norm(const Vec3& v) { return std::sqrt(dot(v, v)); }
+inline double norm(const Vec3& v) {
+  return std::sqrt(dot(v, v));
+}
 inline Vec3 normalized(const Vec3& v) {
   const double n = norm(v);
   return n > 0 ? v / n : Vec3{};
@@ -96,6 +102,9 @@ struct Plane {
   Vec3 normal{0, 0, 1};
   double offset = 0;
   double signed_distance(const Vec3& p) const { return dot(normal, p) - offset; }
+  /// Exactly the same plane (cuts are copied, never recomputed, so equality is exact).
+  bool operator==(const Plane& o) const { return normal == o.normal && offset == o.offset; }
+  bool operator!=(const Plane& o) const { return !(*this == o); }
 };
 
 /// The part of space a BSP leaf keeps of one cut: side · (n·x − d) ≤ 0.

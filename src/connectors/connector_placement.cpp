@@ -14,15 +14,11 @@ using vdbops::Vec3;
 
 namespace {
 
-bool same_plane(const vdbops::Plane& a, const vdbops::Plane& b) {
-  return a.normal == b.normal && a.offset == b.offset;
-}
-
 /// Distance to the nearest of the leaf's bounds other than @p skip (≤ 0 inside).
 double other_bounds(const Part& leaf, const vdbops::Plane& skip, const Vec3& p) {
   double d = -1e300;
   for (const auto& hs : leaf.bounds)
-    if (!same_plane(hs.plane, skip)) d = std::max(d, hs.distance(p));
+    if (hs.plane != skip) d = std::max(d, hs.distance(p));
   return d;
 }
 
@@ -49,7 +45,7 @@ Section sample_section(const PlacementInput& in, const Cut& cut, double pixel) {
   std::vector<int> neg, pos;
   for (int k = 0; k < int(leaves.size()); ++k)
     for (const auto& hs : leaves[k]->bounds)
-      if (same_plane(hs.plane, cut.plane)) (hs.side > 0 ? neg : pos).push_back(k);
+      if (hs.plane == cut.plane) (hs.side > 0 ? neg : pos).push_back(k);
   const Frame f = frame_on_normal(cut.plane.normal);
   s.u = f.axis[1];
   s.v = f.axis[2];

@@ -11,17 +11,13 @@ using vdbops::Vec3;
 
 namespace {
 
-bool same_plane(const vdbops::Plane& a, const vdbops::Plane& b) {
-  return a.normal == b.normal && a.offset == b.offset;
-}
-
 /// The part on the other side of face @p hs of @p leaf at point @p p.
 int partner_at(const BspTree& tree, const Part& leaf, const vdbops::HalfSpace& hs, const Vec3& p) {
   for (const auto& other : tree.leaves) {
     if (other.get() == &leaf) continue;
     bool faces = false, inside = true;
     for (const auto& b : other->bounds) {
-      if (same_plane(b.plane, hs.plane))
+      if (b.plane == hs.plane)
         faces = b.side != hs.side;
       else
         inside = inside && b.distance(p) <= 0;
@@ -45,9 +41,7 @@ std::vector<PartLabel> place_labels(const vdbops::SdfGrid& solid,
     const Part& leaf = *leaf_ptr;
     if (!number.count(leaf.id)) continue;
     for (const auto& hs : leaf.bounds) {
-      int cut = -1;
-      for (size_t k = 0; k < tree.cuts.size(); ++k)
-        if (same_plane(tree.cuts[k].plane, hs.plane)) cut = int(k);
+      const int cut = tree.cut_index(hs.plane);
       const Vec3 out = hs.outward();
       const Frame f = frame_on_normal(out);
       const Vec3 right = f.axis[1], up = vdbops::cross(out, right);
@@ -75,10 +69,10 @@ std::vector<PartLabel> place_labels(const vdbops::SdfGrid& solid,
       for (size_t c = 0; c < pts.size(); ++c) {
         double room = -phi[c];
         for (const auto& b : leaf.bounds)
-          if (!same_plane(b.plane, hs.plane)) room = std::min(room, -b.distance(pts[c]));
+          if (b.plane != hs.plane) room = std::min(room, -b.distance(pts[c]));
         if (room <= best) continue;
         for (const Connector& k : connectors)
-          if (same_plane(hs.plane, tree.cuts[k.cut].plane))
+          if (hs.plane == tree.cuts[k.cut].plane)
             room = std::min(room, vdbops::norm(k.position - pts[c]) - spec.footprint(k.radius));
         if (room > best) {
           best = room;

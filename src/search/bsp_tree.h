@@ -7,8 +7,8 @@
 #include <memory>
 #include <vector>
 
-#include "objectives.h"
 #include "obb.h"
+#include "objectives.h"
 #include "vdb_ops/geometry.h"
 
 namespace chopper {
@@ -17,12 +17,12 @@ struct Part {
   int id = 0;
   std::vector<vdbops::HalfSpace> bounds;  ///< the cuts that bound it
   std::vector<uint32_t> interior;         ///< indices into SolidSamples::interior
-  std::vector<uint32_t> surface;          ///< indices into SolidSamples::surface (model surface only)
-  double volume = 0;                      ///< mm³
+  std::vector<uint32_t> surface;  ///< indices into SolidSamples::surface (model surface only)
+  double volume = 0;              ///< mm³
   OrientedBox obb;
-  double theta = 1;                       ///< printer volumes to tile its box
+  double theta = 1;  ///< printer volumes to tile its box
   bool fits = false;
-  double last_seam = 0;                   ///< ε of the cut that made it (ε̂ of eq. 8)
+  double last_seam = 0;  ///< ε of the cut that made it (ε̂ of eq. 8)
 };
 
 struct Cut {
@@ -47,6 +47,12 @@ struct BspTree {
     for (const auto& p : leaves)
       if (!p->fits) return false;
     return true;
+  }
+  /// Index of the cut on @p plane, −1 if none.
+  int cut_index(const vdbops::Plane& plane) const {
+    for (size_t k = 0; k < cuts.size(); ++k)
+      if (cuts[k].plane == plane) return int(k);
+    return -1;
   }
 };
 
