@@ -22,21 +22,15 @@ using vdbops::Vec3;
 
 namespace {
 
-double box_sdf(const Vec3& p, const Vec3& lo, const Vec3& hi) {
-  const Vec3 c = (lo + hi) * 0.5, e = (hi - lo) * 0.5;
-  const Vec3 q(std::abs(p.x - c.x) - e.x, std::abs(p.y - c.y) - e.y, std::abs(p.z - c.z) - e.z);
-  const Vec3 pos = vdbops::cwise_max(q, Vec3(0, 0, 0));
-  return vdbops::norm(pos) + std::min(std::max({q.x, q.y, q.z}), 0.0);
-}
-
 vdbops::TriangleMesh block_with(const Vec3& hi, const std::vector<vdbops::ShapeEdit>& edits,
                                 double h) {
   const Vec3 lo(0, 0, 0);
   vdbops::Box3 box;
   box.add(lo);
   box.add(hi + Vec3(0, 0, 20));  // room for a peg on top
-  const vdbops::SdfGrid block =
-      vdbops::sdf_from_function([&](const Vec3& p) { return box_sdf(p, lo, hi); }, box, h);
+  const Vec3 c = (lo + hi) * 0.5, half = (hi - lo) * 0.5;
+  const vdbops::SdfGrid block = vdbops::sdf_from_function(
+      [&](const Vec3& p) { return vdbops::box_distance(p, c, half); }, box, h);
   vdbops::SdfToMeshParams mp;
   mp.adaptivity = 0.2;  // the coupon is mostly flat: fewer triangles, same shape
   return vdbops::sdf_to_mesh(vdbops::apply_shapes(block, edits), mp);

@@ -97,6 +97,15 @@ struct Box3 {
   }
 };
 
+/// Signed distance to the axis-aligned box of centre @p c and half-sizes @p half (exact inside
+/// and out): the building block of generated models, coupons and test solids.
+inline double box_distance(const Vec3& p, const Vec3& c, const Vec3& half) {
+  const Vec3 q(std::abs(p.x - c.x) - half.x, std::abs(p.y - c.y) - half.y,
+               std::abs(p.z - c.z) - half.z);
+  const Vec3 o(std::max(q.x, 0.0), std::max(q.y, 0.0), std::max(q.z, 0.0));
+  return norm(o) + std::min(std::max({q.x, q.y, q.z}), 0.0);
+}
+
 /// Plane n·x = d with unit normal n (mm).
 struct Plane {
   Vec3 normal{0, 0, 1};

@@ -16,18 +16,13 @@ using vdbops::Vec3;
 
 namespace {
 
-double box_sdf(const Vec3& p, const Vec3& lo, const Vec3& hi) {
-  const Vec3 c = (lo + hi) * 0.5, e = (hi - lo) * 0.5;
-  const Vec3 q(std::abs(p.x - c.x) - e.x, std::abs(p.y - c.y) - e.y, std::abs(p.z - c.z) - e.z);
-  return vdbops::norm(vdbops::cwise_max(q, Vec3(0, 0, 0))) +
-         std::min(std::max({q.x, q.y, q.z}), 0.0);
-}
-
 vdbops::SdfGrid block(const Vec3& lo, const Vec3& hi, double h) {
   vdbops::Box3 b;
   b.add(lo - Vec3(1, 1, 1));
   b.add(hi + Vec3(1, 1, 1));
-  return vdbops::sdf_from_function([&](const Vec3& p) { return box_sdf(p, lo, hi); }, b, h);
+  const Vec3 c = (lo + hi) * 0.5, half = (hi - lo) * 0.5;
+  return vdbops::sdf_from_function([&](const Vec3& p) { return vdbops::box_distance(p, c, half); },
+                                   b, h);
 }
 
 /// Where the level set crosses zero between @p inside and @p outside (bisection).

@@ -15,19 +15,14 @@ using vdbops::Vec3;
 
 namespace {
 
-double sphere(const Vec3& p, const Vec3& c, double r) { return vdbops::norm(p - c) - r; }
+double sphere(const Vec3& p, const Vec3& c, double r) {
+  return vdbops::norm(p - c) - r;
+}
 
 double capsule(const Vec3& p, const Vec3& a, const Vec3& b, double r) {
   const Vec3 ab = b - a;
   const double t = std::clamp(vdbops::dot(p - a, ab) / vdbops::dot(ab, ab), 0.0, 1.0);
   return vdbops::norm(p - (a + ab * t)) - r;
-}
-
-double box(const Vec3& p, const Vec3& c, const Vec3& half) {
-  const Vec3 q(std::abs(p.x - c.x) - half.x, std::abs(p.y - c.y) - half.y,
-               std::abs(p.z - c.z) - half.z);
-  const Vec3 o(std::max(q.x, 0.0), std::max(q.y, 0.0), std::max(q.z, 0.0));
-  return vdbops::norm(o) + std::min(std::max({q.x, q.y, q.z}), 0.0);
 }
 
 /// Polynomial smooth minimum (blend radius k, mm).
@@ -39,15 +34,15 @@ double smin(double a, double b, double k) {
 /// A standing figure on a plinth, ~330 mm tall: bigger than a desktop printer, with thin limbs,
 /// a mirror plane (x = 0) and concave joints — what Chopper is for.
 double sculpture(const Vec3& p) {
-  double d = box(p, {0, 0, 10}, {70, 50, 10});                          // plinth
+  double d = vdbops::box_distance(p, {0, 0, 10}, {70, 50, 10});  // plinth
   const double k = 8;
-  d = smin(d, capsule(p, {-22, 0, 20}, {-20, 4, 150}, 14), k);         // legs
+  d = smin(d, capsule(p, {-22, 0, 20}, {-20, 4, 150}, 14), k);  // legs
   d = smin(d, capsule(p, {22, 0, 20}, {20, 4, 150}, 14), k);
-  d = smin(d, capsule(p, {0, 4, 150}, {0, 0, 240}, 34), k);            // torso
-  d = smin(d, capsule(p, {-34, 0, 235}, {-75, 10, 170}, 10), k);       // arms
+  d = smin(d, capsule(p, {0, 4, 150}, {0, 0, 240}, 34), k);       // torso
+  d = smin(d, capsule(p, {-34, 0, 235}, {-75, 10, 170}, 10), k);  // arms
   d = smin(d, capsule(p, {34, 0, 235}, {75, 10, 170}, 10), k);
-  d = smin(d, capsule(p, {0, 0, 265}, {0, 0, 280}, 11), 6);            // neck
-  d = smin(d, sphere(p, {0, -2, 302}, 27), 6);                         // head
+  d = smin(d, capsule(p, {0, 0, 265}, {0, 0, 280}, 11), 6);  // neck
+  d = smin(d, sphere(p, {0, -2, 302}, 27), 6);               // head
   return d;
 }
 
@@ -55,8 +50,9 @@ double sculpture(const Vec3& p) {
 double boulder(const Vec3& p) {
   const Vec3 c(0, 0, 55);
   const Vec3 q = p - c;
-  const double bumps = 4.0 * std::sin(0.11 * q.x) * std::sin(0.13 * q.y + 1.0) * std::sin(0.09 * q.z + 2.0) +
-                       2.0 * std::sin(0.31 * q.x + 0.7) * std::sin(0.27 * q.z);
+  const double bumps =
+      4.0 * std::sin(0.11 * q.x) * std::sin(0.13 * q.y + 1.0) * std::sin(0.09 * q.z + 2.0) +
+      2.0 * std::sin(0.31 * q.x + 0.7) * std::sin(0.27 * q.z);
   return vdbops::norm(Vec3(q.x, q.y * 1.15, q.z * 0.9)) - 55 + bumps;
 }
 
@@ -102,10 +98,12 @@ vdbops::TriangleMesh scan_with_holes() {
 /// one face is duplicated: a broken CAD-export stand-in, 180 mm long.
 vdbops::TriangleMesh nonmanifold_assembly() {
   vdbops::TriangleMesh out;
-  auto add_box = [&](const Vec3& lo, const Vec3& hi) { vdbops::append(out, vdbops::box_mesh(lo, hi)); };
+  auto add_box = [&](const Vec3& lo, const Vec3& hi) {
+    vdbops::append(out, vdbops::box_mesh(lo, hi));
+  };
   add_box({0, 0, 0}, {60, 60, 60});
-  add_box({60, 60, 0}, {120, 120, 60});  // shares the edge x = y = 60 with the first
-  add_box({90, 30, 20}, {180, 80, 50});  // overlaps the second
+  add_box({60, 60, 0}, {120, 120, 60});       // shares the edge x = y = 60 with the first
+  add_box({90, 30, 20}, {180, 80, 50});       // overlaps the second
   out.triangles.push_back(out.triangles[0]);  // duplicate face
   return out;
 }
@@ -113,9 +111,10 @@ vdbops::TriangleMesh nonmanifold_assembly() {
 void write_ply_ascii(const std::string& path, const vdbops::TriangleMesh& m) {
   FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error(path + ": cannot create file");
-  std::fprintf(f, "ply\nformat ascii 1.0\ncomment chopper-make-samples\nelement vertex %zu\n"
-                  "property float x\nproperty float y\nproperty float z\nelement face %zu\n"
-                  "property list uchar int vertex_indices\nend_header\n",
+  std::fprintf(f,
+               "ply\nformat ascii 1.0\ncomment chopper-make-samples\nelement vertex %zu\n"
+               "property float x\nproperty float y\nproperty float z\nelement face %zu\n"
+               "property list uchar int vertex_indices\nend_header\n",
                m.vertices.size(), m.triangles.size());
   for (const auto& v : m.vertices) std::fprintf(f, "%g %g %g\n", v.x, v.y, v.z);
   for (const auto& t : m.triangles) std::fprintf(f, "3 %u %u %u\n", t[0], t[1], t[2]);
@@ -138,8 +137,9 @@ int main(int argc, char** argv) {
     chopper::write_stl(dir + "/sculpture.stl", figure);
     chopper::write_obj(dir + "/scan_holes.obj", scan_with_holes());
     write_ply_ascii(dir + "/assembly_nonmanifold.ply", nonmanifold_assembly());
-    std::printf("wrote sculpture.stl (%zu triangles), scan_holes.obj, assembly_nonmanifold.ply to %s\n",
-                figure.triangles.size(), dir.c_str());
+    std::printf(
+        "wrote sculpture.stl (%zu triangles), scan_holes.obj, assembly_nonmanifold.ply to %s\n",
+        figure.triangles.size(), dir.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "chopper-make-samples: %s\n", e.what());
     return 1;
