@@ -4,14 +4,12 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
-#include <set>
 
 #include <tbb/parallel_for.h>
 
 #include "connectors/connector_placement.h"
 #include "connectors/connector_shapes.h"
 #include "errors.h"
-#include "io/mesh_reader.h"
 #include "io/mesh_writer.h"
 #include "io/write_3mf.h"
 #include "labels/label_placement.h"
@@ -88,12 +86,15 @@ TreeTerms tree_terms(const BspTree& t, const SearchContext& ctx) {
   return r;
 }
 
+struct RemeshedPart {
+  vdbops::TriangleMesh mesh;
+  vdbops::MeshTopology topo;  ///< of mesh
+};
+
 /// A leaf on the fine grid: clipped, connectors grown and carved, remeshed, cut faces snapped
-/// flat, slivers collapsed.
-vdbops::TriangleMesh remesh_part(const vdbops::SdfGrid& model,
-                                 const std::vector<vdbops::HalfSpace>& bounds,
-                                 const std::vector<vdbops::ShapeEdit>& connectors,
-                                 double adaptivity) {
+/// flat, slivers collapsed; with the topology census the output check reads.
+RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops::HalfSpace>& bounds,
+                         const std::vector<vdbops::ShapeEdit>& connectors, double adaptivity) {
   vdbops::SdfGrid part = vdbops::clip_by_planes(model, bounds);
   if (!connectors.empty()) part = vdbops::apply_shapes(part, connectors);
   vdbops::SdfToMeshParams mp;
@@ -102,21 +103,27 @@ vdbops::TriangleMesh remesh_part(const vdbops::SdfGrid& model,
   const double h = model.voxel_size();
   if (vdbops::snap_to_planes(mesh, model, bounds, 0.5 * h) > 0)
     mesh = vdbops::collapse_short_edges(mesh, 1e-4 * h);
+  RemeshedPart out{std::move(mesh), {}};
+  if (out.mesh.triangles.empty()) return out;  // a sliver below the output resolution
+  out.topo = vdbops::analyze_topology(out.mesh);
   // Marching cubes can leave micron slivers: collapse them when that keeps the mesh closed.
-  if (vdbops::analyze_topology(mesh).degenerate_faces > 0) {
-    const double diag = vdbops::bounds(mesh).diagonal();
-    vdbops::TriangleMesh fixed = vdbops::remove_degenerate_faces(mesh, 1e-12 * diag * diag);
+  if (out.topo.degenerate_faces > 0) {
+    const double diag = vdbops::bounds(out.mesh).diagonal();
+    vdbops::TriangleMesh fixed = vdbops::remove_degenerate_faces(out.mesh, 1e-12 * diag * diag);
     const vdbops::MeshTopology t = vdbops::analyze_topology(fixed);
-    if (t.closed_manifold_oriented() && t.degenerate_faces == 0) mesh = std::move(fixed);
+    if (t.closed_manifold_oriented() && t.degenerate_faces == 0) out = {std::move(fixed), t};
   }
-  return mesh;
+  return out;
 }
 
 /// Dowel pins: one print-ready file each, standing on the bed at the printer's corner.
-void write_pins(const ConnectorPlan& plan, const ConnectorSpec& spec, double h,
-                const PrinterBox& printer, const StagingFolder& out, RunReport& report) {
+/// @return the pin meshes, one per entry added to report.pins
+std::vector<vdbops::TriangleMesh> write_pins(const ConnectorPlan& plan, const ConnectorSpec& spec,
+                                             double h, const PrinterBox& printer,
+                                             const StagingFolder& out, RunReport& report) {
   std::vector<std::pair<double, vdbops::TriangleMesh>> made;  // one mesh per radius
   std::vector<int> per_cut(report.cuts.size(), 0);
+  std::vector<vdbops::TriangleMesh> pins;
   for (const Connector& c : plan.connectors) {
     const int index = per_cut[c.cut]++;
     if (c.type != ConnectorType::dowel) continue;
@@ -143,7 +150,9 @@ void write_pins(const ConnectorPlan& plan, const ConnectorSpec& spec, double h,
     pin.connector = index;
     write_stl(out.path(pin.file), it->second);
     report.pins.push_back(pin);
+    pins.push_back(it->second);
   }
+  return pins;
 }
 
 StructureReport structure_report(const StructureAnalysis& a, const RunOptions& opt) {
@@ -164,11 +173,6 @@ StructureReport structure_report(const StructureAnalysis& a, const RunOptions& o
   r.max_displacement_mm = a.fem.max_displacement;
   r.load_p95 = a.load_p95;
   return r;
-}
-
-/// A part file we just wrote, read back (the 3MF gets exactly the bytes' geometry).
-vdbops::TriangleMesh read_printable(const std::string& path) {
-  return read_mesh(path).mesh;
 }
 
 LoadedModel load_stage(const RunOptions& opt, RunReport& report) {
@@ -444,7 +448,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   }
 
   std::vector<vdbops::TriangleMesh> assembled, printables;  // model and print poses
-  std::set<int> done_ids;  // leaves that became parts (a sliver can mesh empty)
+  std::vector<const Part*> part_leaf;  // the leaf of each part (a sliver can mesh empty)
   {
     StageTimer t(report, progress, "parts");
     out.make_dir("parts");
@@ -463,10 +467,11 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       std::vector<vdbops::ShapeEdit> edits = connector_edits(plan.connectors, spec, leaf.id);
       for (const PartLabel& l : labels)
         if (l.part == leaf.id) edits.push_back(label_edit(l.text, l.at));
-      f.mesh = remesh_part(sdf, leaf.bounds, edits, opt.adaptivity);
+      RemeshedPart r = remesh_part(sdf, leaf.bounds, edits, opt.adaptivity);
+      f.mesh = std::move(r.mesh);
+      f.topo = r.topo;
       progress.update(double(++finished) / double(leaves.size()));
-      if (f.mesh.triangles.empty()) return;  // a sliver below the output resolution
-      f.topo = vdbops::analyze_topology(f.mesh);
+      if (f.mesh.triangles.empty()) return;
       if (!f.topo.closed_manifold_oriented() || f.topo.signed_volume <= 0) return;
       std::vector<double> areas = cut_face_areas(f.mesh, leaf.bounds, 1e-3 * res.voxel_size);
       // A face carrying pegs cannot go down on the bed.
@@ -502,12 +507,12 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       pr.file = "parts/" + name;
       pr.assembled_file = "assembled/" + name;
       write_stl(out.path(pr.file), f.printable);
-      printables.push_back(f.printable);
       RenderView thumb;
       thumb.width = thumb.height = 360;
       thumb.first_colour = k;
       pr.thumbnail = "parts/" + numbered("part", k).replace(7, 4, ".png");
       render_preview({f.printable}, out.path(pr.thumbnail), thumb);
+      printables.push_back(std::move(f.printable));
       write_stl(out.path(pr.assembled_file), f.mesh);
       pr.volume_mm3 = topo.signed_volume;
       pr.box = vdbops::bounds(f.mesh);
@@ -529,9 +534,11 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       report.parts_volume_mm3 += pr.volume_mm3;
       report.parts.push_back(pr);
       assembled.push_back(std::move(f.mesh));
-      done_ids.insert(leaf.id);
+      part_leaf.push_back(&leaf);
     }
-    write_pins(plan, spec, res.voxel_size, opt.printer, out, report);
+    for (vdbops::TriangleMesh& pin :
+         write_pins(plan, spec, res.voxel_size, opt.printer, out, report))
+      printables.push_back(std::move(pin));
     for (PinReport& p : report.pins) {
       const PrintEstimate est = estimate_print(p.volume_mm3, 2 * M_PI * p.radius_mm * p.length_mm,
                                                p.length_mm, material.density_g_cm3);
@@ -543,18 +550,14 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   {
     StageTimer t(report, progress, "3mf");
     // parts.3mf: the print-ready parts (and pins) in a row, 10 mm apart, each a named object.
-    std::vector<vdbops::TriangleMesh> printable = std::move(printables);
     std::vector<std::string> names;
     for (const PartReport& p : report.parts) names.push_back(p.file.substr(6, p.file.size() - 10));
-    for (const PinReport& p : report.pins) {
-      printable.push_back(read_printable(out.path(p.file)));
-      names.push_back(p.file.substr(6, p.file.size() - 10));
-    }
+    for (const PinReport& p : report.pins) names.push_back(p.file.substr(6, p.file.size() - 10));
     std::vector<NamedMesh> objects;
     double x = 0;
-    for (size_t k = 0; k < printable.size(); ++k) {
-      const vdbops::Box3 b = vdbops::bounds(printable[k]);
-      objects.push_back({names[k], &printable[k], vdbops::Vec3(x - b.lo.x, 0, 0)});
+    for (size_t k = 0; k < printables.size(); ++k) {
+      const vdbops::Box3 b = vdbops::bounds(printables[k]);
+      objects.push_back({names[k], &printables[k], vdbops::Vec3(x - b.lo.x, 0, 0)});
       x += b.size().x + 10;
     }
     write_3mf(out.path("parts.3mf"), objects);
@@ -565,11 +568,10 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     // Exploded: each part pushed away from every one of its cut faces.
     const double push = 0.15 * model.box.diagonal();
     std::vector<vdbops::TriangleMesh> exploded;
-    for (size_t k = 0, m = 0; k < leaves.size() && m < assembled.size(); ++k) {
-      if (done_ids.count(leaves[k]->id) == 0) continue;
+    for (size_t m = 0; m < assembled.size(); ++m) {
       vdbops::Vec3 shift;
-      for (const auto& b : leaves[k]->bounds) shift -= b.outward() * push;  // away from the face
-      vdbops::TriangleMesh moved = assembled[m++];
+      for (const auto& b : part_leaf[m]->bounds) shift -= b.outward() * push;  // away from the face
+      vdbops::TriangleMesh moved = assembled[m];
       for (auto& v : moved.vertices) v += shift;
       exploded.push_back(std::move(moved));
     }
