@@ -1,5 +1,6 @@
 #include "write_3mf.h"
 
+#include <cstdio>
 #include <stdexcept>
 
 #include <Model/COM/NMR_DLLInterfaces.h>
@@ -24,16 +25,27 @@ struct Handle {
   }
 };
 
+/// lib3mf stamps every object, item and the build with a random UUID; numbered ones keep the file
+/// byte-identical from run to run.
+std::string numbered_uuid(size_t n) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "00000000-0000-4000-8000-%012zu", n);
+  return buf;
+}
+
 }  // namespace
 
 void write_3mf(const std::string& path, const std::vector<NamedMesh>& objects) {
   Handle model;
   check(lib3mf_createmodel(&model.p), "model", path);
   check(lib3mf_model_setunit(model.p, MODELUNIT_MILLIMETER), "unit", path);
+  size_t uuids = 0;
+  check(lib3mf_model_setbuilduuidutf8(model.p, numbered_uuid(uuids++).c_str()), "build UUID", path);
   for (const NamedMesh& o : objects) {
     Handle mesh;
     check(lib3mf_model_addmeshobject(model.p, &mesh.p), "mesh object", path);
     check(lib3mf_object_setnameutf8(mesh.p, o.name.c_str()), "name", path);
+    check(lib3mf_object_setuuidutf8(mesh.p, numbered_uuid(uuids++).c_str()), "object UUID", path);
     std::vector<MODELMESHVERTEX> v(o.mesh->vertices.size());
     for (size_t i = 0; i < v.size(); ++i) {
       const vdbops::Vec3 p = o.mesh->vertices[i] + o.offset;
@@ -49,6 +61,7 @@ void write_3mf(const std::string& path, const std::vector<NamedMesh>& objects) {
         "geometry", path);
     Handle item;
     check(lib3mf_model_addbuilditem(model.p, mesh.p, nullptr, &item.p), "build item", path);
+    check(lib3mf_builditem_setuuidutf8(item.p, numbered_uuid(uuids++).c_str()), "item UUID", path);
   }
   Handle writer;
   check(lib3mf_model_querywriter(model.p, "3mf", &writer.p), "writer", path);

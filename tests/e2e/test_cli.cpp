@@ -395,6 +395,7 @@ TEST_CASE("cli: the same run with 1 and 2 threads gives the same parts", "[e2e]"
   for (const auto& p : a["parts"])
     CHECK(test::file_bytes(dir / ("o1/" + p["file"].get<std::string>())) ==
           test::file_bytes(dir / ("o2/" + p["file"].get<std::string>())));
+  CHECK(test::file_bytes(dir / "o1/parts.3mf") == test::file_bytes(dir / "o2/parts.3mf"));
 }
 
 TEST_CASE("cli: the committed samples are what the generator makes", "[e2e]") {
