@@ -6,6 +6,7 @@
 #include <map>
 
 #include "connector_shapes.h"
+#include "src/search/grid_components.h"
 #include "src/search/obb.h"
 
 namespace chopper {
@@ -94,36 +95,6 @@ Section sample_section(const PlacementInput& in, const Cut& cut, double pixel) {
   return s;
 }
 
-/// 4-connected pixel sets of the same owner pair.
-std::vector<std::vector<int>> components_of(const Section& s) {
-  std::vector<std::vector<int>> comps;
-  std::vector<char> seen(s.owner.size(), 0);
-  std::vector<int> stack;
-  for (int start = 0; start < int(s.owner.size()); ++start) {
-    if (s.owner[start] < 0 || seen[start]) continue;
-    comps.emplace_back();
-    seen[start] = 1;
-    stack.assign(1, start);
-    while (!stack.empty()) {
-      const int c = stack.back();
-      stack.pop_back();
-      comps.back().push_back(c);
-      const int i = c % s.nu, j = c / s.nu;
-      const int nb[4][2] = {{i + 1, j}, {i - 1, j}, {i, j + 1}, {i, j - 1}};
-      for (const auto& n : nb) {
-        if (n[0] < 0 || n[1] < 0 || n[0] >= s.nu || n[1] >= s.nv) continue;
-        const int k = n[1] * s.nu + n[0];
-        if (!seen[k] && s.owner[k] == s.owner[start]) {
-          seen[k] = 1;
-          stack.push_back(k);
-        }
-      }
-    }
-    std::sort(comps.back().begin(), comps.back().end());
-  }
-  return comps;
-}
-
 /// Pixels of @p comp where a connector of radius @p r fits on both sides.
 std::vector<int> feasible_sites(const PlacementInput& in, const Cut& cut, const Section& s,
                                 const std::vector<int>& comp, const ConnectorSpec& spec, double r) {
@@ -191,7 +162,7 @@ ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spe
   for (int ci = 0; ci < int(in.tree.cuts.size()); ++ci) {
     const Cut& cut = in.tree.cuts[ci];
     const Section s = sample_section(in, cut, pixel);
-    for (const auto& comp : components_of(s)) {
+    for (const auto& comp : grid_components(s.nu, s.nv, s.owner)) {
       InterfaceComponent ic;
       ic.cut = ci;
       const auto& [a, b] = s.pairs[size_t(s.owner[comp[0]])];

@@ -2,12 +2,14 @@
 
 #include <cmath>
 
+#include "grid_components.h"
+
 namespace chopper {
 
 using vdbops::Vec3;
 
 ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part& part,
-                                           const vdbops::Plane& plane, bool keep_sites) {
+                                           const vdbops::Plane& plane) {
   ConnectorFeasibility out;
   const auto& s = ctx.samples.surface;
   const double h = ctx.grid.voxel_size();
@@ -62,37 +64,16 @@ ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part&
       ok = phi_axis[4 * d + k] <= -r && bound(axis[4 * d + k]) <= -r;
     feasible[deep[d]] = ok;
   }
-  // 4-connected components.
-  std::vector<int> label(inside.size(), -1);
-  std::vector<int> stack;
+  // 4-connected components, each with its feasible sites (grid mm, for the hull).
+  std::vector<int> cls(inside.size());
+  for (size_t c = 0; c < inside.size(); ++c) cls[c] = inside[c] ? 0 : -1;
   std::vector<std::vector<std::array<double, 2>>> comp_sites;
-  for (int start = 0; start < int(inside.size()); ++start) {
-    if (!inside[start] || label[start] >= 0) continue;
-    const int id = out.components++;
+  for (const std::vector<int>& comp : grid_components(nu, nv, cls)) {
+    ++out.components;
     comp_sites.emplace_back();
-    size_t count = 0;
-    stack.assign(1, start);
-    label[start] = id;
-    while (!stack.empty()) {
-      const int c = stack.back();
-      stack.pop_back();
-      ++count;
-      const int i = c % nu, j = c / nu;
-      if (feasible[c]) {
-        comp_sites.back().push_back({i * h, j * h});
-        if (keep_sites) out.sites.push_back({at(i, j), id});
-      }
-      const int nb[4][2] = {{i + 1, j}, {i - 1, j}, {i, j + 1}, {i, j - 1}};
-      for (const auto& n : nb) {
-        if (n[0] < 0 || n[1] < 0 || n[0] >= nu || n[1] >= nv) continue;
-        const int k = n[1] * nu + n[0];
-        if (inside[k] && label[k] < 0) {
-          label[k] = id;
-          stack.push_back(k);
-        }
-      }
-    }
-    out.component_areas.push_back(double(count) * h * h);
+    for (int c : comp)
+      if (feasible[c]) comp_sites.back().push_back({(c % nu) * h, (c / nu) * h});
+    out.component_areas.push_back(double(comp.size()) * h * h);
   }
   // Centroid and spread of the cross-section, for the symmetry term.
   {

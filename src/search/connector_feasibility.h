@@ -12,21 +12,15 @@
 
 namespace chopper {
 
-struct CrossSectionSite {
-  vdbops::Vec3 position;  ///< world mm, on the plane
-  int component = 0;
-};
-
 struct ConnectorFeasibility {
   double value = kInfeasible;  ///< max(max_G A_G/a_G − T_c, 0), kInfeasible if a G has no site
   double area = 0;             ///< mm² of the cross-section
   int components = 0;
-  std::vector<double> component_areas;      ///< A_G
-  std::vector<CrossSectionSite> sites;      ///< feasible sites (for placement)
-  std::vector<vdbops::Vec3> spread;         ///< a few cross-section points (centroid ± extent)
+  std::vector<double> component_areas;  ///< A_G
+  std::vector<vdbops::Vec3> spread;     ///< a few cross-section points (centroid ± extent)
 };
 
 ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part& part,
-                                           const vdbops::Plane& plane, bool keep_sites = false);
+                                           const vdbops::Plane& plane);
 
 }  // namespace chopper
