@@ -18,12 +18,6 @@ namespace {
 
 using Vec = std::vector<double>;
 
-uint64_t pack(int i, int j, int k) {
-  // 21 bits per axis, offset so negative lattice coordinates pack too.
-  const uint64_t o = 1u << 20;
-  return (uint64_t(i + o) << 42) | (uint64_t(j + o) << 21) | uint64_t(k + o);
-}
-
 /// One level of the hierarchy: elements, their nodes, and the operator's pieces.
 struct Level {
   double h = 1;
@@ -53,7 +47,7 @@ void build_topology(Level& L) {
     const auto& c = L.elems[e];
     for (int n = 0; n < 8; ++n) {
       const int i = c[0] + (n & 1), j = c[1] + ((n >> 1) & 1), k = c[2] + ((n >> 2) & 1);
-      auto [it, fresh] = index.emplace(pack(i, j, k), int(L.nodes.size()));
+      auto [it, fresh] = index.emplace(lattice_key(i, j, k), int(L.nodes.size()));
       if (fresh) L.nodes.push_back({i, j, k});
       L.elem_nodes[e][n] = it->second;
     }
@@ -147,7 +141,7 @@ std::unique_ptr<Level> coarsen(Level& fine, const Material& m) {
   for (size_t e = 0; e < fine.elems.size(); ++e) {
     const auto& c = fine.elems[e];
     const int i = c[0] >> 1, j = c[1] >> 1, k = c[2] >> 1;
-    auto [it, fresh] = index.emplace(pack(i, j, k), int(C->elems.size()));
+    auto [it, fresh] = index.emplace(lattice_key(i, j, k), int(C->elems.size()));
     if (fresh) {
       C->elems.push_back({i, j, k});
       C->weight.push_back(0.0);
@@ -159,7 +153,7 @@ std::unique_ptr<Level> coarsen(Level& fine, const Material& m) {
   // Prolongation: trilinear interpolation of the coarse nodes at each fine node.
   std::unordered_map<uint64_t, int> cnode;
   for (size_t v = 0; v < C->nodes.size(); ++v)
-    cnode.emplace(pack(C->nodes[v][0], C->nodes[v][1], C->nodes[v][2]), int(v));
+    cnode.emplace(lattice_key(C->nodes[v][0], C->nodes[v][1], C->nodes[v][2]), int(v));
   fine.parents.assign(fine.nodes.size(), {});
   fine.parent_count.assign(fine.nodes.size(), 0);
   C->fixed.assign(C->nodes.size(), 0);
@@ -176,7 +170,7 @@ std::unique_ptr<Level> coarsen(Level& fine, const Material& m) {
         for (int ck = lo[2]; ck <= hi[2]; ++ck) {
           const double w =
               (lo[0] == hi[0] ? 1 : 0.5) * (lo[1] == hi[1] ? 1 : 0.5) * (lo[2] == hi[2] ? 1 : 0.5);
-          const int c = cnode.at(pack(ci, cj, ck));
+          const int c = cnode.at(lattice_key(ci, cj, ck));
           fine.parents[v][count++] = {c, w};
           if (fine.fixed[v]) C->fixed[c] = 1;  // a coarse node touching a support is a support
         }
@@ -298,7 +292,7 @@ int choose_supports(Level& L, const FemSettings& s) {
   // without a support are held at their own lowest exterior nodes, and counted.
   std::unordered_map<uint64_t, int> elem_at;
   for (size_t e = 0; e < L.elems.size(); ++e)
-    elem_at.emplace(pack(L.elems[e][0], L.elems[e][1], L.elems[e][2]), int(e));
+    elem_at.emplace(lattice_key(L.elems[e][0], L.elems[e][1], L.elems[e][2]), int(e));
   std::vector<int> parent(L.elems.size());
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int a) {
@@ -309,7 +303,7 @@ int choose_supports(Level& L, const FemSettings& s) {
     const auto& c = L.elems[e];
     const int nb[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     for (const auto& d : nb) {
-      auto it = elem_at.find(pack(c[0] + d[0], c[1] + d[1], c[2] + d[2]));
+      auto it = elem_at.find(lattice_key(c[0] + d[0], c[1] + d[1], c[2] + d[2]));
       if (it != elem_at.end()) parent[find(it->second)] = find(int(e));
     }
   }

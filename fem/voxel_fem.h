@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -21,6 +22,13 @@ namespace fem {
 struct Voxel {
   int i = 0, j = 0, k = 0;
 };
+
+/// One key for a lattice point (21 bits per axis, coordinates from −2²⁰ to 2²⁰ − 1): the hash
+/// key of voxels and nodes.
+inline uint64_t lattice_key(int i, int j, int k) {
+  const uint64_t o = 1u << 20;
+  return (uint64_t(i + o) << 42) | (uint64_t(j + o) << 21) | uint64_t(k + o);
+}
 
 enum class Support {
   lowest,  ///< the lowest 5 % of the exterior nodes along gravity (at least 20), the paper's rule

@@ -63,10 +63,9 @@ size_t occupied_cells(const vdbops::SolidSamples& samples, const vdbops::Box3& b
   keys.reserve(samples.interior.size());
   for (const auto& p : samples.interior) {
     const vdbops::Vec3 q = p.d() - box.lo;
-    const uint64_t i = uint64_t(std::max(0.0, q.x / printer.size.x)),
-                   j = uint64_t(std::max(0.0, q.y / printer.size.y)),
-                   k = uint64_t(std::max(0.0, q.z / printer.size.z));
-    keys.push_back((i << 42) | (j << 21) | k);
+    keys.push_back(fem::lattice_key(int(std::max(0.0, q.x / printer.size.x)),
+                                    int(std::max(0.0, q.y / printer.size.y)),
+                                    int(std::max(0.0, q.z / printer.size.z))));
   }
   std::sort(keys.begin(), keys.end());
   return size_t(std::unique(keys.begin(), keys.end()) - keys.begin());

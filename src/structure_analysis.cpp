@@ -8,11 +8,6 @@ namespace chopper {
 
 namespace {
 
-uint64_t key(int i, int j, int k) {
-  const uint64_t o = 1u << 20;
-  return (uint64_t(i + o) << 42) | (uint64_t(j + o) << 21) | uint64_t(k + o);
-}
-
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
   const size_t k = std::min(v.size() - 1, size_t(q * double(v.size())));
@@ -45,7 +40,7 @@ StructureAnalysis analyse_structure(const vdbops::SolidSamples& samples, double 
     voxels.clear();
     for (size_t s = 0; s < pts.size(); ++s) {
       const int i = ijk[s][0] >> shift, j = ijk[s][1] >> shift, k = ijk[s][2] >> shift;
-      auto [it, fresh] = index.emplace(key(i, j, k), uint32_t(voxels.size()));
+      auto [it, fresh] = index.emplace(fem::lattice_key(i, j, k), uint32_t(voxels.size()));
       if (fresh) voxels.push_back({i, j, k});
       voxel_of[s] = it->second;
     }
