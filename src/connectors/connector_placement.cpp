@@ -185,7 +185,6 @@ ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spe
                          spec.min_radius, spec.wall, ic.area);
       } else {
         ic.radius = r;
-        ic.sites = int(sites.size());
         const double half = spec.depth(r) + spec.clearance;
         for (int c : sites) {
           AnnealSite site;
@@ -238,7 +237,6 @@ ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spe
       continue;
     }
     ic.connectors = int(mine.size());
-    ic.type = spec.type;
     if (spec.type == ConnectorType::prism) {
       // Pegs on the part with more cut faces first (it keeps a flat face for the bed; an end
       // piece's only flat face is its cut), then the smaller (more room left in the printer);
@@ -270,10 +268,8 @@ ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spe
           placed = true;
         }
       }
-      if (!placed) {
-        ic.type = ConnectorType::dowel;
+      if (!placed)
         for (Connector& c : mine) c.type = ConnectorType::dowel;
-      }
     }
     for (Connector& c : mine)
       if (c.type == ConnectorType::dowel) c.spin = frame_on_normal(c.axis).axis[1];

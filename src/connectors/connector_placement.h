@@ -24,9 +24,7 @@ struct InterfaceComponent {
   double area = 0;          ///< mm²
   vdbops::Vec3 centroid;
   double radius = 0;  ///< connector radius used (0: none fits)
-  int sites = 0;      ///< feasible candidate sites
   int connectors = 0;
-  ConnectorType type = ConnectorType::none;
   std::string problem;  ///< why it has no connector (empty when it has one)
 };
 
