@@ -36,6 +36,10 @@ add_library(chopper_core STATIC
   labels/label_shape.cpp
   labels/label_placement.cpp
   fit_test.cpp
+  guidance.cpp
+  plate_packing.cpp
+  plate_files.cpp
+  assembly_guide.cpp
   pipeline.cpp
 )
 add_library(chopper::core ALIAS chopper_core)

@@ -7,15 +7,18 @@
 
 #include <tbb/parallel_for.h>
 
+#include "assembly_guide.h"
 #include "connectors/connector_placement.h"
 #include "connectors/connector_shapes.h"
 #include "errors.h"
+#include "guidance.h"
 #include "io/mesh_writer.h"
 #include "io/write_3mf.h"
 #include "labels/label_placement.h"
 #include "material.h"
 #include "model_input.h"
 #include "output_folder.h"
+#include "plate_files.h"
 #include "preview_render.h"
 #include "print_estimate.h"
 #include "print_placement.h"
@@ -206,9 +209,19 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   StagingFolder out(opt.output_dir, opt.overwrite);
 
   LoadedModel model;
+  SeamGuidance guidance{opt.avoid, opt.prefer, {}};
+  const double mm_per_unit = unit_scale(opt.units) * opt.scale;
   {
     StageTimer t(report, progress, "load");
     model = load_stage(opt, report);
+    // Paint is sampled at half a search voxel (estimated here from the model's size).
+    const double paint_spacing = 0.5 * model.box.max_side() / opt.search_voxels / mm_per_unit;
+    for (const std::string& path : opt.paint) {
+      const PaintedPoints p = read_paint(path, paint_spacing);
+      guidance.paint.avoid.insert(guidance.paint.avoid.end(), p.avoid.begin(), p.avoid.end());
+      guidance.paint.prefer.insert(guidance.paint.prefer.end(), p.prefer.begin(), p.prefer.end());
+    }
+    guidance.scale(mm_per_unit);
   }
 
   // Coordinates beyond ~1e12 mm lose sub-millimetre precision in the single-precision grids.
@@ -300,6 +313,14 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
         vdbops::ambient_occlusion(search_grid, samples.surface, 16, 0.1 * model.box.diagonal());
     penalty.resize(ao.size());
     for (size_t i = 0; i < ao.size(); ++i) penalty[i] = 1.0f - ao[i];
+    const GuidanceCounts g = apply_guidance(guidance, samples.surface, 1.5 * hs, penalty);
+    report.guidance = {opt.avoid.size(), opt.prefer.size(), opt.paint.size(), opt.cuts.size(),
+                       g.avoided, g.preferred};
+    report.max_parts = opt.max_parts;
+    if (!opt.avoid.empty() && g.avoided == 0)
+      progress.warn("--avoid regions touch no surface of the model");
+    if (!opt.prefer.empty() && g.preferred == 0)
+      progress.warn("--prefer regions touch no surface of the model");
   }
   if (samples.interior.empty())
     throw InputError(opt.input + ": the model is thinner than the search voxel " +
@@ -349,10 +370,39 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
                                              : vdbops::norm(root.leaves[0]->obb.size());
   report.theta0 = ctx.theta0;
   report.occupied_grid_cells = occupied_cells(samples, model.box, opt.printer);
+  if (opt.max_parts > 0) {
+    const double bound = std::ceil(report.model_volume_mm3 / (opt.printer.size.x *
+                                                              opt.printer.size.y * opt.printer.size.z));
+    if (bound > opt.max_parts)
+      throw InputError(opt.input + ": no partition into at most " + std::to_string(opt.max_parts) +
+                       " parts exists: the model's volume alone fills " +
+                       std::to_string(int64_t(bound)) + " printer volumes");
+    ctx.params.max_parts = opt.max_parts;
+  }
+  // The user's fixed cuts, in INPUT's units: n·x = D scales to n·x = D × mm_per_unit.
+  BspTree start = root;
+  for (const vdbops::Plane& p : opt.cuts) {
+    const vdbops::Plane mm{p.normal, p.offset * mm_per_unit};
+    const size_t before = start.cuts.size();
+    start = with_fixed_cuts(ctx, std::move(start), {mm});
+    if (start.cuts.size() == before)
+    {
+      char text[160];
+      std::snprintf(text, sizeof text, "--cut %g,%g,%g,%g: the plane does not cross ", p.normal.x,
+                    p.normal.y, p.normal.z, p.offset);
+      throw InputError(text + opt.input);
+    }
+  }
   SearchResult found;
   {
     StageTimer t(report, progress, "search");
-    found = beam_search(ctx);
+    found = beam_search(ctx, start);
+  }
+  if (!found.best.at_goal()) {
+    if (opt.max_parts > 0)
+      throw InputError(opt.input + ": no partition into at most " + std::to_string(opt.max_parts) +
+                       (opt.max_parts == 1 ? " part" : " parts") + " found (raise --max-parts)");
+    progress.warn("the search stopped before every part fit the printer");
   }
   report.search_steps = found.stats.steps;
   report.candidates = found.stats.candidates;
@@ -374,6 +424,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
                            {},
                            c.structure,
                            {}});
+  for (size_t k = 0; k < start.cuts.size(); ++k) report.cuts[k].fixed = true;
   if (!structure.per_sample.empty()) {
     // Stress on each final cut, and the picture with the seams drawn in.
     std::vector<char> on_seam(samples.interior.size(), 0);
@@ -499,6 +550,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
                                  std::to_string(topo.degenerate_faces) + " degenerate faces)");
       PartReport pr;
       pr.id = leaf.id;
+      pr.number = int(k);
       // File numbers are the label numbers (a sliver that meshed empty leaves a gap).
       const std::string name = numbered("part", k);
       for (const PartLabel& l : labels)
@@ -561,9 +613,20 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     }
     write_3mf(out.path("parts.3mf"), objects);
   }
+  if (opt.pack) {
+    StageTimer t(report, progress, "plates");
+    std::vector<std::string> files;
+    for (const PartReport& p : report.parts) files.push_back(p.file);
+    for (const PinReport& p : report.pins) files.push_back(p.file);
+    report.plates = write_plates(printables, files, opt.printer, opt.plate_spacing, out);
+    report.plate_spacing_mm = opt.plate_spacing;
+  }
   {
     StageTimer t(report, progress, "preview");
-    render_preview(assembled, out.path("preview.png"));
+    // Every picture colours a part by its number, as its thumbnail does.
+    RenderView front;
+    for (const PartReport& p : report.parts) front.colours.push_back(size_t(p.number));
+    render_preview(assembled, out.path("preview.png"), front);
     // Exploded: each part pushed away from every one of its cut faces.
     const double push = 0.15 * model.box.diagonal();
     std::vector<vdbops::TriangleMesh> exploded;
@@ -574,9 +637,13 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       for (auto& v : moved.vertices) v += shift;
       exploded.push_back(std::move(moved));
     }
-    RenderView side;
+    RenderView side = front;
     side.elevation_deg = 12;  // from nearly level: the gaps between the parts show
     render_preview(exploded, out.path("exploded.png"), side);
+  }
+  {
+    StageTimer t(report, progress, "assembly guide");
+    write_assembly_guide(report, assembled, out);
   }
   progress.finish();
   write_report(out.path("report.json"), report);

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "guidance.h"
 #include "printer.h"
 #include "progress.h"
 #include "report.h"
@@ -41,6 +42,14 @@ struct RunOptions {
   double connector_depth = 0;  ///< mm into each part; 0 = 2 × radius
   std::string material = "pla";
   AnnealParams anneal;
+  // user guidance (Figure 11), in INPUT's coordinates and units
+  std::vector<SeamRegion> avoid, prefer;  ///< --avoid / --prefer
+  std::vector<std::string> paint;         ///< --paint PLYs (red = avoid, green = prefer)
+  std::vector<vdbops::Plane> cuts;        ///< --cut: fixed planes, applied first
+  int max_parts = 0;                      ///< 0 = no limit
+  // output
+  bool pack = false;            ///< --pack: plates/plate_NN.3mf
+  double plate_spacing = 5;     ///< mm between parts on a plate
   bool labels = true;           ///< deboss "N-M" on every cut face
   double label_depth = 0.6;     ///< mm
   // structure (Section 3.2.3): the FEM runs when `up` is given, unless `fem` is false

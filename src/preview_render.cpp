@@ -58,7 +58,8 @@ void render_preview(const std::vector<vdbops::TriangleMesh>& meshes, const std::
   const Vec3 fill = vdbops::normalized(dir - right * 0.8 + up * 0.2);
   std::vector<float> depth(size_t(W) * H, -std::numeric_limits<float>::max());
   for (size_t mi = 0; mi < meshes.size(); ++mi) {
-    const Vec3 colour = part_colour(view.first_colour + mi);
+    const Vec3 colour =
+        part_colour(mi < view.colours.size() ? view.colours[mi] : view.first_colour + mi);
     const auto& m = meshes[mi];
     for (const auto& t : m.triangles) {
       Vec3 s[3];

@@ -80,6 +80,7 @@ std::string report_json(const RunReport& r) {
     for (const auto& [text, cut] : p.labels) labels.push_back({{"text", text}, {"cut", cut}});
     parts.push_back(
         {{"id", p.id},
+         {"number", p.number},
          {"labels", labels},
          {"area_mm2", p.area_mm2},
          {"estimate",
@@ -104,7 +105,8 @@ std::string report_json(const RunReport& r) {
   j["parts"] = parts;
   const KitTotals t = kit_totals(r);
   j["totals"] = {{"parts", r.parts.size()},    {"pins", r.pins.size()}, {"grams", t.grams},
-                 {"filament_m", t.filament_m}, {"hours", t.hours},      {"material", r.material}};
+                 {"filament_m", t.filament_m}, {"hours", t.hours},      {"material", r.material},
+                 {"plates", r.plates.size()}};
   j["unlabelled_faces"] = r.unlabelled_faces;
   auto terms = [](const TreeTerms& t) {
     return nlohmann::json{
@@ -149,6 +151,7 @@ std::string report_json(const RunReport& r) {
                                                       {"shear_p95_mpa", c.stress.shear_p95},
                                                       {"safety_factor", c.stress.safety_factor}}
                                      : nlohmann::json(nullptr)},
+         {"fixed", c.fixed},
          {"interfaces", comps},
          {"connectors", conns}});
   }
@@ -210,6 +213,20 @@ std::string report_json(const RunReport& r) {
                                                                {"offset_mm", r.symmetry_offset},
                                                                {"score", r.symmetry_score}}
                                               : nlohmann::json(nullptr)}};
+  const auto& g = r.guidance;
+  j["guidance"] = {{"avoid_regions", g.avoid_regions},     {"prefer_regions", g.prefer_regions},
+                   {"paint_files", g.paint_files},         {"fixed_cuts", g.fixed_cuts},
+                   {"avoided_samples", g.avoided_samples}, {"preferred_samples", g.preferred_samples},
+                   {"max_parts", r.max_parts > 0 ? nlohmann::json(r.max_parts) : nlohmann::json(nullptr)}};
+  nlohmann::json plates = nlohmann::json::array();
+  for (const auto& p : r.plates) {
+    nlohmann::json items = nlohmann::json::array();
+    for (const auto& i : p.items)
+      items.push_back({{"file", i.file}, {"x_mm", i.x}, {"y_mm", i.y}, {"turned", i.turned}});
+    plates.push_back({{"file", p.file}, {"items", items}});
+  }
+  j["plates"] = r.plates.empty() ? nlohmann::json(nullptr)
+                                 : nlohmann::json{{"spacing_mm", r.plate_spacing_mm}, {"plates", plates}};
   j["tree"] = {{"cuts", cuts},
                {"assembly_order", "reverse of cuts: join the children of the last cut first"}};
   return j.dump(2);

@@ -14,6 +14,7 @@ namespace chopper {
 
 struct PartReport {
   int id = 0;                                       ///< BSP node id
+  int number = 0;                                   ///< the number in its file name and labels
   std::string file;                                 ///< print pose, relative to OUTDIR
   std::string assembled_file;                       ///< model coordinates
   std::string thumbnail;                            ///< PNG of the print pose
@@ -64,6 +65,23 @@ struct CutReport {
   std::vector<ComponentReport> interfaces;  ///< cross-section components between leaf pairs
   double structure = 0;                     ///< eq. 5 summand (0 without FEM)
   CutStressReport stress;
+  bool fixed = false;  ///< given by the user (--cut)
+};
+
+struct GuidanceReport {
+  size_t avoid_regions = 0, prefer_regions = 0, paint_files = 0, fixed_cuts = 0;
+  size_t avoided_samples = 0, preferred_samples = 0;  ///< search-grid surface samples changed
+};
+
+struct PlateItemReport {
+  std::string file;    ///< the part or pin, relative to OUTDIR
+  double x = 0, y = 0;  ///< mm, the print box's low corner on the bed
+  bool turned = false;  ///< turned 90° about z from its print pose
+};
+
+struct PlateReport {
+  std::string file;  ///< plates/plate_NN.3mf
+  std::vector<PlateItemReport> items;
 };
 
 struct StructureReport {
@@ -139,6 +157,10 @@ struct RunReport {
   std::vector<PinReport> pins;
   std::vector<std::string> unlabelled_faces;  ///< faces with no room for a label, and why
   StructureReport structure;
+  GuidanceReport guidance;
+  int max_parts = 0;
+  std::vector<PlateReport> plates;  ///< with --pack
+  double plate_spacing_mm = 0;
 };
 
 /// Material and time of the whole kit (parts and pins).

@@ -16,9 +16,11 @@ add_executable(chopper_tests
   src/test_printer.cpp
   src/test_search.cpp
   src/test_connectors.cpp
+  src/test_plates_guidance.cpp
   fem/test_hex_element.cpp
   fem/test_voxel_fem.cpp
   e2e/test_cli.cpp
+  e2e/test_kit.cpp
 )
 target_include_directories(chopper_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(chopper_tests PRIVATE ${CHOPPER_TEST_DEFINITIONS})

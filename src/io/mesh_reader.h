@@ -4,6 +4,7 @@
 /// degenerate faces. Polygons are fan-triangulated. Errors are InputError naming the file.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 
@@ -19,6 +20,8 @@ struct ReadResult {
   vdbops::TriangleMesh mesh;
   std::string format;  ///< "stl-binary", "stl-ascii", "obj", "ply-ascii", ...
   size_t repaired_faces = 0;  ///< malformed face records read as far as they were valid
+  /// Per vertex, 0..1 (PLY red/green/blue); empty when the file has no colours.
+  std::vector<std::array<float, 3>> vertex_colours;
 };
 
 /// Reads @p path by its extension (or by content when the extension is unknown), checks that

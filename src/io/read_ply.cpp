@@ -1,3 +1,4 @@
+#include <array>
 #include <cstring>
 
 #include "mesh_reader.h"
@@ -151,16 +152,23 @@ ReadResult parse_ply(const std::string& bytes, const std::string& name) {
     const bool is_vertex = e.name == "vertex";
     const bool is_face = e.name == "face";
     const bool is_strip = e.name == "tristrips";
-    int ix = -1, iy = -1, iz = -1;
+    int ix = -1, iy = -1, iz = -1, ic[3] = {-1, -1, -1};
     for (size_t k = 0; k < e.props.size(); ++k) {
-      if (e.props[k].name == "x") ix = int(k);
-      if (e.props[k].name == "y") iy = int(k);
-      if (e.props[k].name == "z") iz = int(k);
+      const std::string& n = e.props[k].name;
+      if (n == "x") ix = int(k);
+      if (n == "y") iy = int(k);
+      if (n == "z") iz = int(k);
+      if (e.props[k].list) continue;
+      if (n == "red" || n == "diffuse_red") ic[0] = int(k);
+      if (n == "green" || n == "diffuse_green") ic[1] = int(k);
+      if (n == "blue" || n == "diffuse_blue") ic[2] = int(k);
     }
     if (is_vertex && (ix < 0 || iy < 0 || iz < 0))
       throw InputError(name + ": PLY vertex element lacks x, y or z");
+    const bool coloured = is_vertex && ic[0] >= 0 && ic[1] >= 0 && ic[2] >= 0;
     for (uint64_t i = 0; i < e.count; ++i) {
       vdbops::Vec3 p;
+      std::array<float, 3> colour{0, 0, 0};
       for (size_t k = 0; k < e.props.size(); ++k) {
         const Property& prop = e.props[k];
         if (!prop.list) {
@@ -168,6 +176,13 @@ ReadResult parse_ply(const std::string& bytes, const std::string& name) {
           if (int(k) == ix) p.x = v;
           else if (int(k) == iy) p.y = v;
           else if (int(k) == iz) p.z = v;
+          for (int c = 0; c < 3; ++c)
+            if (int(k) == ic[c])
+              // Integer channels are 0..255 (or their type's range), float ones 0..1.
+              colour[c] = float(prop.type == Type::Float32 || prop.type == Type::Float64
+                                    ? v
+                                : prop.type == Type::UInt16 ? v / 65535.0
+                                                            : v / 255.0);
           continue;
         }
         const double n = in.read(prop.count_type);
@@ -204,6 +219,7 @@ ReadResult parse_ply(const std::string& bytes, const std::string& name) {
         }
       }
       if (is_vertex) r.mesh.vertices.push_back(p);
+      if (coloured) r.vertex_colours.push_back(colour);
     }
   }
   if (r.mesh.triangles.empty())

@@ -41,9 +41,25 @@ bool by_score(const BspTree& a, const BspTree& b) {
 
 }  // namespace
 
-SearchResult beam_search(const SearchContext& ctx) {
+BspTree with_fixed_cuts(const SearchContext& ctx, BspTree tree,
+                        const std::vector<vdbops::Plane>& planes) {
+  for (const vdbops::Plane& plane : planes) {
+    const std::vector<std::shared_ptr<const Part>> leaves = tree.leaves;
+    for (const auto& leaf : leaves) {
+      size_t above = 0;
+      for (uint32_t i : leaf->interior)
+        above += plane.signed_distance(ctx.samples.interior[i].d()) > 0;
+      if (above == 0 || above == leaf->interior.size()) continue;
+      tree = apply_cut(ctx, tree, *leaf, plane_candidate(ctx, *leaf, plane));
+    }
+  }
+  return tree;
+}
+
+SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
   SearchResult result;
-  std::vector<BspTree> current{root_tree(ctx)};
+  std::vector<BspTree> current{start};
+  const size_t max_parts = ctx.params.max_parts > 0 ? size_t(ctx.params.max_parts) : SIZE_MAX;
   const size_t b = size_t(std::max(1, ctx.params.beam_width));
   const double theta0 = std::max(1.0, ctx.theta0);
   while (result.stats.steps < ctx.params.max_steps) {
@@ -67,6 +83,7 @@ SearchResult beam_search(const SearchContext& ctx) {
     std::stable_sort(extensions.begin(), extensions.end(), by_score);
     for (auto& e : extensions) {
       if (next.size() >= b) break;
+      if (e.leaves.size() > max_parts) continue;
       next.push_back(std::move(e));
     }
     if (next.empty()) break;  // no part could be cut at all

@@ -26,6 +26,14 @@ struct SearchResult {
 /// The root tree: one part holding every sample.
 BspTree root_tree(const SearchContext& ctx);
 
-SearchResult beam_search(const SearchContext& ctx);
+/// @p tree with every leaf that @p planes cross (samples on both sides) cut by it, in order: the
+/// user's fixed cuts (`--cut`), which the search then continues from.
+BspTree with_fixed_cuts(const SearchContext& ctx, BspTree tree,
+                        const std::vector<vdbops::Plane>& planes);
+
+/// Beam search from @p start (the root tree, or one with fixed cuts). Trees with more than
+/// SearchParams::max_parts leaves are dropped; if none reaches the goal, `best` is not at goal.
+SearchResult beam_search(const SearchContext& ctx, const BspTree& start);
+inline SearchResult beam_search(const SearchContext& ctx) { return beam_search(ctx, root_tree(ctx)); }
 
 }  // namespace chopper

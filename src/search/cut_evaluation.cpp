@@ -83,6 +83,14 @@ double plane_rms(const vdbops::Plane& a, const vdbops::Plane& b, const std::vect
   return std::sqrt(std::min(s1, s2) / double(std::max<size_t>(1, pts.size())));
 }
 
+/// A surface sample's share of ε(C) (eq. 7) for a cut of normal @p n within a voxel of it:
+/// penalty × area × sinθ over the band's width, normalised by the model's diagonal.
+double seam_weight(const SearchContext& ctx, uint32_t i, const Vec3& n) {
+  const vdbops::SurfaceSamples& S = ctx.samples.surface;
+  return ctx.seam_penalty[i] * S.areas[i] * vdbops::norm(vdbops::cross(S.normals[i].d(), n)) /
+         (2 * ctx.grid.voxel_size()) / ctx.d0;
+}
+
 }  // namespace
 
 double structural_load(const SearchContext& ctx, uint32_t sample, const Vec3& n) {
@@ -264,8 +272,7 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
       int a, b;
       offset_range(t - h, t + h, a, b);
       if (a <= b) {
-        const double w = ctx.seam_penalty[i] * S.areas[i] * vdbops::norm(vdbops::cross(ns, n)) /
-                         (2 * h) / ctx.d0;
+        const double w = seam_weight(ctx, i, n);
         for (int k = a; k <= b; ++k)
           if (std::abs(offsets[k] - t) < h) seam[k] += w;
       }
@@ -410,6 +417,27 @@ std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& t
   std::vector<CutCandidate> out;
   for (size_t i : chosen) out.push_back(cands[i]);
   return out;
+}
+
+CutCandidate plane_candidate(const SearchContext& ctx, const Part& part,
+                             const vdbops::Plane& plane) {
+  const double h = ctx.grid.voxel_size();
+  CutCandidate c;
+  c.plane = plane;
+  for (uint32_t i : part.surface)
+    if (std::abs(plane.signed_distance(ctx.samples.surface.points[i].d())) < h)
+      c.seam += seam_weight(ctx, i, plane.normal);
+  if (!ctx.stress.empty()) {
+    double load = 0;
+    size_t count = 0;
+    for (uint32_t i : part.interior)
+      if (std::abs(plane.signed_distance(ctx.samples.interior[i].d())) < h) {
+        load += structural_load(ctx, i, plane.normal);
+        ++count;
+      }
+    if (count > 0) c.structure = load / double(count);
+  }
+  return c;
 }
 
 BspTree apply_cut(const SearchContext& ctx, const BspTree& tree, const Part& part,

@@ -36,6 +36,10 @@ std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& t
                                       const Part& part, std::vector<CutCandidate> candidates,
                                       size_t* connector_evaluations = nullptr);
 
+/// A cut on a given plane (a user's fixed cut): its seam and structural terms, never fragile.
+CutCandidate plane_candidate(const SearchContext& ctx, const Part& part,
+                             const vdbops::Plane& plane);
+
 /// The tree with @p part replaced by its two halves along the candidate's plane.
 BspTree apply_cut(const SearchContext& ctx, const BspTree& tree, const Part& part,
                   const CutCandidate& cut);

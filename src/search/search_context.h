@@ -28,13 +28,14 @@ struct SearchParams {
   double fragility_tn = 0.95;     ///< T_n of Section 3.2.3
   double fragility_tau = 15.0;    ///< mm, τ (1.5 × connector diameter)
   int max_steps = 400;            ///< safety stop for degenerate inputs
+  int max_parts = 0;              ///< trees with more leaves are dropped (0 = no limit)
   std::function<void(double)> progress;
 };
 
 struct SearchContext {
   const vdbops::SdfGrid& grid;            ///< search grid, interior filled
   const vdbops::SolidSamples& samples;
-  std::vector<float> seam_penalty;        ///< per surface sample, ≥ 0
+  std::vector<float> seam_penalty;        ///< per surface sample; < 0 where seams are preferred
   double d0 = 1;                          ///< diagonal of the model's OBB (eq. 7)
   double theta0 = 1;                      ///< Θ of the whole model
   SearchParams params;

@@ -37,7 +37,8 @@ TEST_CASE("winding_number: hierarchical evaluation matches the exact sum", "[vdb
   CHECK(worst_precise < worst / 2);
 }
 
-TEST_CASE("winding_number: a hole gives 0.5 at its centre; orientation flips the sign", "[vdb_ops]") {
+TEST_CASE("winding_number: a hole gives 0.5 at its centre, orientation flips the sign",
+          "[vdb_ops]") {
   // Hemisphere-like open sphere: at the centre of the missing cap w is about 0.5.
   const auto open = test::punch_hole(test::icosphere(10, 4), {0, 0, 10}, 14.2);
   const WindingNumber wn(open);

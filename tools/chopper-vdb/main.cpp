@@ -3,14 +3,18 @@
 // codes (0 ok, 2 bad usage or bad input, 1 anything else).
 #include <tbb/global_control.h>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <vector>
 
 #include <boost/program_options.hpp>
 
 #include "src/errors.h"
 #include "src/fit_test.h"
+#include "src/guidance.h"
 #include "src/material.h"
+#include "src/number_list.h"
 #include "src/pipeline.h"
 
 namespace po = boost::program_options;
@@ -40,24 +44,37 @@ double parse_bytes(const std::string& text) {
 }
 
 vdbops::Vec3 parse_direction(const std::string& text, const std::string& option) {
-  double v[3];
-  size_t at = 0;
-  for (int k = 0; k < 3; ++k) {
-    const size_t end = k < 2 ? text.find(',', at) : text.size();
-    size_t used = 0;
-    try {
-      if (end == std::string::npos) throw std::invalid_argument("short");
-      v[k] = std::stod(text.substr(at, end - at), &used);
-      if (used != end - at || !std::isfinite(v[k])) throw std::invalid_argument("junk");
-    } catch (const std::exception&) {
-      throw chopper::InputError(option + " '" + text + "': expected a direction X,Y,Z, e.g. 0,0,1");
-    }
-    at = end + 1;
-  }
+  const auto v = chopper::parse_number_list(text, 3, option, "a direction X,Y,Z, e.g. 0,0,1");
   const vdbops::Vec3 d(v[0], v[1], v[2]);
   if (!(vdbops::norm(d) > 1e-9))
     throw chopper::InputError(option + " '" + text + "': the direction is zero");
   return vdbops::normalized(d);
+}
+
+/// The options in @p vm as INI text for --config: every option of @p visible that has a value,
+/// except the ones that are commands rather than settings.
+std::string config_text(const po::variables_map& vm, const po::options_description& visible) {
+  std::ostringstream out;
+  out << "# chopper-vdb " << CHOPPER_VERSION << " options (use with --config)\n";
+  for (const auto& o : visible.options()) {
+    const std::string key = o->long_name();
+    if (key == "help" || key == "version" || key == "info" || key == "config" ||
+        key == "print-config" || key == "output" || !vm.count(key))
+      continue;
+    // Defaults are written as comments: they stay defaults (some mean "derive from another
+    // option") and the file shows what was chosen.
+    const std::string lead = (vm[key].defaulted() ? "# " : "") + key + " = ";
+    const boost::any& v = vm[key].value();
+    if (const auto* s = boost::any_cast<std::string>(&v)) out << lead << *s << '\n';
+    else if (const auto* d = boost::any_cast<double>(&v)) out << lead << *d << '\n';
+    else if (const auto* i = boost::any_cast<int>(&v)) out << lead << *i << '\n';
+    else if (const auto* z = boost::any_cast<size_t>(&v)) out << lead << *z << '\n';
+    else if (const auto* u = boost::any_cast<uint64_t>(&v)) out << lead << *u << '\n';
+    else if (const auto* b = boost::any_cast<bool>(&v)) out << lead << (*b ? "true" : "false") << '\n';
+    else if (const auto* l = boost::any_cast<std::vector<std::string>>(&v))
+      for (const auto& item : *l) out << lead << item << '\n';
+  }
+  return out.str();
 }
 
 /// `chopper-vdb fit-test -o DIR`: the clearance calibration coupon.
@@ -123,10 +140,13 @@ void print_summary(const chopper::RunReport& r, const std::string& dir) {
       r.parts.size(), r.parts.size() == 1 ? "" : "s", r.pins.size(), r.pins.size() == 1 ? "" : "s",
       r.connector_count, r.connector_count == 1 ? "" : "s", r.connector_type.c_str(), t.grams,
       t.filament_m, r.material.c_str(), t.hours);
-  std::fprintf(
-      stderr,
-      "written to %s/: parts/, parts.3mf, assembled/, report.json, preview.png, exploded.png%s\n",
-      dir.c_str(), r.structure.ran ? ", stress.png" : "");
+  if (!r.plates.empty())
+    std::fprintf(stderr, "%zu build plate%s in plates/\n", r.plates.size(),
+                 r.plates.size() == 1 ? "" : "s");
+  std::fprintf(stderr,
+               "written to %s/: assembly.html, parts/, parts.3mf, assembled/, report.json, "
+               "preview.png, exploded.png%s%s\n",
+               dir.c_str(), r.structure.ran ? ", stress.png" : "", r.plates.empty() ? "" : ", plates/");
 }
 
 /// Runs @p body, mapping errors to one-line messages and exit codes.
@@ -168,8 +188,9 @@ namespace {
 
 int chop_main(int argc, char** argv) {
   chopper::RunOptions opt;
-  std::string printer, max_memory, max_file, connector, up, support;
-  bool no_fem = false;
+  std::string printer, max_memory, max_file, connector, up, support, labels, config;
+  std::vector<std::string> avoid, prefer, cuts;
+  bool no_fem = false, print_config = false;
   bool quiet = false, no_rotate = false, json = false;
   po::options_description visible(
       "Usage: chopper-vdb INPUT --printer XxYxZ -o OUTDIR [options]\n\n"
@@ -214,6 +235,22 @@ int chop_main(int argc, char** argv) {
     ("anneal-iterations", po::value(&opt.anneal.iterations)->default_value(300000),
        "simulated-annealing iterations of connector placement (linear cooling)")
     ("seed", po::value(&opt.anneal.seed)->default_value(1), "random seed of connector placement")
+    ("labels", po::value(&labels)->default_value("deboss"),
+       "deboss: sink \"N-M\" (this part, its partner) into every cut face; none: no labels")
+    ("label-depth", po::value(&opt.label_depth)->default_value(0.6), "mm the labels are sunk")
+    ("avoid", po::value(&avoid)->composing(),
+       "seams should not run here: sphere:X,Y,Z,R, box:X0,Y0,Z0,X1,Y1,Z1 (INPUT's coordinates) "
+       "or a file of such lines; repeatable")
+    ("prefer", po::value(&prefer)->composing(), "seams should run here; same forms as --avoid")
+    ("paint", po::value(&opt.paint)->composing(),
+       "PLY with vertex colours over the model: red = avoid, green = prefer; repeatable")
+    ("cut", po::value(&cuts)->composing(),
+       "NX,NY,NZ,D: a fixed cut on the plane n.x = D (INPUT's units); the search continues "
+       "from the fixed cuts; repeatable")
+    ("max-parts", po::value(&opt.max_parts)->default_value(0),
+       "fail (exit 2) if no partition into at most N parts is found (0 = no limit)")
+    ("pack", po::bool_switch(&opt.pack), "arrange the parts onto build plates: plates/plate_NN.3mf")
+    ("plate-spacing", po::value(&opt.plate_spacing)->default_value(5.0), "mm between parts on a plate")
     ("w-part", po::value(&opt.weights.part)->default_value(1.0), "weight of f_part")
     ("w-util", po::value(&opt.weights.util)->default_value(0.05), "weight of f_util")
     ("w-connector", po::value(&opt.weights.connector)->default_value(1.0), "weight of f_connector")
@@ -231,7 +268,11 @@ int chop_main(int argc, char** argv) {
     ("threads,j", po::value(&opt.threads)->default_value(0), "worker threads (0 = all cores)")
     ("force", po::bool_switch(&opt.overwrite), "replace OUTDIR if it exists")
     ("quiet,q", po::bool_switch(&quiet), "no progress output and no summary")
-    ("json", po::bool_switch(&json), "print report.json to stdout as well");
+    ("json", po::bool_switch(&json), "print report.json to stdout as well")
+    ("config", po::value(&config),
+       "INI file of options (the long names, e.g. printer = 250x210x210); the command line wins")
+    ("print-config", po::bool_switch(&print_config),
+       "print the effective options as a --config file and exit");
   // clang-format on
   po::options_description all;
   all.add(visible).add_options()("input", po::value(&opt.input));
@@ -241,9 +282,24 @@ int chop_main(int argc, char** argv) {
   {
     po::variables_map vm;
     po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
+    if (vm.count("config")) {
+      // Stored after the command line, so options given there keep their values.
+      const std::string file = vm["config"].as<std::string>();
+      std::ifstream in(file);
+      if (!in) throw chopper::InputError(file + ": cannot open the --config file");
+      try {
+        po::store(po::parse_config_file(in, all), vm);
+      } catch (const po::error& e) {
+        throw chopper::InputError(file + ": " + e.what());
+      }
+    }
     po::notify(vm);
     if (vm.count("help")) {
       std::cout << visible << '\n';
+      return kExitOk;
+    }
+    if (print_config) {
+      std::cout << config_text(vm, visible);
       return kExitOk;
     }
     if (vm.count("version")) {
@@ -298,6 +354,27 @@ int chop_main(int argc, char** argv) {
     if (!(opt.interior_band_mm >= 0)) throw chopper::InputError("--interior-band must be >= 0");
     if (!(opt.adaptivity >= 0 && opt.adaptivity <= 1))
       throw chopper::InputError("--adaptivity must be between 0 and 1");
+    if (labels == "deboss")
+      opt.labels = true;
+    else if (labels == "none")
+      opt.labels = false;
+    else
+      throw chopper::InputError("--labels '" + labels + "': expected deboss or none");
+    if (!(opt.label_depth >= 0.2 && opt.label_depth <= 5))
+      throw chopper::InputError("--label-depth must be between 0.2 and 5 mm");
+    for (const auto& a : avoid)
+      for (const auto& r : chopper::parse_seam_regions(a, "--avoid")) opt.avoid.push_back(r);
+    for (const auto& a : prefer)
+      for (const auto& r : chopper::parse_seam_regions(a, "--prefer")) opt.prefer.push_back(r);
+    for (const auto& c : cuts) {
+      const auto v = chopper::parse_number_list(c, 4, "--cut", "NX,NY,NZ,D");
+      const vdbops::Vec3 n(v[0], v[1], v[2]);
+      if (!(vdbops::norm(n) > 1e-9)) throw chopper::InputError("--cut '" + c + "': the normal is zero");
+      opt.cuts.push_back({vdbops::normalized(n), v[3] / vdbops::norm(n)});
+    }
+    if (opt.max_parts < 0) throw chopper::InputError("--max-parts must be 0 (no limit) or more");
+    if (!(opt.plate_spacing >= 0 && opt.plate_spacing <= 100))
+      throw chopper::InputError("--plate-spacing must be between 0 and 100 mm");
 
     std::unique_ptr<tbb::global_control> threads;
     if (opt.threads > 0)

@@ -1,0 +1,283 @@
+// End-to-end: the finished kit (assembly page in a real browser, build plates, user guidance,
+// fixed cuts, part limits, config files) through the real chopper-vdb executable.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "src/io/mesh_reader.h"
+#include "src/io/mesh_writer.h"
+#include "src/io/write_3mf.h"
+#include "test_common.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+/// The 170 × 50 × 50 mm bar every test here cuts for a 100 mm printer: one cut, at 70..100 mm.
+std::string bar(const test::TempDir& dir) {
+  const std::string path = dir / "bar.stl";
+  if (!fs::exists(path)) chopper::write_stl(path, test::box_mesh({0, 0, 0}, {170, 50, 50}));
+  return path;
+}
+
+struct Chopped {
+  test::CommandResult run;
+  nlohmann::json report;
+};
+
+Chopped chop(const test::TempDir& dir, const std::string& out, const std::string& options) {
+  Chopped c;
+  c.run = test::run_chopper(bar(dir) + " -p 100x100x100 -q -o " + (dir / out) + " " + options);
+  if (c.run.exit_code == 0) c.report = read_json(dir / (out + "/report.json"));
+  return c;
+}
+
+/// Distance from @p p to the cut's plane.
+double plane_distance(const nlohmann::json& cut, const vdbops::Vec3& p) {
+  const auto& n = cut["normal"];
+  return std::abs(n[0].get<double>() * p.x + n[1].get<double>() * p.y + n[2].get<double>() * p.z -
+                  cut["offset_mm"].get<double>());
+}
+
+}  // namespace
+
+TEST_CASE("kit: assembly.html loads in headless Chromium, every image there and not blank",
+          "[e2e][browser]") {
+  test::TempDir dir;
+  const Chopped c = chop(dir, "o", "--connector dowel --pack");
+  INFO(c.run.output);
+  REQUIRE(c.run.exit_code == 0);
+  const std::string page = dir / "o/assembly.html";
+  REQUIRE(fs::exists(page));
+  REQUIRE(fs::exists("/usr/bin/chromium"));  // tools/install-deps.sh installs it
+  const std::string chromium =
+      "timeout 120 /usr/bin/chromium --headless --no-sandbox --disable-gpu "
+      "--user-data-dir=" +
+      (dir / "profile") + " ";
+
+  // The page alone: it has no scripts, so any console line from it is an error.
+  const auto log =
+      test::run_command(chromium + "--enable-logging=stderr --v=0 --dump-dom file://" + page);
+  REQUIRE(log.exit_code == 0);
+  CHECK_THAT(log.output, Catch::Contains("Assembly guide"));
+  CHECK_THAT(log.output, !Catch::Contains("CONSOLE"));
+
+  // A harness frames it and checks every <img>: loaded, and more than a background gradient.
+  std::ofstream(dir / "harness.html") << R"(<!DOCTYPE html><html><body>
+<iframe id="f" src="file://)" << page << R"("></iframe><pre id="out">pending</pre><script>
+document.getElementById('f').onload = function () {
+  var d = this.contentDocument, lines = [];
+  for (var i = 0; i < d.images.length; ++i) {
+    var im = d.images[i], state = 'BROKEN';
+    if (im.complete && im.naturalWidth > 0) {
+      var c = document.createElement('canvas');
+      c.width = im.naturalWidth; c.height = im.naturalHeight;
+      var g = c.getContext('2d'); g.drawImage(im, 0, 0);
+      var px = g.getImageData(0, 0, c.width, c.height).data, lo = 255, hi = 0;
+      for (var k = 0; k < px.length; k += 4) { lo = Math.min(lo, px[k]); hi = Math.max(hi, px[k]); }
+      state = hi - lo > 80 ? 'OK' : 'BLANK';
+    }
+    lines.push(state + ' ' + im.getAttribute('src'));
+  }
+  document.getElementById('out').textContent = 'IMAGES ' + d.images.length + '\n' + lines.join('\n') + '\nEND';
+};
+</script></body></html>)";
+  const auto dom = test::run_command(chromium +
+                                     "--allow-file-access-from-files "
+                                     "--virtual-time-budget=10000 --dump-dom file://" +
+                                     (dir / "harness.html"));
+  REQUIRE(dom.exit_code == 0);
+  INFO(dom.output);
+  const std::smatch m = [&] {
+    std::smatch s;
+    std::regex_search(dom.output, s, std::regex("IMAGES (\\d+)\\n([^]*?)\\nEND"));
+    return s;
+  }();
+  REQUIRE(m.size() == 3);
+  const size_t parts = c.report["parts"].size(), steps = c.report["tree"]["cuts"].size();
+  CHECK(std::stoul(m[1]) == 2 + parts + steps);  // preview, exploded, thumbnails, steps
+  const std::string lines = m[2];
+  CHECK_THAT(lines, !Catch::Contains("BROKEN") && !Catch::Contains("BLANK"));
+  CHECK_THAT(lines,
+             Catch::Contains("OK assembly/step_01.png") && Catch::Contains("OK preview.png"));
+  // The step names the pins it needs.
+  CHECK_THAT(test::file_bytes(page), Catch::Contains("dowel pin") && Catch::Contains("pin_00.stl"));
+}
+
+TEST_CASE("kit: --pack puts parts and pins on plates, apart and inside the bed", "[e2e]") {
+  test::TempDir dir;
+  const Chopped c = chop(dir, "o", "--connector dowel --pack --plate-spacing 4");
+  INFO(c.run.output);
+  REQUIRE(c.run.exit_code == 0);
+  const auto& plates = c.report["plates"]["plates"];
+  REQUIRE(plates.size() >= 1);
+  CHECK(c.report["totals"]["plates"] == plates.size());
+  std::map<std::string, vdbops::Vec3> size;  // print footprint of every file
+  for (const auto& p : c.report["parts"])
+    size[p["file"]] = {p["print_size_mm"][0].get<double>(), p["print_size_mm"][1].get<double>(), 0};
+  for (const auto& p : c.report["connectors"]["pins"])
+    size[p["file"]] =
+        vdbops::bounds(chopper::read_mesh(dir / ("o/" + p["file"].get<std::string>())).mesh).size();
+  size_t items = 0;
+  for (const auto& plate : plates) {
+    const auto objects = chopper::read_3mf_objects(dir / ("o/" + plate["file"].get<std::string>()));
+    REQUIRE(objects.size() == plate["items"].size());
+    std::vector<vdbops::Box3> boxes;
+    for (const auto& item : plate["items"]) {
+      vdbops::Vec3 s = size.at(item["file"]);
+      if (item["turned"].get<bool>()) std::swap(s.x, s.y);
+      vdbops::Box3 b;
+      b.add(vdbops::Vec3(item["x_mm"].get<double>(), item["y_mm"].get<double>(), 0));
+      b.add(b.lo + vdbops::Vec3(s.x, s.y, 0));
+      CHECK(b.hi.x <= 100 + 1e-6);
+      CHECK(b.hi.y <= 100 + 1e-6);
+      for (const auto& o : boxes)
+        CHECK((b.lo.x >= o.hi.x + 4 - 1e-6 || o.lo.x >= b.hi.x + 4 - 1e-6 ||
+               b.lo.y >= o.hi.y + 4 - 1e-6 || o.lo.y >= b.hi.y + 4 - 1e-6));
+      boxes.push_back(b);
+      ++items;
+    }
+  }
+  CHECK(items == c.report["parts"].size() + c.report["connectors"]["pins"].size());
+  // Two 85 × 50 bar halves share a 100 mm bed (50 + 4 + 50 > 100, so not side by side; the pins
+  // fill the rest): fewer plates than files.
+  CHECK(plates.size() < items);
+}
+
+TEST_CASE("kit: --avoid and --paint move the seam out of a region, --prefer into one", "[e2e]") {
+  test::TempDir dir;
+  const Chopped plain = chop(dir, "plain", "");
+  REQUIRE(plain.run.exit_code == 0);
+  REQUIRE(plain.report["tree"]["cuts"].size() == 1);
+  // Unguided, the seam runs through (85, 0, 25) on the bar's front face.
+  const vdbops::Vec3 spot(85, 0, 25);
+  REQUIRE(plane_distance(plain.report["tree"]["cuts"][0], spot) < 10);
+
+  const Chopped avoid = chop(dir, "avoid", "--avoid sphere:85,0,25,10");
+  INFO(avoid.run.output);
+  REQUIRE(avoid.run.exit_code == 0);
+  CHECK(avoid.report["guidance"]["avoided_samples"].get<int>() > 0);
+  for (const auto& cut : avoid.report["tree"]["cuts"]) CHECK(plane_distance(cut, spot) > 10);
+
+  // The same region painted red on a PLY patch of the front face.
+  std::ofstream(dir / "paint.ply") << "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n"
+                                      "property float y\nproperty float z\nproperty uchar red\n"
+                                      "property uchar green\nproperty uchar blue\nelement face 2\n"
+                                      "property list uchar int vertex_indices\nend_header\n"
+                                      "78 0 18 255 0 0\n92 0 18 255 0 0\n92 0 32 255 0 0\n"
+                                      "78 0 32 255 0 0\n3 0 1 2\n3 0 2 3\n";
+  const Chopped painted = chop(dir, "painted", "--paint " + (dir / "paint.ply"));
+  INFO(painted.run.output);
+  REQUIRE(painted.run.exit_code == 0);
+  CHECK(painted.report["guidance"]["avoided_samples"].get<int>() > 0);
+  for (const auto& cut : painted.report["tree"]["cuts"]) CHECK(plane_distance(cut, spot) > 7);
+
+  // A band round the bar at x = 70..76 where the user wants the seam.
+  const Chopped prefer = chop(dir, "prefer", "--prefer box:70,-1,-1,76,51,51");
+  REQUIRE(prefer.run.exit_code == 0);
+  REQUIRE(prefer.report["tree"]["cuts"].size() == 1);
+  const double x = prefer.report["tree"]["cuts"][0]["offset_mm"].get<double>();
+  CHECK(prefer.report["tree"]["cuts"][0]["normal"][0].get<double>() == Approx(1));
+  CHECK(x > 70);
+  CHECK(x < 76);
+
+  // Regions from a file, and malformed ones.
+  std::ofstream(dir / "regions.txt") << "# where the seam must not go\nsphere:85,0,25,10\n\n";
+  const Chopped from_file = chop(dir, "file", "--avoid " + (dir / "regions.txt"));
+  REQUIRE(from_file.run.exit_code == 0);
+  CHECK(from_file.report["tree"]["cuts"] == avoid.report["tree"]["cuts"]);
+  for (const std::string& bad : std::vector<std::string>{
+           "--avoid sphere:1,2,3", "--avoid box:0,0,0,1,1,x", "--prefer sphere:0,0,0,-1",
+           "--avoid " + (dir / "none.txt"), "--paint " + bar(dir)}) {
+    const Chopped b = chop(dir, "bad", bad);
+    INFO(bad << ": " << b.run.output);
+    CHECK(b.run.exit_code == 2);
+    CHECK(std::count(b.run.output.begin(), b.run.output.end(), '\n') == 1);
+    CHECK_FALSE(fs::exists(dir / "bad"));
+  }
+}
+
+TEST_CASE("kit: --cut fixes planes the search continues from, --max-parts limits", "[e2e]") {
+  test::TempDir dir;
+  const Chopped fixed = chop(dir, "fixed", "--cut 2,0,0,120");  // x = 60, normal unnormalised
+  INFO(fixed.run.output);
+  REQUIRE(fixed.run.exit_code == 0);
+  const auto& cuts = fixed.report["tree"]["cuts"];
+  REQUIRE(cuts.size() == 2);  // 60 + 110: the right piece needs a second cut
+  CHECK(cuts[0]["fixed"] == true);
+  CHECK(cuts[0]["offset_mm"].get<double>() == Approx(60));
+  CHECK(cuts[1]["fixed"] == false);
+  CHECK(fixed.report["guidance"]["fixed_cuts"] == 1);
+  for (const auto& p : fixed.report["parts"]) CHECK(p["fits_printer"] == true);
+
+  const Chopped miss = chop(dir, "miss", "--cut 1,0,0,500");
+  CHECK(miss.run.exit_code == 2);
+  CHECK_THAT(miss.run.output, Catch::Contains("does not cross"));
+
+  const Chopped two = chop(dir, "two", "--max-parts 2");
+  CHECK(two.run.exit_code == 0);
+  const Chopped one = chop(dir, "one", "--max-parts 1");
+  CHECK(one.run.exit_code == 2);
+  CHECK_THAT(one.run.output, Catch::Contains("no partition into at most 1 part found"));
+  CHECK_FALSE(fs::exists(dir / "one"));
+  // With a fixed cut along the bar both halves need cutting again: four parts at least.
+  const Chopped three = chop(dir, "three", "--cut 0,0,1,25 --max-parts 3");
+  CHECK(three.run.exit_code == 2);
+  // The volume bound answers before any search: 425 cm³ cannot go in one 64 cm³ printer.
+  const auto tiny = test::run_chopper(bar(dir) + " -p 40x40x40 -q --max-parts 5 -o " + (dir / "t"));
+  CHECK(tiny.exit_code == 2);
+  CHECK_THAT(tiny.output, Catch::Contains("fills 7 printer volumes"));
+}
+
+TEST_CASE("kit: --config gives options, the command line wins, --print-config round-trips",
+          "[e2e]") {
+  test::TempDir dir;
+  std::ofstream(dir / "a.ini") << "# test settings\nprinter = 100x100x100\nlabels = none\n"
+                                  "connector = dowel\navoid = sphere:85,0,25,10\n";
+  const auto r = test::run_chopper(bar(dir) + " --config " + (dir / "a.ini") + " -q -o " +
+                                   (dir / "o") + " --connector prism");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto report = read_json(dir / "o/report.json");
+  CHECK(report["connectors"]["type"] == "prism");  // the command line wins
+  CHECK(report["guidance"]["avoid_regions"] == 1);
+  for (const auto& p : report["parts"]) CHECK(p["labels"].empty());  // labels = none
+
+  const auto printed =
+      test::run_chopper(bar(dir) + " --config " + (dir / "a.ini") + " --print-config");
+  REQUIRE(printed.exit_code == 0);
+  CHECK_THAT(printed.output, Catch::Contains("printer = 100x100x100") &&
+                                 Catch::Contains("avoid = sphere:85,0,25,10") &&
+                                 Catch::Contains("beam-width = 4"));
+  std::ofstream(dir / "b.ini") << printed.output;
+  const auto again =
+      test::run_chopper(bar(dir) + " --config " + (dir / "b.ini") + " -o " + (dir / "o2"));
+  INFO(again.output);
+  REQUIRE(again.exit_code == 0);
+  // The same cuts (the avoid region came through); the connector type is the config's own.
+  const auto a = report, b = read_json(dir / "o2/report.json");
+  REQUIRE(a["tree"]["cuts"].size() == b["tree"]["cuts"].size());
+  for (size_t k = 0; k < a["tree"]["cuts"].size(); ++k) {
+    CHECK(a["tree"]["cuts"][k]["normal"] == b["tree"]["cuts"][k]["normal"]);
+    CHECK(a["tree"]["cuts"][k]["offset_mm"] == b["tree"]["cuts"][k]["offset_mm"]);
+  }
+  CHECK(a["connectors"]["type"] == "prism");
+  CHECK(b["connectors"]["type"] == "dowel");  // as the config said
+
+  std::ofstream(dir / "bad.ini") << "printer = 100x100x100\nno-such-option = 3\n";
+  const auto bad =
+      test::run_chopper(bar(dir) + " --config " + (dir / "bad.ini") + " -o " + (dir / "x"));
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.output, Catch::Contains("bad.ini") && Catch::Contains("no-such-option"));
+  const auto missing =
+      test::run_chopper(bar(dir) + " --config " + (dir / "nope.ini") + " -o " + (dir / "x"));
+  CHECK(missing.exit_code == 2);
+  CHECK_THAT(missing.output, Catch::Contains("nope.ini: cannot open"));
+}
