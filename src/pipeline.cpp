@@ -449,6 +449,13 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     render_stress_image(samples, load, on_seam, *opt.up, hs, out.path("stress.png"));
   }
 
+  // Parts are numbered by id order: file names, labels and messages use these numbers.
+  std::vector<std::shared_ptr<const Part>> leaves = found.best.leaves;
+  std::sort(leaves.begin(), leaves.end(),
+            [](const auto& a, const auto& b) { return a->id < b->id; });
+  std::map<int, int> number;
+  for (size_t k = 0; k < leaves.size(); ++k) number[leaves[k]->id] = int(k);
+
   ConnectorPlan plan;
   {
     StageTimer t(report, progress, "connectors");
@@ -466,16 +473,11 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       ++report.components_without_connector;
       if (spec.type != ConnectorType::none)
         progress.warn("cut " + std::to_string(g.cut) + ", interface of parts " +
-                      std::to_string(g.parts[0]) + "/" + std::to_string(g.parts[1]) +
-                      ": no connector: " + g.problem);
+                      std::to_string(number.at(g.parts[0])) + "/" +
+                      std::to_string(number.at(g.parts[1])) + ": no connector: " + g.problem);
     }
   }
-  // Parts are numbered by id order; every cut face gets "this-partner" debossed.
-  std::vector<std::shared_ptr<const Part>> leaves = found.best.leaves;
-  std::sort(leaves.begin(), leaves.end(),
-            [](const auto& a, const auto& b) { return a->id < b->id; });
-  std::map<int, int> number;
-  for (size_t k = 0; k < leaves.size(); ++k) number[leaves[k]->id] = int(k);
+  // Every cut face gets "this-partner" debossed.
   std::vector<PartLabel> labels;
   if (opt.labels) {
     LabelSettings ls;
