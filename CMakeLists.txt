@@ -9,6 +9,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(CHOPPER_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(CHOPPER_FUZZ "Build only the libFuzzer targets (needs clang; see tools/fuzz.sh)" OFF)
+set(CHOPPER_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -17,6 +19,19 @@ endif()
 
 # Put every executable at the top of the build tree: build/chopper-vdb.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(CHOPPER_SANITIZE)
+  add_compile_options(-fsanitize=${CHOPPER_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${CHOPPER_SANITIZE})
+endif()
+
+if(CHOPPER_FUZZ)
+  find_package(Boost REQUIRED COMPONENTS program_options)
+  find_package(Eigen3 REQUIRED NO_MODULE)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
 find_package(OpenVDB REQUIRED)

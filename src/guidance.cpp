@@ -1,6 +1,6 @@
 #include "guidance.h"
 
-#include <fstream>
+#include <unistd.h>
 #include <sstream>
 #include <unordered_map>
 
@@ -80,10 +80,10 @@ bool SeamRegion::contains(const Vec3& p) const {
 
 std::vector<SeamRegion> parse_seam_regions(const std::string& spec, const std::string& option) {
   if (spec.rfind("sphere:", 0) == 0 || spec.rfind("box:", 0) == 0) return {parse_one(spec, option)};
-  std::ifstream in(spec);
-  if (!in)
+  if (access(spec.c_str(), F_OK) != 0)
     throw InputError(option + " '" + spec +
-                     "': neither sphere:X,Y,Z,R, box:X0,Y0,Z0,X1,Y1,Z1 nor a readable file");
+                     "': neither sphere:X,Y,Z,R, box:X0,Y0,Z0,X1,Y1,Z1 nor an existing file");
+  std::istringstream in(read_file_bytes(spec, 1 << 20, "region file"));
   std::vector<SeamRegion> out;
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {

@@ -24,6 +24,12 @@ struct ReadResult {
   std::vector<std::array<float, 3>> vertex_colours;
 };
 
+/// The bytes of a regular file of at most @p max_bytes. @throws InputError naming @p path: missing,
+/// unreadable, a directory (not a @p kind), a device or pipe, or over the limit (set by
+/// @p limit_option, named in the message when not empty).
+std::string read_file_bytes(const std::string& path, uint64_t max_bytes, const std::string& kind,
+                            const std::string& limit_option = "");
+
 /// Reads @p path by its extension (or by content when the extension is unknown), checks that
 /// there is at least one triangle and that every coordinate is finite.
 ReadResult read_mesh(const std::string& path, const ReadOptions& options = {});

@@ -19,16 +19,19 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
-std::string read_bytes(const std::string& path, const ReadOptions& options) {
+}  // namespace
+
+std::string read_file_bytes(const std::string& path, uint64_t max_bytes, const std::string& kind,
+                            const std::string& limit_option) {
   struct stat st{};
   if (stat(path.c_str(), &st) != 0)
     throw InputError(path + ": cannot open: " + std::strerror(errno));
-  if (S_ISDIR(st.st_mode)) throw InputError(path + ": is a directory, not a mesh file");
+  if (S_ISDIR(st.st_mode)) throw InputError(path + ": is a directory, not a " + kind);
   if (!S_ISREG(st.st_mode)) throw InputError(path + ": is not a regular file");
-  if (uint64_t(st.st_size) > options.max_file_bytes)
-    throw InputError(path + ": file is " + std::to_string(uint64_t(st.st_size) >> 20) +
-                     " MiB, over the limit of " + std::to_string(options.max_file_bytes >> 20) +
-                     " MiB (--max-file-size)");
+  if (uint64_t(st.st_size) > max_bytes)
+    throw InputError(path + ": file is " + std::to_string(uint64_t(st.st_size) >> 10) +
+                     " KiB, over the limit of " + std::to_string(max_bytes >> 10) + " KiB" +
+                     (limit_option.empty() ? "" : " (" + limit_option + ")"));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno));
   std::string bytes(size_t(st.st_size), '\0');
@@ -38,10 +41,9 @@ std::string read_bytes(const std::string& path, const ReadOptions& options) {
   return bytes;
 }
 
-}  // namespace
-
 ReadResult read_mesh(const std::string& path, const ReadOptions& options) {
-  const std::string bytes = read_bytes(path, options);
+  const std::string bytes =
+      read_file_bytes(path, options.max_file_bytes, "mesh file", "--max-file-size");
   if (bytes.empty()) throw InputError(path + ": file is empty");
   std::string ext = lower_extension(path);
   if (ext != "stl" && ext != "obj" && ext != "ply" && ext != "off") {

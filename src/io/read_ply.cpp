@@ -1,4 +1,5 @@
 #include <array>
+#include <cstdio>
 #include <cstring>
 
 #include "mesh_reader.h"
@@ -24,11 +25,20 @@ Type parse_type(std::string_view s) {
 
 size_t type_size(Type t) {
   switch (t) {
-    case Type::Int8: case Type::UInt8: return 1;
-    case Type::Int16: case Type::UInt16: return 2;
-    case Type::Int32: case Type::UInt32: case Type::Float32: return 4;
-    case Type::Float64: return 8;
-    default: return 0;
+    case Type::Int8:
+    case Type::UInt8:
+      return 1;
+    case Type::Int16:
+    case Type::UInt16:
+      return 2;
+    case Type::Int32:
+    case Type::UInt32:
+    case Type::Float32:
+      return 4;
+    case Type::Float64:
+      return 8;
+    default:
+      return 0;
   }
 }
 
@@ -60,7 +70,8 @@ class ValueReader {
     if (format_ == 0) {
       double v = 0;
       const std::string_view tok = text_.any_token();
-      if (!parse_number(tok, v)) throw InputError(name_ + ": PLY body ended early or has a bad number");
+      if (!parse_number(tok, v))
+        throw InputError(name_ + ": PLY body ended early or has a bad number");
       return v;
     }
     const size_t n = type_size(t);
@@ -70,18 +81,47 @@ class ValueReader {
     pos_ += n;
     if (format_ == 2) std::reverse(b, b + n);  // big endian
     switch (t) {
-      case Type::Int8: return double(int8_t(b[0]));
-      case Type::UInt8: return double(b[0]);
-      case Type::Int16: { int16_t v; std::memcpy(&v, b, 2); return v; }
-      case Type::UInt16: { uint16_t v; std::memcpy(&v, b, 2); return v; }
-      case Type::Int32: { int32_t v; std::memcpy(&v, b, 4); return v; }
-      case Type::UInt32: { uint32_t v; std::memcpy(&v, b, 4); return v; }
-      case Type::Float32: { float v; std::memcpy(&v, b, 4); return v; }
-      case Type::Float64: { double v; std::memcpy(&v, b, 8); return v; }
-      default: return 0;
+      case Type::Int8:
+        return double(int8_t(b[0]));
+      case Type::UInt8:
+        return double(b[0]);
+      case Type::Int16: {
+        int16_t v;
+        std::memcpy(&v, b, 2);
+        return v;
+      }
+      case Type::UInt16: {
+        uint16_t v;
+        std::memcpy(&v, b, 2);
+        return v;
+      }
+      case Type::Int32: {
+        int32_t v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
+      case Type::UInt32: {
+        uint32_t v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
+      case Type::Float32: {
+        float v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
+      case Type::Float64: {
+        double v;
+        std::memcpy(&v, b, 8);
+        return v;
+      }
+      default:
+        return 0;
     }
   }
-  size_t remaining() const { return format_ == 0 ? bytes_.size() - text_.position() : bytes_.size() - pos_; }
+  size_t remaining() const {
+    return format_ == 0 ? bytes_.size() - text_.position() : bytes_.size() - pos_;
+  }
 
  private:
   const std::string& bytes_;
@@ -105,7 +145,10 @@ ReadResult parse_ply(const std::string& bytes, const std::string& name) {
     const std::string_view key = h.token();
     if (key == "format") {
       const std::string_view f = h.token();
-      format = f == "ascii" ? 0 : f == "binary_little_endian" ? 1 : f == "binary_big_endian" ? 2 : -1;
+      format = f == "ascii"                  ? 0
+               : f == "binary_little_endian" ? 1
+               : f == "binary_big_endian"    ? 2
+                                             : -1;
       if (format < 0) throw InputError(name + ": unknown PLY format '" + std::string(f) + "'");
     } else if (key == "element") {
       Element e;
@@ -173,14 +216,16 @@ ReadResult parse_ply(const std::string& bytes, const std::string& name) {
         const Property& prop = e.props[k];
         if (!prop.list) {
           const double v = in.read(prop.type);
-          if (int(k) == ix) p.x = v;
-          else if (int(k) == iy) p.y = v;
-          else if (int(k) == iz) p.z = v;
+          if (int(k) == ix)
+            p.x = v;
+          else if (int(k) == iy)
+            p.y = v;
+          else if (int(k) == iz)
+            p.z = v;
           for (int c = 0; c < 3; ++c)
             if (int(k) == ic[c])
               // Integer channels are 0..255 (or their type's range), float ones 0..1.
-              colour[c] = float(prop.type == Type::Float32 || prop.type == Type::Float64
-                                    ? v
+              colour[c] = float(prop.type == Type::Float32 || prop.type == Type::Float64 ? v
                                 : prop.type == Type::UInt16 ? v / 65535.0
                                                             : v / 255.0);
           continue;
@@ -194,9 +239,12 @@ ReadResult parse_ply(const std::string& bytes, const std::string& name) {
         const bool indices = prop.name == "vertex_indices" || prop.name == "vertex_index";
         if (!indices || (!is_face && !is_strip)) continue;
         auto index = [&](double v) -> uint32_t {
-          if (!(v >= 0) || v >= 4294967295.0)
-            throw InputError(name + ": PLY face " + std::to_string(i) + " has index " +
-                             std::to_string(int64_t(v)) + " out of range");
+          if (!(v >= 0) || v >= 4294967295.0) {
+            char text[64];
+            std::snprintf(text, sizeof text, "%.17g", v);
+            throw InputError(name + ": PLY face " + std::to_string(i) + " has index " + text +
+                             " out of range");
+          }
           return uint32_t(v);
         };
         if (is_face) {
@@ -213,8 +261,10 @@ ReadResult parse_ply(const std::string& bytes, const std::string& name) {
             }
             if (t - start < 2) continue;
             const uint32_t a = index(list[t - 2]), b = index(list[t - 1]), c = index(list[t]);
-            if ((t - start) % 2 == 0) r.mesh.triangles.push_back({a, b, c});
-            else r.mesh.triangles.push_back({b, a, c});
+            if ((t - start) % 2 == 0)
+              r.mesh.triangles.push_back({a, b, c});
+            else
+              r.mesh.triangles.push_back({b, a, c});
           }
         }
       }
@@ -225,8 +275,9 @@ ReadResult parse_ply(const std::string& bytes, const std::string& name) {
   if (r.mesh.triangles.empty())
     for (const Element& e : elements)
       if (e.name == "range_grid")
-        throw InputError(name + ": PLY range_grid without faces is not supported (triangulate "
-                                "the range scan first)");
+        throw InputError(name +
+                         ": PLY range_grid without faces is not supported (triangulate "
+                         "the range scan first)");
   return r;
 }
 

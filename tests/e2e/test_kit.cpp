@@ -276,6 +276,16 @@ TEST_CASE("kit: --config gives options, the command line wins, --print-config ro
       test::run_chopper(bar(dir) + " --config " + (dir / "bad.ini") + " -o " + (dir / "x"));
   CHECK(bad.exit_code == 2);
   CHECK_THAT(bad.output, Catch::Contains("bad.ini") && Catch::Contains("no-such-option"));
+  // fuzz_config and fuzz_options: Boost's error formatting looped forever on an option named
+  // with one of its own placeholders; such text is refused up front.
+  std::ofstream(dir / "loop.ini") << "clearan%original_token% = 1\n";
+  const auto loop =
+      test::run_chopper(bar(dir) + " --config " + (dir / "loop.ini") + " -o " + (dir / "x"));
+  CHECK(loop.exit_code == 2);
+  CHECK_THAT(loop.output, Catch::Contains("loop.ini contains '%original_token%'"));
+  const auto loop2 = test::run_chopper(bar(dir) + " '--w-%option%' 1 -o " + (dir / "x"));
+  CHECK(loop2.exit_code == 2);
+  CHECK_THAT(loop2.output, Catch::Contains("argument 2 contains '%option%'"));
   const auto missing =
       test::run_chopper(bar(dir) + " --config " + (dir / "nope.ini") + " -o " + (dir / "x"));
   CHECK(missing.exit_code == 2);

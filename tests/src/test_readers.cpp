@@ -13,7 +13,8 @@ using chopper::read_mesh;
 
 namespace {
 
-std::string write_file(const test::TempDir& dir, const std::string& name, const std::string& bytes) {
+std::string write_file(const test::TempDir& dir, const std::string& name,
+                       const std::string& bytes) {
   const std::string path = dir / name;
   std::ofstream(path, std::ios::binary) << bytes;
   return path;
@@ -84,12 +85,12 @@ TEST_CASE("readers: PLY ascii, binary little and big endian, tristrips", "[io]")
   const std::string header_common =
       "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
       "element face 2\nproperty list uchar int vertex_indices\nend_header\n";
-  const std::string ascii = "ply\nformat ascii 1.0\n" + header_common +
-                            "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n";
+  const std::string ascii =
+      "ply\nformat ascii 1.0\n" + header_common + "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n";
   CHECK(read_mesh(write_file(dir, "a.ply", ascii)).mesh.triangles.size() == 2);
   for (bool big : {false, true}) {
-    std::string b = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
-                    " 1.0\n" + header_common;
+    std::string b = std::string("ply\nformat ") +
+                    (big ? "binary_big_endian" : "binary_little_endian") + " 1.0\n" + header_common;
     for (float v : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f}) put(b, v, big);
     for (int f = 0; f < 2; ++f) {
       put<uint8_t>(b, 3);
@@ -106,15 +107,17 @@ TEST_CASE("readers: PLY ascii, binary little and big endian, tristrips", "[io]")
       "0 0 0\n1 0 0\n0 1 0\n1 1 0\n4 0 1 2 3\n";
   const auto s = read_mesh(write_file(dir, "s.ply", strips));
   CHECK(s.mesh.triangles.size() == 2);
-  CHECK_THAT(error_of(write_file(dir, "lie.ply",
-                                 "ply\nformat binary_little_endian 1.0\nelement vertex 1000000\n"
-                                 "property float x\nproperty float y\nproperty float z\nend_header\n")),
-             Catch::Contains("more than the file can hold"));
+  CHECK_THAT(
+      error_of(write_file(dir, "lie.ply",
+                          "ply\nformat binary_little_endian 1.0\nelement vertex 1000000\n"
+                          "property float x\nproperty float y\nproperty float z\nend_header\n")),
+      Catch::Contains("more than the file can hold"));
 }
 
 TEST_CASE("readers: OFF", "[io]") {
   test::TempDir dir;
-  const auto r = read_mesh(write_file(dir, "t.off", "OFF\n# c\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n3 0 2 1\n"));
+  const auto r = read_mesh(write_file(
+      dir, "t.off", "OFF\n# c\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n3 0 2 1\n"));
   CHECK(r.mesh.triangles.size() == 3);
   CHECK_THAT(error_of(write_file(dir, "bad.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n")),
              Catch::Contains("out of range"));
@@ -122,7 +125,8 @@ TEST_CASE("readers: OFF", "[io]") {
 
 TEST_CASE("readers: bad input is an InputError naming the file and the problem", "[io]") {
   test::TempDir dir;
-  CHECK_THAT(error_of(dir / "missing.stl"), Catch::Contains("missing.stl") && Catch::Contains("cannot open"));
+  CHECK_THAT(error_of(dir / "missing.stl"),
+             Catch::Contains("missing.stl") && Catch::Contains("cannot open"));
   CHECK_THAT(error_of(write_file(dir, "empty.stl", "")), Catch::Contains("empty"));
   CHECK_THAT(error_of(dir.path.string()), Catch::Contains("directory"));
   std::string trunc(80, ' ');
@@ -143,4 +147,19 @@ TEST_CASE("readers: bad input is an InputError naming the file and the problem",
   small.max_file_bytes = 10;
   CHECK_THROWS_WITH(read_mesh(write_file(dir, "big.obj", std::string(100, ' ')), small),
                     Catch::Contains("over the limit"));
+}
+
+// Findings of the fuzz targets (tests/fuzz), kept as regression tests.
+TEST_CASE("readers: fuzz findings stay fixed", "[io][fuzz]") {
+  // fuzz_ply: a face index of 2.2e34 was converted to int64 for the message (undefined).
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n3 0 1 2.2222e34\n";
+  try {
+    chopper::parse_ply(ply, "f.ply");
+    FAIL("no error");
+  } catch (const chopper::InputError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("has index 2.2222e+34 out of range"));
+  }
 }

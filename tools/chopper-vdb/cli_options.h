@@ -1,0 +1,27 @@
+/// @file cli_options.h
+/// @brief The main command's options: the command line (and a --config INI file) parsed and
+/// checked into RunOptions. Apart from main so the fuzz target can drive the same parser.
+#pragma once
+
+#include <string>
+
+#include <boost/program_options.hpp>
+
+#include "src/pipeline.h"
+
+struct CliRequest {
+  enum class Action { run, info, print } action = Action::run;
+  chopper::RunOptions options;
+  bool quiet = false, json = false;
+  std::string text;  ///< what to print for Action::print (help, version, --print-config)
+};
+
+/// @p config_text, when given, is read like a --config file after the command line.
+/// @throws chopper::InputError or boost::program_options::error for bad options.
+CliRequest parse_command_line(int argc, const char* const* argv,
+                              const std::string* config_text = nullptr);
+
+/// Boost.ProgramOptions (1.74) loops forever formatting an error whose option name or value holds
+/// one of its own placeholders ("%option%"…): such text is refused before it reaches the parser.
+/// @throws chopper::InputError naming @p where
+void reject_placeholders(const std::string& text, const std::string& where);
