@@ -40,6 +40,7 @@ add_library(chopper_core STATIC
   plate_packing.cpp
   plate_files.cpp
   assembly_guide.cpp
+  stop_request.cpp
   pipeline.cpp
 )
 add_library(chopper::core ALIAS chopper_core)

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "stop_request.h"
+
 namespace chopper {
 
 Progress::Progress(bool quiet) : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0) {}
@@ -14,6 +16,7 @@ Progress::~Progress() {
 }
 
 void Progress::stage(const std::string& name) {
+  throw_if_stopped();
   finish();
   std::lock_guard<std::mutex> lock(mutex_);
   stage_ = name;
@@ -23,6 +26,7 @@ void Progress::stage(const std::string& name) {
 }
 
 void Progress::update(double fraction) {
+  throw_if_stopped();
   if (quiet_ || !tty_) return;
   std::lock_guard<std::mutex> lock(mutex_);
   const auto now = std::chrono::steady_clock::now();

@@ -1,6 +1,7 @@
 /// @file progress.h
 /// @brief A one-line progress bar on stderr ("stage [####....]  42%  3.1 s, ~4 s left"), silent
-/// when quiet or when stderr is not a terminal (logs and pipes get no bar noise).
+/// when quiet or when stderr is not a terminal (logs and pipes get no bar noise). Every call to
+/// stage() or update() is also where a stop signal takes effect (stop_request.h).
 #pragma once
 
 #include <chrono>

@@ -424,3 +424,22 @@ TEST_CASE("cli: an existing output folder is kept unless --force", "[e2e]") {
   CHECK_FALSE(fs::exists(dir / "o/keep.txt"));
   CHECK(fs::exists(dir / "o/report.json"));
 }
+
+TEST_CASE("cli: SIGINT and SIGTERM stop the run cleanly, leaving nothing behind", "[e2e]") {
+  test::TempDir dir;
+  const std::string sample = std::string(CHOPPER_SOURCE_DIR) + "/samples/sculpture.stl";
+  for (const auto& [signal, code] :
+       std::vector<std::pair<std::string, int>>{{"INT", 130}, {"TERM", 143}}) {
+    INFO(signal);
+    const std::string out = dir / ("o" + signal);
+    // The sculpture takes several seconds; the signal comes after 1.5 s, mid-run.
+    const auto r = test::run_command(
+        "(" + std::string(CHOPPER_EXE) + " " + sample + " -p 150x150x150 -q -o " + out +
+        " & pid=$!; sleep 1.5; kill -" + signal + " $pid; wait $pid; echo exit=$?)");
+    CHECK_THAT(r.output, Catch::Contains("exit=" + std::to_string(code)));
+    CHECK_THAT(r.output, Catch::Contains("stopped by SIG" + signal + "; nothing written"));
+    CHECK_FALSE(fs::exists(out));
+    for (const auto& e : fs::directory_iterator(dir.path))
+      CHECK(e.path().filename().string().find(".partial-") == std::string::npos);
+  }
+}

@@ -1,6 +1,6 @@
 // chopper-vdb: cut a model that is too big for a 3D printer into printable parts.
 // A thin main: parse the command line into RunOptions, run the pipeline, map errors to exit
-// codes (0 ok, 2 bad usage or bad input, 1 anything else).
+// codes (0 ok, 2 bad usage or bad input, 1 anything else, 128 + signal when stopped).
 #include <tbb/global_control.h>
 #include <cstdio>
 #include <iostream>
@@ -12,6 +12,7 @@
 #include "src/errors.h"
 #include "src/fit_test.h"
 #include "src/pipeline.h"
+#include "src/stop_request.h"
 
 namespace po = boost::program_options;
 
@@ -104,6 +105,9 @@ int guarded(F body) {
   } catch (const chopper::InputError& e) {
     std::cerr << "chopper-vdb: " << e.what() << '\n';
     return kExitBadInput;
+  } catch (const chopper::Stopped& e) {
+    std::cerr << "\nchopper-vdb: " << e.what() << '\n';
+    return 128 + e.signal();
   } catch (const std::exception& e) {
     std::cerr << "chopper-vdb: error: " << e.what() << '\n';
     return kExitFailure;
@@ -115,6 +119,7 @@ int chop_main(int argc, char** argv);
 }  // namespace
 
 int main(int argc, char** argv) {
+  chopper::install_stop_handlers();
   const std::string command = argc > 1 ? argv[1] : "";
   if (command == "fit-test") return guarded([&] { return fit_test_main(argc - 1, argv + 1); });
   if (command == "info") {
