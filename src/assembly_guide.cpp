@@ -123,7 +123,7 @@ std::vector<std::array<std::vector<size_t>, 2>> cut_sides(const RunReport& r) {
 }
 
 void write_assembly_guide(const RunReport& r, const std::vector<vdbops::TriangleMesh>& assembled,
-                          const StagingFolder& out) {
+                          const vdbops::Vec3& up, const StagingFolder& out) {
   std::map<int, int> number_of_id;
   for (const PartReport& p : r.parts) number_of_id[p.id] = p.number;
   const auto sides = cut_sides(r);
@@ -137,6 +137,7 @@ void write_assembly_guide(const RunReport& r, const std::vector<vdbops::Triangle
     std::vector<vdbops::TriangleMesh> meshes;
     RenderView view;
     view.width = view.height = 480;
+    view.up = up;
     vdbops::Box3 box;
     for (const auto& side : sides[k])
       for (size_t p : side) box.add(vdbops::bounds(assembled[p]));

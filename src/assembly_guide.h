@@ -17,9 +17,10 @@ namespace chopper {
 std::vector<std::array<std::vector<size_t>, 2>> cut_sides(const RunReport& report);
 
 /// Writes assembly/step_NN.png for every cut and assembly.html. @p assembled holds the parts
-/// in model coordinates, one per report.parts entry. @throws std::runtime_error on write errors.
+/// in model coordinates, one per report.parts entry; @p up is shown upright in the pictures.
+/// @throws std::runtime_error on write errors.
 void write_assembly_guide(const RunReport& report,
                           const std::vector<vdbops::TriangleMesh>& assembled,
-                          const StagingFolder& out);
+                          const vdbops::Vec3& up, const StagingFolder& out);
 
 }  // namespace chopper

@@ -628,6 +628,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     // Every picture colours a part by its number, as its thumbnail does.
     RenderView front;
     for (const PartReport& p : report.parts) front.colours.push_back(size_t(p.number));
+    if (opt.up) front.up = *opt.up;
     render_preview(assembled, out.path("preview.png"), front);
     // Exploded: each part pushed away from every one of its cut faces.
     const double push = 0.15 * model.box.diagonal();
@@ -645,7 +646,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   }
   {
     StageTimer t(report, progress, "assembly guide");
-    write_assembly_guide(report, assembled, out);
+    write_assembly_guide(report, assembled, opt.up.value_or(vdbops::Vec3(0, 0, 1)), out);
   }
   progress.finish();
   write_report(out.path("report.json"), report);

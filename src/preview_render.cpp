@@ -20,12 +20,18 @@ Vec3 part_colour(size_t i) {
   const int k = int(h);
   const double f = h - k, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
   switch (k % 6) {
-    case 0: return {v, t, p};
-    case 1: return {q, v, p};
-    case 2: return {p, v, t};
-    case 3: return {p, q, v};
-    case 4: return {t, p, v};
-    default: return {v, p, q};
+    case 0:
+      return {v, t, p};
+    case 1:
+      return {q, v, p};
+    case 2:
+      return {p, v, t};
+    case 3:
+      return {p, q, v};
+    case 4:
+      return {t, p, v};
+    default:
+      return {v, p, q};
   }
 }
 
@@ -48,8 +54,14 @@ void render_preview(const std::vector<vdbops::TriangleMesh>& meshes, const std::
     }
   if (box.empty()) return write_png(path, W, H, rgb);
   const double az = view.azimuth_deg * M_PI / 180, el = view.elevation_deg * M_PI / 180;
-  const Vec3 dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));  // to eye
-  const Vec3 right = vdbops::normalized(vdbops::cross(Vec3(0, 0, 1), dir));
+  // A frame (e1, e2, up) with e1 along x where possible; the eye direction in that frame.
+  const Vec3 world_up = vdbops::normalized(view.up);
+  const Vec3 seed = std::abs(world_up.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+  const Vec3 e1 = vdbops::normalized(seed - world_up * vdbops::dot(seed, world_up));
+  const Vec3 e2 = vdbops::cross(world_up, e1);
+  const Vec3 dir = e1 * (std::cos(el) * std::cos(az)) + e2 * (std::cos(el) * std::sin(az)) +
+                   world_up * std::sin(el);  // to the eye
+  const Vec3 right = vdbops::normalized(vdbops::cross(world_up, dir));
   const Vec3 up = vdbops::cross(dir, right);
   const Vec3 c = box.center();
   const double radius = 0.5 * box.diagonal();
@@ -66,7 +78,8 @@ void render_preview(const std::vector<vdbops::TriangleMesh>& meshes, const std::
       double z[3];
       for (int k = 0; k < 3; ++k) {
         const Vec3 q = m.vertices[t[k]] - c;
-        s[k] = Vec3(W * 0.5 + vdbops::dot(q, right) * scale, H * 0.5 - vdbops::dot(q, up) * scale, 0);
+        s[k] =
+            Vec3(W * 0.5 + vdbops::dot(q, right) * scale, H * 0.5 - vdbops::dot(q, up) * scale, 0);
         z[k] = vdbops::dot(q, dir);
       }
       const Vec3 n = vdbops::normalized(
@@ -78,7 +91,8 @@ void render_preview(const std::vector<vdbops::TriangleMesh>& meshes, const std::
                 x1 = std::min(W - 1, int(std::ceil(std::max({s[0].x, s[1].x, s[2].x})))),
                 y0 = std::max(0, int(std::floor(std::min({s[0].y, s[1].y, s[2].y})))),
                 y1 = std::min(H - 1, int(std::ceil(std::max({s[0].y, s[1].y, s[2].y}))));
-      const double area = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
+      const double area =
+          (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
       if (std::abs(area) < 1e-12) continue;
       for (int y = y0; y <= y1; ++y)
         for (int x = x0; x <= x1; ++x) {
@@ -92,7 +106,8 @@ void render_preview(const std::vector<vdbops::TriangleMesh>& meshes, const std::
           if (d <= zb) continue;
           zb = d;
           unsigned char* p = &rgb[(size_t(y) * W + x) * 3];
-          for (int k = 0; k < 3; ++k) p[k] = (unsigned char)std::clamp(255.0 * colour[k] * shade, 0.0, 255.0);
+          for (int k = 0; k < 3; ++k)
+            p[k] = (unsigned char)std::clamp(255.0 * colour[k] * shade, 0.0, 255.0);
         }
     }
   }

@@ -15,6 +15,7 @@ struct RenderView {
   double azimuth_deg = 35, elevation_deg = 25;  ///< camera direction, looking at the centre
   size_t first_colour = 0;                      ///< colour of meshes[0] (part number)
   std::vector<size_t> colours;                  ///< colour per mesh; empty = first_colour + index
+  vdbops::Vec3 up{0, 0, 1};                     ///< the world direction shown upright
 };
 
 /// Renders @p meshes (world mm) into @p path. @throws std::runtime_error if it cannot write.
