@@ -226,9 +226,12 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
 
   // Coordinates beyond ~1e12 mm lose sub-millimetre precision in the single-precision grids.
   const double far = std::max(vdbops::norm(model.box.lo), vdbops::norm(model.box.hi));
-  if (!(far < 1e12))
-    throw InputError(opt.input + ": coordinates reach " + std::to_string(far) +
+  if (!(far < 1e12)) {
+    char text[48];
+    std::snprintf(text, sizeof text, "%.3g", far);
+    throw InputError(opt.input + ": coordinates reach " + text +
                      " mm, too large to voxelise (check --units / --scale)");
+  }
   const double theta0 = tiling_count(model.box.size(), opt.printer, opt.rotate);
   if (theta0 > 100000)
     throw InputError(opt.input + ": the model (" + std::to_string(int64_t(model.box.max_side())) +
@@ -314,8 +317,8 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     penalty.resize(ao.size());
     for (size_t i = 0; i < ao.size(); ++i) penalty[i] = 1.0f - ao[i];
     const GuidanceCounts g = apply_guidance(guidance, samples.surface, 1.5 * hs, penalty);
-    report.guidance = {opt.avoid.size(), opt.prefer.size(), opt.paint.size(), opt.cuts.size(),
-                       g.avoided, g.preferred};
+    report.guidance = {opt.avoid.size(), opt.prefer.size(), opt.paint.size(),
+                       opt.cuts.size(),  g.avoided,         g.preferred};
     report.max_parts = opt.max_parts;
     if (!opt.avoid.empty() && g.avoided == 0)
       progress.warn("--avoid regions touch no surface of the model");
@@ -371,8 +374,8 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   report.theta0 = ctx.theta0;
   report.occupied_grid_cells = occupied_cells(samples, model.box, opt.printer);
   if (opt.max_parts > 0) {
-    const double bound = std::ceil(report.model_volume_mm3 / (opt.printer.size.x *
-                                                              opt.printer.size.y * opt.printer.size.z));
+    const double bound = std::ceil(report.model_volume_mm3 /
+                                   (opt.printer.size.x * opt.printer.size.y * opt.printer.size.z));
     if (bound > opt.max_parts)
       throw InputError(opt.input + ": no partition into at most " + std::to_string(opt.max_parts) +
                        " parts exists: the model's volume alone fills " +
@@ -385,8 +388,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     const vdbops::Plane mm{p.normal, p.offset * mm_per_unit};
     const size_t before = start.cuts.size();
     start = with_fixed_cuts(ctx, std::move(start), {mm});
-    if (start.cuts.size() == before)
-    {
+    if (start.cuts.size() == before) {
       char text[160];
       std::snprintf(text, sizeof text, "--cut %g,%g,%g,%g: the plane does not cross ", p.normal.x,
                     p.normal.y, p.normal.z, p.offset);

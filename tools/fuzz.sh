@@ -3,6 +3,8 @@
 # samples/ and a few hand-made inputs, and runs each target SECONDS (default 60) through CTest
 # (label "fuzz"). A crash leaves build-fuzz/crash-TARGET-*; make it a regression test.
 #   bash tools/fuzz.sh [SECONDS] [TARGET...]     e.g. bash tools/fuzz.sh 1800 stl ply
+# FUZZ_JOBS=2 runs two targets at a time. The full log is build-fuzz/fuzz.log; the end prints
+# each target's executions and result.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -28,4 +30,8 @@ printf 'OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n4 0 1 3 2\n' > $c/off/q
 printf 'model.stl\n-p\n250x210x210\n-o\nout\n--up\n0,0,1\n--cut\n1,0,0,50\n--avoid\nsphere:1,2,3,4\n--max-memory\n8G\n--prefer\nbox:0,0,0,1,1,1\n--connector\ndowel\n' > $c/options/full
 printf 'model.stl\n--printer\n100x100x100\n--output\no\n--material\npetg\n--labels\nnone\n--max-parts\n3\n--pack\n--plate-spacing\n4\n' > $c/options/kit
 printf 'printer = 250x210x210\noutput = out\nbeam-width = 2\nclearance = 0.3\ncut = 0,0,1,10\navoid = sphere:0,0,0,5\n# comment\n[section]\n' > $c/config/basic.ini
-ctest --test-dir build-fuzz -L fuzz --output-on-failure ${*:+-R "fuzz:($(IFS='|'; echo "$*"))$"}
+status=0
+ctest --test-dir build-fuzz -L fuzz -V -j "${FUZZ_JOBS:-1}" ${*:+-R "fuzz:($(IFS='|'; echo "$*"))$"} \
+  > build-fuzz/fuzz.log 2>&1 || status=$?
+grep -E "^[0-9]+: (Done [0-9]+ runs|SUMMARY)|Test +#[0-9]+: fuzz:" build-fuzz/fuzz.log || true
+exit $status

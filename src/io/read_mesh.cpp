@@ -1,8 +1,9 @@
+#include <sys/stat.h>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <sys/stat.h>
 
 #include "mesh_reader.h"
 #include "src/errors.h"
@@ -23,15 +24,23 @@ std::string lower_extension(const std::string& path) {
 
 std::string read_file_bytes(const std::string& path, uint64_t max_bytes, const std::string& kind,
                             const std::string& limit_option) {
-  struct stat st{};
+  struct stat st {};
   if (stat(path.c_str(), &st) != 0)
     throw InputError(path + ": cannot open: " + std::strerror(errno));
   if (S_ISDIR(st.st_mode)) throw InputError(path + ": is a directory, not a " + kind);
   if (!S_ISREG(st.st_mode)) throw InputError(path + ": is not a regular file");
-  if (uint64_t(st.st_size) > max_bytes)
-    throw InputError(path + ": file is " + std::to_string(uint64_t(st.st_size) >> 10) +
-                     " KiB, over the limit of " + std::to_string(max_bytes >> 10) + " KiB" +
+  if (uint64_t(st.st_size) > max_bytes) {
+    auto size = [](double b) {
+      char text[32];
+      const char* unit = b >= (1 << 30) ? "GiB" : b >= (1 << 20) ? "MiB" : "KiB";
+      const double scale = b >= (1 << 30) ? (1 << 30) : b >= (1 << 20) ? (1 << 20) : (1 << 10);
+      std::snprintf(text, sizeof text, "%.1f %s", b / scale, unit);
+      return std::string(text);
+    };
+    throw InputError(path + ": file is " + size(double(st.st_size)) + ", over the limit of " +
+                     size(double(max_bytes)) +
                      (limit_option.empty() ? "" : " (" + limit_option + ")"));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno));
   std::string bytes(size_t(st.st_size), '\0');
@@ -48,10 +57,14 @@ ReadResult read_mesh(const std::string& path, const ReadOptions& options) {
   std::string ext = lower_extension(path);
   if (ext != "stl" && ext != "obj" && ext != "ply" && ext != "off") {
     // Unknown extension: sniff the content.
-    if (bytes.compare(0, 3, "ply") == 0) ext = "ply";
-    else if (bytes.compare(0, 3, "OFF") == 0 || bytes.compare(0, 4, "COFF") == 0) ext = "off";
-    else if (bytes.compare(0, 5, "solid") == 0 || bytes.size() >= 84) ext = "stl";
-    else ext = "obj";
+    if (bytes.compare(0, 3, "ply") == 0)
+      ext = "ply";
+    else if (bytes.compare(0, 3, "OFF") == 0 || bytes.compare(0, 4, "COFF") == 0)
+      ext = "off";
+    else if (bytes.compare(0, 5, "solid") == 0 || bytes.size() >= 84)
+      ext = "stl";
+    else
+      ext = "obj";
   }
   ReadResult r = ext == "stl"   ? parse_stl(bytes, path)
                  : ext == "obj" ? parse_obj(bytes, path)

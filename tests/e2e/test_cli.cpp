@@ -2,6 +2,8 @@
 // the foundation issue lists, each with its exit code, its one-line message and no output.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -441,5 +443,88 @@ TEST_CASE("cli: SIGINT and SIGTERM stop the run cleanly, leaving nothing behind"
     CHECK_FALSE(fs::exists(out));
     for (const auto& e : fs::directory_iterator(dir.path))
       CHECK(e.path().filename().string().find(".partial-") == std::string::npos);
+  }
+}
+
+TEST_CASE("cli: hostile inputs are refused with one line, exit 2, nothing written", "[e2e]") {
+  test::TempDir dir;
+  fs::permissions(dir.path, fs::perms::all);  // the unreadable case runs as nobody
+  std::string huge_count(80, 'x');
+  const uint32_t four_billion = 0xFFFFFFFFu;
+  huge_count.append(reinterpret_cast<const char*>(&four_billion), 4);
+  huge_count.append(500, '\0');
+  const std::string ply_head = "ply\nformat ascii 1.0\nelement vertex ";
+  const std::string ply_props =
+      "\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\n"
+      "end_header\n";
+  std::string long_line = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3";
+  for (int i = 0; i < 600000; ++i) long_line += " 1";  // a 1.2 MB line
+  struct Case {
+    std::string name, file, contents, expect;
+  };
+  const std::vector<Case> cases = {
+      {"STL header claims 4 billion triangles", "count.stl", huge_count,
+       "header says 4294967295 triangles, the file holds 10"},
+      {"PLY header lies about its counts", "counts.ply",
+       ply_head + "1000000000" + ply_props + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+       "claims 1000000000 vertex elements, more than the file can hold"},
+      {"PLY header lies about element sizes", "sizes.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty double x\nproperty "
+       "double y\nproperty double z\nelement face 1\nproperty list uchar int "
+       "vertex_indices\nend_header\n" +
+           std::string(40, '\0'),
+       "more than the file can hold"},
+      {"PLY property of an unknown type", "type.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float128 x\nend_header\n",
+       "bad PLY property type"},
+      {"megabyte-long OBJ line", "long.obj", long_line, "flat"},
+      {"deeply nested OBJ line", "nested.obj", "v " + std::string(100000, '(') + "\n",
+       "line 1: bad vertex coordinate"},
+      {"OBJ index beyond int32", "overflow.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4294967299\n",
+       "face index 4294967299 out of range"},
+      {"OFF index beyond int32", "overflow.off",
+       "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2147483648\n", "index 2147483648 out of range"},
+      {"coordinates of 1e38", "far.obj",
+       "v 0 0 0\nv 1e38 0 0\nv 0 1e38 0\nv 0 0 1e38\nf 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n",
+       "coordinates reach 1.73e+38 mm, too large"},
+      {"zero-volume (flat) model", "flat.obj", "v 0 0 0\nv 10 0 0\nv 0 10 0\nf 1 2 3\nf 1 3 2\n",
+       "the model is flat"},
+  };
+  auto refused = [&](const std::string& file, const std::string& expect,
+                     const std::string& prefix) {
+    const std::string out = dir / "out";
+    const auto r = test::run_command(prefix + std::string(CHOPPER_EXE) + " " + file +
+                                     " --printer 200x200x200 -q -o " + out);
+    INFO(r.output);
+    CHECK(r.exit_code == 2);
+    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+    CHECK_THAT(r.output,
+               Catch::StartsWith("chopper-vdb: " + file + ": ") && Catch::Contains(expect));
+    CHECK_FALSE(fs::exists(out));
+    for (const auto& e : fs::directory_iterator(dir.path))
+      CHECK_THAT(e.path().filename().string(), !Catch::Contains("partial"));
+  };
+  for (const auto& c : cases) {
+    SECTION(c.name) {
+      refused(write_text(dir, c.file, c.contents), c.expect, "");
+    }
+  }
+  SECTION("a 10 GB file is refused by its size before reading") {
+    const std::string big = dir / "big.stl";
+    { std::ofstream(big) << "solid"; }
+    fs::resize_file(big, 10ull << 30);  // sparse: no disk used
+    refused(big, "file is 10.0 GiB, over the limit of 4.0 GiB (--max-file-size)", "");
+  }
+  SECTION("a directory instead of a file") {
+    fs::create_directory(dir / "folder.stl");
+    refused(dir / "folder.stl", "is a directory, not a mesh file", "");
+  }
+  SECTION("a file without read permission") {
+    const std::string file = write_text(dir, "secret.stl", "solid s\nendsolid s\n");
+    fs::permissions(file, fs::perms::none);
+    // root reads anything: drop to nobody for this one.
+    refused(file, "cannot open: Permission denied",
+            geteuid() == 0 ? "setpriv --reuid=nobody --regid=nogroup --clear-groups " : "");
   }
 }
