@@ -25,6 +25,7 @@
 #include "resolution.h"
 #include "search/beam_search.h"
 #include "search/symmetry.h"
+#include "stop_request.h"
 #include "stress_image.h"
 #include "structure_analysis.h"
 #include "vdb_ops/clip_by_planes.h"
@@ -205,6 +206,7 @@ RunReport inspect_input(const RunOptions& opt) {
 }
 
 RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
+  if (opt.time_limit_s > 0) set_deadline(opt.time_limit_s);
   RunReport report;
   StagingFolder out(opt.output_dir, opt.overwrite);
 
@@ -398,7 +400,26 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   SearchResult found;
   {
     StageTimer t(report, progress, "search");
+    // From here the run finishes what it found: the search itself stops at the deadline.
+    suspend_deadline();
+    ctx.params.stop_at_deadline = opt.time_limit_s > 0;
     found = beam_search(ctx, start);
+  }
+  if (found.timed_out) {
+    char text[200];
+    if (!found.best.at_goal()) {
+      std::snprintf(text, sizeof text,
+                    "time limit of %g s reached in the search (step %d) before any partition "
+                    "fit the printer; nothing written",
+                    opt.time_limit_s, found.stats.steps);
+      throw TimeLimitReached(text);
+    }
+    std::snprintf(text, sizeof text,
+                  "time limit of %g s: the search stopped at step %d; writing the best finished "
+                  "partition so far",
+                  opt.time_limit_s, found.stats.steps);
+    progress.warn(text);
+    report.search_timed_out = true;
   }
   if (!found.best.at_goal()) {
     if (opt.max_parts > 0)

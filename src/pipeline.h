@@ -31,6 +31,7 @@ struct RunOptions {
   bool rotate = true;           ///< parts may be turned to fit the printer
   bool overwrite = false;
   int threads = 0;
+  double time_limit_s = 0;      ///< 0 = none; see stop_request.h and the README
   // search (Section 3 of the paper)
   int beam_width = 4;
   double plane_spacing = 5.0;   ///< mm

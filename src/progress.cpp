@@ -16,7 +16,7 @@ Progress::~Progress() {
 }
 
 void Progress::stage(const std::string& name) {
-  throw_if_stopped();
+  throw_if_stopped(stage_.empty() ? name : stage_);
   finish();
   std::lock_guard<std::mutex> lock(mutex_);
   stage_ = name;
@@ -26,7 +26,7 @@ void Progress::stage(const std::string& name) {
 }
 
 void Progress::update(double fraction) {
-  throw_if_stopped();
+  throw_if_stopped(stage_);
   if (quiet_ || !tty_) return;
   std::lock_guard<std::mutex> lock(mutex_);
   const auto now = std::chrono::steady_clock::now();

@@ -204,6 +204,7 @@ std::string report_json(const RunReport& r) {
       {"occupied_grid_cells", r.occupied_grid_cells},
       {"beam_width", r.beam_width},
       {"steps", r.search_steps},
+      {"timed_out", r.search_timed_out},
       {"candidates", r.candidates},
       {"connector_evaluations", r.connector_evaluations},
       {"objective", terms(r.objective)},

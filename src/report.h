@@ -138,6 +138,7 @@ struct RunReport {
   size_t occupied_grid_cells = 0;  ///< printer-sized grid cells the model occupies
   int beam_width = 0;
   int search_steps = 0;
+  bool search_timed_out = false;  ///< --time-limit stopped the search (the result is its best)
   size_t candidates = 0, connector_evaluations = 0;
   std::vector<CutReport> cuts;  ///< BSP order; assembly order is the reverse
   TreeTerms objective;          ///< of the chosen tree

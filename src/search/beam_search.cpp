@@ -4,11 +4,13 @@
 #include <numeric>
 
 #include "cut_evaluation.h"
+#include "src/stop_request.h"
 
 namespace chopper {
 
 BspTree root_tree(const SearchContext& ctx) {
-  std::vector<uint32_t> interior(ctx.samples.interior.size()), surface(ctx.samples.surface.points.size());
+  std::vector<uint32_t> interior(ctx.samples.interior.size()),
+      surface(ctx.samples.surface.points.size());
   std::iota(interior.begin(), interior.end(), 0u);
   std::iota(surface.begin(), surface.end(), 0u);
   BspTree t;
@@ -16,8 +18,8 @@ BspTree root_tree(const SearchContext& ctx) {
   t.next_id = 1;
   std::vector<PartSummary> parts{{t.leaves[0]->theta, t.leaves[0]->volume, 0}};
   t.terms.part = objective_part(parts, ctx.theta0);
-  t.terms.util = objective_util(parts, ctx.params.printer.size.x * ctx.params.printer.size.y *
-                                           ctx.params.printer.size.z);
+  t.terms.util = objective_util(
+      parts, ctx.params.printer.size.x * ctx.params.printer.size.y * ctx.params.printer.size.z);
   t.score = t.terms.total(ctx.params.weights);
   return t;
 }
@@ -66,6 +68,10 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
     bool all_goal = true;
     for (const auto& t : current) all_goal &= t.at_goal();
     if (all_goal) break;
+    if (ctx.params.stop_at_deadline && past_deadline()) {
+      result.timed_out = true;
+      break;
+    }
     ++result.stats.steps;
     std::vector<BspTree> next, extensions;
     for (const BspTree& t : current) {
@@ -98,7 +104,8 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
   }
   std::stable_sort(current.begin(), current.end(), by_score);
   // Prefer trees that reached the goal.
-  std::stable_partition(current.begin(), current.end(), [](const BspTree& t) { return t.at_goal(); });
+  std::stable_partition(current.begin(), current.end(),
+                        [](const BspTree& t) { return t.at_goal(); });
   result.best = current.front();
   result.beam = current;
   return result;

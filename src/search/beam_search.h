@@ -18,6 +18,7 @@ struct SearchStats {
 };
 
 struct SearchResult {
+  bool timed_out = false;  ///< stopped at the deadline; `best` is at goal only if a tree was
   BspTree best;
   std::vector<BspTree> beam;  ///< the final beam, best first (runner-ups after the first)
   SearchStats stats;

@@ -29,6 +29,7 @@ struct SearchParams {
   double fragility_tau = 15.0;    ///< mm, τ (1.5 × connector diameter)
   int max_steps = 400;            ///< safety stop for degenerate inputs
   int max_parts = 0;              ///< trees with more leaves are dropped (0 = no limit)
+  bool stop_at_deadline = false;  ///< stop when past_deadline() (stop_request.h): --time-limit
   std::function<void(double)> progress;
 };
 

@@ -528,3 +528,28 @@ TEST_CASE("cli: hostile inputs are refused with one line, exit 2, nothing writte
             geteuid() == 0 ? "setpriv --reuid=nobody --regid=nogroup --clear-groups " : "");
   }
 }
+
+TEST_CASE("cli: --time-limit stops cleanly: exit 3 and nothing, or the same result in time",
+          "[e2e]") {
+  test::TempDir dir;
+  chopper::write_stl(dir / "bar.stl", test::box_mesh({0, 0, 0}, {170, 50, 50}));
+  const auto late = test::run_chopper((dir / "bar.stl") +
+                                      " -p 100x100x100 -q --time-limit 0.001 -o " + (dir / "late"));
+  CHECK(late.exit_code == 3);
+  CHECK_THAT(late.output, Catch::Matches("chopper-vdb: time limit of 0.001 s reached in stage "
+                                         "'[a-z ]+'; nothing written\n"));
+  CHECK_FALSE(fs::exists(dir / "late"));
+  const auto free_run =
+      test::run_chopper((dir / "bar.stl") + " -p 100x100x100 -q -o " + (dir / "a"));
+  const auto in_time = test::run_chopper((dir / "bar.stl") +
+                                         " -p 100x100x100 -q --time-limit 600 -o " + (dir / "b"));
+  REQUIRE(free_run.exit_code == 0);
+  REQUIRE(in_time.exit_code == 0);
+  CHECK(read_json(dir / "a/report.json")["tree"] == read_json(dir / "b/report.json")["tree"]);
+  CHECK(read_json(dir / "b/report.json")["search"]["timed_out"] == false);
+  for (const std::string bad : {"-1", "abc"}) {
+    const auto r = test::run_chopper((dir / "bar.stl") + " -p 100x100x100 --time-limit " + bad +
+                                     " -o " + (dir / "x"));
+    CHECK(r.exit_code == 2);
+  }
+}

@@ -165,6 +165,9 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
     ("fem-max-voxels", po::value(&opt.fem_max_voxels)->default_value(1000000),
        "FEM voxel budget; beyond it the FEM grid is coarsened 2x per axis")
     ("threads,j", po::value(&opt.threads)->default_value(0), "worker threads (0 = all cores)")
+    ("time-limit", po::value(&opt.time_limit_s)->default_value(0.0),
+       "seconds: stop the search there and write its best finished partition, or exit 3 if it "
+       "has none (0 = no limit)")
     ("force", po::bool_switch(&opt.overwrite), "replace OUTDIR if it exists")
     ("quiet,q", po::bool_switch(&quiet), "no progress output and no summary")
     ("json", po::bool_switch(&json), "print report.json to stdout as well")
@@ -250,6 +253,8 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
     if (opt.voxel_size < 0 || !std::isfinite(opt.voxel_size))
       throw chopper::InputError("--voxel-size must be positive (or 0 for automatic)");
     if (opt.threads < 0) throw chopper::InputError("--threads must be 0 or more");
+    if (!(opt.time_limit_s >= 0 && opt.time_limit_s < 1e7))
+      throw chopper::InputError("--time-limit must be 0 (none) or a number of seconds");
     if (opt.beam_width < 1 || opt.beam_width > 64)
       throw chopper::InputError("--beam-width must be between 1 and 64");
     if (!(opt.plane_spacing > 0)) throw chopper::InputError("--plane-spacing must be positive");

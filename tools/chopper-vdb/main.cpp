@@ -1,6 +1,7 @@
 // chopper-vdb: cut a model that is too big for a 3D printer into printable parts.
 // A thin main: parse the command line into RunOptions, run the pipeline, map errors to exit
-// codes (0 ok, 2 bad usage or bad input, 1 anything else, 128 + signal when stopped).
+// codes (0 ok, 2 bad usage or bad input, 3 time limit without a result, 1 anything else,
+// 128 + signal when stopped).
 #include <tbb/global_control.h>
 #include <cstdio>
 #include <iostream>
@@ -18,7 +19,7 @@ namespace po = boost::program_options;
 
 namespace {
 
-constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2;
+constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2, kExitTimeLimit = 3;
 
 /// `chopper-vdb fit-test -o DIR`: the clearance calibration coupon.
 int fit_test_main(int argc, char** argv) {
@@ -105,8 +106,11 @@ int guarded(F body) {
   } catch (const chopper::InputError& e) {
     std::cerr << "chopper-vdb: " << e.what() << '\n';
     return kExitBadInput;
+  } catch (const chopper::TimeLimitReached& e) {
+    std::cerr << "chopper-vdb: " << e.what() << '\n';
+    return kExitTimeLimit;
   } catch (const chopper::Stopped& e) {
-    std::cerr << "\nchopper-vdb: " << e.what() << '\n';
+    std::cerr << "chopper-vdb: " << e.what() << '\n';
     return 128 + e.signal();
   } catch (const std::exception& e) {
     std::cerr << "chopper-vdb: error: " << e.what() << '\n';
