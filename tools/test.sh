@@ -8,5 +8,5 @@ cd build
 if [ "${1:-}" = "--all" ]; then
   ctest --output-on-failure -j2
 else
-  ctest --output-on-failure -j2 -LE slow "$@"
+  ctest --output-on-failure -j2 -LE "slow|clients" "$@"
 fi

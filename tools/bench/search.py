@@ -12,10 +12,19 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 MODELS = os.path.abspath(os.path.join(ROOT, "..", "shared", "models"))
 
-CLASSICS = ["classic/bunny_closed.obj", "classic/fertility.off", "classic/rocker-arm.off",
-            "classic/armadillo_29k.obj", "classic/kitten.obj", "classic/octopus_low.obj",
-            "classic/airplane.obj", "classic/bust_max-planck.obj", "classic/bird_falconstatue.obj",
-            "classic/cow.obj"]
+
+
+def benchmark_jobs():
+    """(name, path, printer, longest side or None) from benchmark_models.tsv; None if a shared
+    model is missing."""
+    jobs = []
+    for line in open(os.path.join(HERE, "benchmark_models.tsv")):
+        if not line.strip() or line.startswith("#"):
+            continue
+        name, file, printer, size = line.rstrip("\n").split("\t")
+        path = os.path.join(ROOT, file) if file.startswith("samples/") else os.path.join(MODELS, file)
+        jobs.append((name, path, printer, None if size == "-" else float(size)))
+    return jobs
 
 
 def longest_side(exe, path):
@@ -66,17 +75,11 @@ def main():
           "s: level set / search grid / search / connectors / parts | total s | peak RSS MB | "
           "(Σ parts − pegs + pockets) / model volume |")
     print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: |")
-    jobs = [(f"samples/{n}", os.path.join(ROOT, "samples", n), "150x150x150", None)
-            for n in ["sculpture.stl", "scan_holes.obj", "assembly_nonmanifold.ply"]]
-    if os.path.isdir(MODELS):
-        for c in CLASSICS[: 3 if a.quick else None]:
-            jobs.append((c + " @375mm", os.path.join(MODELS, c), "150x150x150", 375.0))
-        jobs.append(("pychop3d bunny_lowpoly, 60 mm printer",
-                     os.path.join(MODELS, "printable/pychop3d_bunny_lowpoly.stl"), "60x60x60", None))
-        jobs.append(("pychop3d shoe_rack, 200 mm printer",
-                     os.path.join(MODELS, "printable/pychop3d_shoe_rack.stl"), "200x200x200", None))
-    else:
+    jobs = [j for j in benchmark_jobs() if os.path.exists(j[1])]
+    if not os.path.isdir(MODELS):
         print("(../shared/models absent: samples only)", file=sys.stderr)
+    if a.quick:
+        jobs = jobs[:6]
     for name, path, printer, size in jobs:
         longest, tris = longest_side(a.exe, path)
         scale = size / longest if size else 1.0
