@@ -548,14 +548,8 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       progress.update(double(++finished) / double(leaves.size()));
       if (f.mesh.triangles.empty()) return;
       if (!f.topo.closed_manifold_oriented() || f.topo.signed_volume <= 0) return;
-      std::vector<double> areas = cut_face_areas(f.mesh, leaf.bounds, 1e-3 * res.voxel_size);
-      // A face carrying pegs cannot go down on the bed.
-      for (const Connector& c : plan.connectors)
-        if (c.male_part == leaf.id)
-          for (size_t b = 0; b < leaf.bounds.size(); ++b)
-            if (std::abs(std::abs(vdbops::dot(leaf.bounds[b].plane.normal, c.axis)) - 1) < 1e-12 &&
-                std::abs(leaf.bounds[b].plane.signed_distance(c.position)) < 1e-6)
-              areas[b] = 0;
+      // (A face with pegs, or with anything else beyond its plane, never goes on the bed.)
+      const std::vector<double> areas = cut_face_areas(f.mesh, leaf.bounds, 1e-3 * res.voxel_size);
       f.place = place_for_print(f.mesh, leaf.bounds, areas, opt.printer, opt.rotate,
                                 &leaf.obb.frame.axis);
       f.printable = transformed(f.mesh, f.place);

@@ -54,6 +54,23 @@ Placement finish(const std::vector<vdbops::Vec3f>& pts, const std::array<Vec3, 3
   return p;
 }
 
+/// Area (mm², projected on the bed) of the triangles lying within the first layers once placed:
+/// what holds the part down. A pose that touches the bed at a point prints nothing there.
+double bed_contact(const vdbops::TriangleMesh& mesh, const Placement& p) {
+  constexpr double kFirstLayers = 0.3;  // mm
+  double area = 0;
+  for (const auto& t : mesh.triangles) {
+    Vec3 q[3];
+    bool low = true;
+    for (int k = 0; k < 3 && low; ++k) {
+      q[k] = p.apply(mesh.vertices[t[k]]);
+      low = q[k].z <= kFirstLayers;
+    }
+    if (low) area += 0.5 * std::abs(vdbops::cross(q[1] - q[0], q[2] - q[0]).z);
+  }
+  return area;
+}
+
 /// The first in-plane angle (half-degree steps) about @p up at which the points fit the printer.
 Placement turned_to_fit(const std::vector<vdbops::Vec3f>& pts, const Vec3& x0, const Vec3& y0,
                         const Vec3& up, const PrinterBox& printer) {
@@ -84,6 +101,12 @@ Placement place_for_print(const vdbops::TriangleMesh& mesh,
                    [&](size_t a, size_t b) { return face_areas[a] > face_areas[b]; });
   for (size_t k : order) {
     if (face_areas[k] <= 0) continue;
+    // Something beyond the face's plane (a peg of another face near the edge, say) would hold
+    // the face off the bed.
+    constexpr double kFlat = 0.02;  // mm
+    if (std::any_of(mesh.vertices.begin(), mesh.vertices.end(),
+                    [&](const Vec3& v) { return cuts[k].distance(v) > kFlat; }))
+      continue;
     const Vec3 down = cuts[k].outward();
     // In-plane axes from the minimum box with its first axis on the face normal.
     const Frame f = frame_on_normal(down);
@@ -120,24 +143,31 @@ Placement place_for_print(const vdbops::TriangleMesh& mesh,
     }
   }
   // No face-down pose fits: a box frame (the search's, then the mesh's own minimum box) in
-  // whichever axis order fits.
+  // whichever axis order and side up fits with the most area on the bed.
   std::vector<std::array<Vec3, 3>> frames;
   if (hint) frames.push_back(*hint);
   frames.push_back(minimum_obb(pts, all).frame.axis);
   const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-  Placement fallback;
+  Placement fallback, best;
   bool have_fallback = false;
+  double best_contact = -1;
   for (const auto& axes : frames)
-    for (const auto& pm : perms) {
-      const std::array<Vec3, 3> rows = {axes[pm[0]], axes[pm[1]],
-                                        vdbops::cross(axes[pm[0]], axes[pm[1]])};
-      Placement p = finish(pts, rows, printer);
-      if (p.fits) return p;
-      if (!have_fallback) {
-        fallback = p;
-        have_fallback = true;
+    for (const auto& pm : perms)
+      for (double side : {1.0, -1.0}) {
+        const Vec3 x = axes[pm[0]], y = axes[pm[1]] * side;
+        Placement p = finish(pts, {x, y, vdbops::cross(x, y)}, printer);
+        if (p.fits) {
+          const double contact = bed_contact(mesh, p);
+          if (contact > best_contact) {
+            best_contact = contact;
+            best = p;
+          }
+        } else if (!have_fallback) {
+          fallback = p;
+          have_fallback = true;
+        }
       }
-    }
+  if (best_contact >= 0) return best;
   // Turned about one of the box's axes standing up.
   for (const auto& axes : frames)
     for (int up = 0; up < 3; ++up)

@@ -30,8 +30,10 @@ struct Placement {
 std::vector<double> cut_face_areas(const vdbops::TriangleMesh& mesh,
                                    const std::vector<vdbops::HalfSpace>& cuts, double tol);
 
-/// Choose a placement: among the cut faces (largest first) one whose face-down pose fits; else
-/// the minimum oriented box in any axis order; with @p rotate false, the model orientation.
+/// Choose a placement: among the cut faces (largest first, none with anything beyond its plane)
+/// one whose face-down pose fits; else the box pose (the search's box or the minimum oriented
+/// box, any axis order and side) that fits with the most area on the bed; with @p rotate false,
+/// the model orientation.
 /// @param hint  axes known to fit (the search's box of this part), tried before the mesh's own
 Placement place_for_print(const vdbops::TriangleMesh& mesh,
                           const std::vector<vdbops::HalfSpace>& cuts,

@@ -92,10 +92,13 @@ size_t snap_to_planes(TriangleMesh& mesh, const SdfGrid& model, const std::vecto
   std::vector<char> snapped(mesh.vertices.size(), 0);
   for (size_t i = 0; i < mesh.vertices.size(); ++i) {
     Vec3& v = mesh.vertices[i];
-    if (phi.wsSample(openvdb::Vec3d(v.x, v.y, v.z)) > -tolerance) continue;  // model surface
+    // On the model's surface only vertices beyond a cut move (marching cubes can put a rim vertex
+    // up to a voxel outside, where the surface grazes the plane; it would stand proud of the
+    // face, e.g. lift a part off the bed); inside, every vertex near a cut face.
+    const bool surface = phi.wsSample(openvdb::Vec3d(v.x, v.y, v.z)) > -tolerance;
     for (const HalfSpace& hs : keep) {
       const double f = hs.plane.signed_distance(v);
-      if (std::abs(f) < tolerance) {
+      if (surface ? hs.distance(v) > 0 : std::abs(f) < tolerance) {
         v -= hs.plane.normal * f;
         snapped[i] = 1;
       }

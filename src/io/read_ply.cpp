@@ -209,6 +209,8 @@ ReadResult parse_ply(const std::string& bytes, const std::string& name) {
     if (is_vertex && (ix < 0 || iy < 0 || iz < 0))
       throw InputError(name + ": PLY vertex element lacks x, y or z");
     const bool coloured = is_vertex && ic[0] >= 0 && ic[1] >= 0 && ic[2] >= 0;
+    // An element without properties occupies no bytes, whatever its count claims.
+    if (e.props.empty()) continue;
     for (uint64_t i = 0; i < e.count; ++i) {
       vdbops::Vec3 p;
       std::array<float, 3> colour{0, 0, 0};

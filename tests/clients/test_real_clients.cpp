@@ -94,10 +94,10 @@ TEST_CASE("clients: every part passes admesh and PrusaSlicer, and the volumes ad
   const double parts = report["search"]["parts_volume_mm3"].get<double>() -
                        c["pegs_volume_mm3"].get<double>() + c["pockets_volume_mm3"].get<double>();
   const bool closed = report["input"]["closed"].get<bool>();
-  // The input's own volume when it has one (closed), else the level set's.
-  const double model =
-      closed ? std::abs(report["input"]["signed_volume_mm3"].get<double>()) * std::pow(scale, 3)
-             : report["level_set"]["volume_mm3"].get<double>();
+  // The input's own volume when it has one (closed), else the level set's (the report's input
+  // statistics are in scaled millimetres already).
+  const double model = closed ? std::abs(report["input"]["signed_volume_mm3"].get<double>())
+                              : report["level_set"]["volume_mm3"].get<double>();
   CHECK(parts == Approx(model).epsilon(0.005));
   // One line per model for the benchmark table (ctest -V -L clients | grep CLIENTS).
   std::printf(

@@ -380,24 +380,31 @@ TEST_CASE("cli: with --up the FEM moves the cut off a thin, bent leg", "[e2e]") 
   }
 }
 
-TEST_CASE("cli: the same run with 1 and 2 threads gives the same parts", "[e2e]") {
+TEST_CASE("cli: the same run with 1 and 2 threads gives the same report and files", "[e2e]") {
   test::TempDir dir;
   vdbops::TriangleMesh m = test::box_mesh({0, 0, 0}, {150, 40, 40});
   vdbops::append(m, test::box_mesh({100, 0, 40}, {140, 40, 120}));
   chopper::write_stl(dir / "m.stl", m);
   for (int j : {1, 2}) {
     const auto r =
-        test::run_chopper((dir / "m.stl") + " --printer 90x90x90 -q -j " + std::to_string(j) +
+        test::run_chopper((dir / "m.stl") + " --printer 90x90x90 -q --pack -j " + std::to_string(j) +
                           " -o " + (dir / ("o" + std::to_string(j))));
     REQUIRE(r.exit_code == 0);
   }
-  const auto a = read_json(dir / "o1/report.json"), b = read_json(dir / "o2/report.json");
-  CHECK(a["tree"] == b["tree"]);
-  CHECK(a["parts"] == b["parts"]);
-  for (const auto& p : a["parts"])
-    CHECK(test::file_bytes(dir / ("o1/" + p["file"].get<std::string>())) ==
-          test::file_bytes(dir / ("o2/" + p["file"].get<std::string>())));
-  CHECK(test::file_bytes(dir / "o1/parts.3mf") == test::file_bytes(dir / "o2/parts.3mf"));
+  // The whole report, timings and the thread count itself aside.
+  auto a = read_json(dir / "o1/report.json"), b = read_json(dir / "o2/report.json");
+  for (auto* j : {&a, &b}) {
+    (*j)["timings_s"] = nullptr;
+    (*j)["settings"]["threads"] = nullptr;
+  }
+  CHECK(a == b);
+  std::vector<std::string> files{"parts.3mf", "assembly.html", "preview.png"};
+  for (const auto& p : a["parts"]) files.push_back(p["file"]);
+  for (const auto& p : a["plates"]["plates"]) files.push_back(p["file"]);
+  for (const auto& f : files) {
+    INFO(f);
+    CHECK(test::file_bytes(dir / ("o1/" + f)) == test::file_bytes(dir / ("o2/" + f)));
+  }
 }
 
 TEST_CASE("cli: the committed samples are what the generator makes", "[e2e]") {

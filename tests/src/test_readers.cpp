@@ -162,4 +162,10 @@ TEST_CASE("readers: fuzz findings stay fixed", "[io][fuzz]") {
   } catch (const chopper::InputError& e) {
     CHECK_THAT(e.what(), Catch::Contains("has index 2.2222e+34 out of range"));
   }
+  // fuzz_ply: an element without properties claiming 2e9 entries looped 2e9 times (minutes).
+  const std::string empty_element =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement junk 2000000009\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  CHECK(chopper::parse_ply(empty_element, "e.ply").mesh.triangles.size() == 1);
 }
