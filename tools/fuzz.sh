@@ -3,7 +3,8 @@
 # samples/ and a few hand-made inputs, and runs each target SECONDS (default 60) through CTest
 # (label "fuzz"). A crash leaves build-fuzz/crash-TARGET-*; make it a regression test.
 #   bash tools/fuzz.sh [SECONDS] [TARGET...]     e.g. bash tools/fuzz.sh 1800 stl ply
-# FUZZ_JOBS=2 runs two targets at a time. The full log is build-fuzz/fuzz.log; the end prints
+# Run it on an otherwise idle machine: a starved fuzzer reports its 30 s per-input timeout on
+# inputs that take a second. FUZZ_JOBS=2 runs two targets at a time. The full log is build-fuzz/fuzz.log; the end prints
 # each target's executions and result.
 set -euo pipefail
 cd "$(dirname "$0")/.."

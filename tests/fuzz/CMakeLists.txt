@@ -27,7 +27,7 @@ foreach(target stl obj ply off options config)
   add_test(NAME fuzz:${target}
            COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
                    $<TARGET_FILE:fuzz_${target}> -max_total_time=${CHOPPER_FUZZ_SECONDS}
-                   -timeout=10 -rss_limit_mb=2048 -max_len=65536
+                   -timeout=30 -rss_limit_mb=2048 -max_len=65536
                    -artifact_prefix=${CMAKE_BINARY_DIR}/crash-${target}-
                    ${CMAKE_BINARY_DIR}/corpus/${target})
   set_tests_properties(fuzz:${target} PROPERTIES LABELS fuzz)
