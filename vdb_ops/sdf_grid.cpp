@@ -23,7 +23,8 @@ openvdb::math::Transform::Ptr make_transform(double h, const Vec3& origin) {
   // pass exactly through voxel centres, where their sign would be a coin toss.
   const openvdb::Vec3d offset(0.1273 * h, 0.2719 * h, 0.3141 * h);
   xform->postTranslate(openvdb::Vec3d(std::floor(origin.x / h) * h, std::floor(origin.y / h) * h,
-                                      std::floor(origin.z / h) * h) + offset);
+                                      std::floor(origin.z / h) * h) +
+                       offset);
   return xform;
 }
 
@@ -39,12 +40,24 @@ SdfGrid wrap_grid(openvdb::FloatGrid::Ptr grid, double exterior_band_mm, double 
 SdfGrid::SdfGrid() = default;
 SdfGrid::SdfGrid(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
 
-bool SdfGrid::empty() const { return !impl_ || impl_->grid->activeVoxelCount() == 0; }
-double SdfGrid::voxel_size() const { return impl_ ? impl_->grid->voxelSize()[0] : 0.0; }
-double SdfGrid::exterior_band() const { return impl_ ? impl_->exterior_band : 0.0; }
-double SdfGrid::interior_band() const { return impl_ ? impl_->interior_band : 0.0; }
-size_t SdfGrid::active_voxels() const { return impl_ ? impl_->grid->activeVoxelCount() : 0; }
-size_t SdfGrid::memory_bytes() const { return impl_ ? impl_->grid->memUsage() : 0; }
+bool SdfGrid::empty() const {
+  return !impl_ || impl_->grid->activeVoxelCount() == 0;
+}
+double SdfGrid::voxel_size() const {
+  return impl_ ? impl_->grid->voxelSize()[0] : 0.0;
+}
+double SdfGrid::exterior_band() const {
+  return impl_ ? impl_->exterior_band : 0.0;
+}
+double SdfGrid::interior_band() const {
+  return impl_ ? impl_->interior_band : 0.0;
+}
+size_t SdfGrid::active_voxels() const {
+  return impl_ ? impl_->grid->activeVoxelCount() : 0;
+}
+size_t SdfGrid::memory_bytes() const {
+  return impl_ ? impl_->grid->memUsage() : 0;
+}
 
 Box3 SdfGrid::active_bounds() const {
   Box3 box;
@@ -73,8 +86,10 @@ std::vector<double> SdfGrid::sample(const std::vector<Vec3>& world) const {
   std::vector<double> out(world.size(), 0.0);
   if (!impl_) return out;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, world.size(), 1024), [&](const auto& r) {
+    // The sampler keeps a reference to the accessor: it must outlive the sampler.
+    const openvdb::FloatGrid::ConstAccessor acc = impl_->grid->getConstAccessor();
     openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler>
-        sampler(impl_->grid->getConstAccessor(), impl_->grid->transform());
+        sampler(acc, impl_->grid->transform());
     for (size_t i = r.begin(); i < r.end(); ++i)
       out[i] = sampler.wsSample(openvdb::Vec3d(world[i].x, world[i].y, world[i].z));
   });

@@ -13,13 +13,19 @@
 namespace vdbops {
 namespace {
 
-using Sampler = openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler>;
+using Sampler =
+    openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler>;
 
+/// An accessor and a sampler that refers to it (GridSampler keeps a reference): a copy builds its
+/// own pair, so it never points into the object it was copied from.
 struct ThreadSampler {
+  const openvdb::FloatGrid* grid;
   openvdb::FloatGrid::ConstAccessor acc;
   Sampler sampler;
   explicit ThreadSampler(const openvdb::FloatGrid& g)
-      : acc(g.getConstAccessor()), sampler(acc, g.transform()) {}
+      : grid(&g), acc(g.getConstAccessor()), sampler(acc, g.transform()) {}
+  ThreadSampler(const ThreadSampler& o) : ThreadSampler(*o.grid) {}
+  ThreadSampler& operator=(const ThreadSampler&) = delete;
   double operator()(const Vec3& p) const { return sampler.wsSample(openvdb::Vec3d(p.x, p.y, p.z)); }
 };
 
@@ -81,12 +87,13 @@ SdfGrid resample_filled(const SdfGrid& sdf, double h) {
     const openvdb::Vec3d q = xform->worldToIndex(openvdb::Vec3d(p));
     p = openvdb::Vec3s(float(q.x()), float(q.y()), float(q.z()));
   }
-  openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> tri_adapter(points, tris);
+  openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> tri_adapter(points,
+                                                                                         tris);
   std::vector<openvdb::Vec4I> polys(quads);
   for (const auto& t : tris) polys.emplace_back(t[0], t[1], t[2], openvdb::util::INVALID_IDX);
   openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec4I> adapter(points, polys);
-  auto grid = openvdb::tools::meshToVolume<openvdb::FloatGrid>(
-      adapter, *xform, 3.0f, std::numeric_limits<float>::max());
+  auto grid = openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, *xform, 3.0f,
+                                                               std::numeric_limits<float>::max());
   return wrap_grid(grid, 3 * h, 1e30);
 }
 
