@@ -26,8 +26,15 @@ target_include_directories(chopper_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(chopper_tests PRIVATE ${CHOPPER_TEST_DEFINITIONS})
 target_link_libraries(chopper_tests PRIVATE chopper::core Catch2::Catch2 chopper_warnings)
 add_dependencies(chopper_tests chopper-vdb)
-catch_discover_tests(chopper_tests TEST_SPEC "~[slow]" PROPERTIES LABELS "unit")
-catch_discover_tests(chopper_tests TEST_SPEC "[slow]" TEST_PREFIX "slow:" PROPERTIES LABELS "slow")
+# Sanitizer builds read the leak suppressions for third-party libraries.
+set(CHOPPER_TEST_ENV "")
+if(CHOPPER_SANITIZE)
+  set(CHOPPER_TEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_suppressions.txt")
+endif()
+catch_discover_tests(chopper_tests TEST_SPEC "~[slow]" PROPERTIES LABELS "unit"
+                     ENVIRONMENT "${CHOPPER_TEST_ENV}")
+catch_discover_tests(chopper_tests TEST_SPEC "[slow]" TEST_PREFIX "slow:" PROPERTIES LABELS "slow"
+                     ENVIRONMENT "${CHOPPER_TEST_ENV}")
 
 # Every model of ../shared/models through the real executable (label "models"; CI runs it).
 add_executable(chopper_model_tests test_main.cpp models/test_shared_models.cpp)
