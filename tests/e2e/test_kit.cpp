@@ -286,6 +286,12 @@ TEST_CASE("kit: --config gives options, the command line wins, --print-config ro
   const auto loop2 = test::run_chopper(bar(dir) + " '--w-%option%' 1 -o " + (dir / "x"));
   CHECK(loop2.exit_code == 2);
   CHECK_THAT(loop2.output, Catch::Contains("argument 2 contains '%option%'"));
+  // fuzz_config, second campaign: a malformed line holding %invalid_line% looped the same way.
+  std::ofstream(dir / "loop3.ini") << "x]'%invalid_line%'\n";
+  const auto loop3 =
+      test::run_chopper(bar(dir) + " --config " + (dir / "loop3.ini") + " -o " + (dir / "x"));
+  CHECK(loop3.exit_code == 2);
+  CHECK_THAT(loop3.output, Catch::Contains("loop3.ini contains '%invalid_line%'"));
   const auto missing =
       test::run_chopper(bar(dir) + " --config " + (dir / "nope.ini") + " -o " + (dir / "x"));
   CHECK(missing.exit_code == 2);

@@ -1,5 +1,6 @@
 #include "cli_options.h"
 
+#include <cctype>
 #include <sstream>
 
 #include "src/errors.h"
@@ -75,11 +76,16 @@ std::string options_as_ini(const po::variables_map& vm, const po::options_descri
 }  // namespace
 
 void reject_placeholders(const std::string& text, const std::string& where) {
-  for (const char* token :
-       {"%canonical_option%", "%option%", "%original_token%", "%value%", "%prefix%"})
-    if (text.find(token) != std::string::npos)
-      throw chopper::InputError(where + " contains '" + token +
+  // Any %name% could be one of the parser's substitution keys (%option%, %invalid_line%, ...).
+  for (size_t at = text.find('%'); at != std::string::npos; at = text.find('%', at + 1)) {
+    size_t end = at + 1;
+    while (end < text.size() &&
+           (std::isalnum(static_cast<unsigned char>(text[end])) || text[end] == '_'))
+      ++end;
+    if (end > at + 1 && end < text.size() && text[end] == '%')
+      throw chopper::InputError(where + " contains '" + text.substr(at, end - at + 1) +
                                 "', which the option parser cannot report on");
+  }
 }
 
 CliRequest parse_command_line(int argc, const char* const* argv, const std::string* config_text) {

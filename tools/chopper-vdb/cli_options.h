@@ -21,7 +21,8 @@ struct CliRequest {
 CliRequest parse_command_line(int argc, const char* const* argv,
                               const std::string* config_text = nullptr);
 
-/// Boost.ProgramOptions (1.74) loops forever formatting an error whose option name or value holds
-/// one of its own placeholders ("%option%"…): such text is refused before it reaches the parser.
+/// Boost.ProgramOptions (1.74) loops forever formatting an error whose option name, value or line
+/// holds one of its own placeholders ("%option%", "%invalid_line%"…): text with any %name% is
+/// refused before it reaches the parser.
 /// @throws chopper::InputError naming @p where
 void reject_placeholders(const std::string& text, const std::string& where);
