@@ -57,16 +57,14 @@ Placement finish(const std::vector<vdbops::Vec3f>& pts, const std::array<Vec3, 3
 /// Area (mm², projected on the bed) of the triangles lying within the first layers once placed:
 /// what holds the part down. A pose that touches the bed at a point prints nothing there.
 double bed_contact(const vdbops::TriangleMesh& mesh, const Placement& p) {
-  constexpr double kFirstLayers = 0.3;  // mm
+  constexpr double kFirstLayers = 0.3;        // mm
+  std::vector<Vec3> q(mesh.vertices.size());  // each vertex placed once, not once per triangle
+  for (size_t i = 0; i < q.size(); ++i) q[i] = p.apply(mesh.vertices[i]);
   double area = 0;
   for (const auto& t : mesh.triangles) {
-    Vec3 q[3];
-    bool low = true;
-    for (int k = 0; k < 3 && low; ++k) {
-      q[k] = p.apply(mesh.vertices[t[k]]);
-      low = q[k].z <= kFirstLayers;
-    }
-    if (low) area += 0.5 * std::abs(vdbops::cross(q[1] - q[0], q[2] - q[0]).z);
+    const Vec3 &a = q[t[0]], &b = q[t[1]], &c = q[t[2]];
+    if (a.z <= kFirstLayers && b.z <= kFirstLayers && c.z <= kFirstLayers)
+      area += 0.5 * std::abs(vdbops::cross(b - a, c - a).z);
   }
   return area;
 }
