@@ -617,26 +617,24 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       p.hours = est.hours;
     }
   }
+  // The file of each printable (parts, then pins), as the report names them.
+  std::vector<std::string> files;
+  for (const PartReport& p : report.parts) files.push_back(p.file);
+  for (const PinReport& p : report.pins) files.push_back(p.file);
   {
     StageTimer t(report, progress, "3mf");
     // parts.3mf: the print-ready parts (and pins) in a row, 10 mm apart, each a named object.
-    std::vector<std::string> names;
-    for (const PartReport& p : report.parts) names.push_back(p.file.substr(6, p.file.size() - 10));
-    for (const PinReport& p : report.pins) names.push_back(p.file.substr(6, p.file.size() - 10));
     std::vector<NamedMesh> objects;
     double x = 0;
     for (size_t k = 0; k < printables.size(); ++k) {
       const vdbops::Box3 b = vdbops::bounds(printables[k]);
-      objects.push_back({names[k], &printables[k], vdbops::Vec3(x - b.lo.x, 0, 0)});
+      objects.push_back({object_name(files[k]), &printables[k], vdbops::Vec3(x - b.lo.x, 0, 0)});
       x += b.size().x + 10;
     }
     write_3mf(out.path("parts.3mf"), objects);
   }
   if (opt.pack) {
     StageTimer t(report, progress, "plates");
-    std::vector<std::string> files;
-    for (const PartReport& p : report.parts) files.push_back(p.file);
-    for (const PinReport& p : report.pins) files.push_back(p.file);
     report.plates = write_plates(printables, files, opt.printer, opt.plate_spacing, out);
     report.plate_spacing_mm = opt.plate_spacing;
   }

@@ -40,9 +40,7 @@ std::vector<PlateReport> write_plates(const std::vector<vdbops::TriangleMesh>& p
     } else if (footprints[i].w > printer.size.x || footprints[i].d > printer.size.y) {
       offset = vdbops::Vec3(0, 0, 0);  // a diagonal fit: its print pose is already on the bed
     }
-    std::string name = files[i].substr(files[i].rfind('/') + 1);
-    name = name.substr(0, name.rfind('.'));
-    objects[size_t(p.plate)].push_back({name, mesh, offset});
+    objects[size_t(p.plate)].push_back({object_name(files[i]), mesh, offset});
     plates[size_t(p.plate)].items.push_back({files[i], p.x, p.y, p.turned});
   }
   for (int k = 0; k < count; ++k) {

@@ -17,6 +17,12 @@ struct NamedMesh {
   vdbops::Vec3 offset;  ///< added to every vertex
 };
 
+/// The object name of an output file: "parts/part_00.stl" → "part_00".
+inline std::string object_name(const std::string& file) {
+  const size_t start = file.rfind('/') + 1;  // 0 without a folder
+  return file.substr(start, file.rfind('.') - start);
+}
+
 /// @throws std::runtime_error when lib3mf fails or the file cannot be written
 void write_3mf(const std::string& path, const std::vector<NamedMesh>& objects);
 
