@@ -29,6 +29,7 @@
 #include "stress_image.h"
 #include "structure_analysis.h"
 #include "vdb_ops/clip_by_planes.h"
+#include "vdb_ops/hollow.h"
 #include "vdb_ops/mesh_to_sdf.h"
 #include "vdb_ops/sdf_sampling.h"
 #include "vdb_ops/sdf_to_mesh.h"
@@ -92,13 +93,18 @@ TreeTerms tree_terms(const BspTree& t, const SearchContext& ctx) {
 struct RemeshedPart {
   vdbops::TriangleMesh mesh;
   vdbops::MeshTopology topo;  ///< of mesh
+  double hollowed_mm3 = 0;    ///< the cavity (grid volumes)
 };
 
-/// A leaf on the fine grid: clipped, connectors grown and carved, remeshed, cut faces snapped
-/// flat, slivers collapsed; with the topology census the output check reads.
+/// A leaf on the fine grid: clipped, hollowed (when @p hollow), connectors grown and carved,
+/// remeshed, cut faces snapped flat, slivers collapsed; with the topology census the output
+/// check reads.
 RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops::HalfSpace>& bounds,
+                         const vdbops::HollowSpec* hollow,
                          const std::vector<vdbops::ShapeEdit>& connectors, double adaptivity) {
   vdbops::SdfGrid part = vdbops::clip_by_planes(model, bounds);
+  double hollowed = 0;
+  if (hollow) part = vdbops::hollow(part, *hollow, &hollowed);
   if (!connectors.empty()) part = vdbops::apply_shapes(part, connectors);
   vdbops::SdfToMeshParams mp;
   mp.adaptivity = adaptivity;
@@ -106,7 +112,7 @@ RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops:
   const double h = model.voxel_size();
   if (vdbops::snap_to_planes(mesh, model, bounds, 0.5 * h) > 0)
     mesh = vdbops::collapse_short_edges(mesh, 1e-4 * h);
-  RemeshedPart out{std::move(mesh), {}};
+  RemeshedPart out{std::move(mesh), {}, hollowed};
   if (out.mesh.triangles.empty()) return out;  // a sliver below the output resolution
   out.topo = vdbops::analyze_topology(out.mesh);
   // Marching cubes can leave micron slivers: collapse them when that keeps the mesh closed.
@@ -114,9 +120,28 @@ RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops:
     const double diag = vdbops::bounds(out.mesh).diagonal();
     vdbops::TriangleMesh fixed = vdbops::remove_degenerate_faces(out.mesh, 1e-12 * diag * diag);
     const vdbops::MeshTopology t = vdbops::analyze_topology(fixed);
-    if (t.closed_manifold_oriented() && t.degenerate_faces == 0) out = {std::move(fixed), t};
+    if (t.closed_manifold_oriented() && t.degenerate_faces == 0) {
+      out.mesh = std::move(fixed);
+      out.topo = t;
+    }
   }
   return out;
+}
+
+/// The shell of a hollowed leaf: `wall` under its surface, wall + label depth under each cut
+/// face, and a solid cylinder (the connector's footprint and reach plus the wall) around each
+/// of its connectors.
+vdbops::HollowSpec hollow_spec(double wall, double label_depth, const Part& leaf,
+                               const std::vector<Connector>& connectors, const ConnectorSpec& spec) {
+  vdbops::HollowSpec h;
+  h.wall = wall;
+  h.cap = wall + label_depth;
+  h.faces = leaf.bounds;
+  for (const Connector& c : connectors)
+    if (c.parts[0] == leaf.id || c.parts[1] == leaf.id)
+      h.keep.push_back({c.position, c.axis, spec.footprint(c.radius) + wall,
+                        spec.reach(c.radius) + wall});
+  return h;
 }
 
 /// Dowel pins: one print-ready file each, standing on the bed at the printer's corner.
@@ -242,10 +267,20 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   ResolutionParams rp;
   rp.requested_voxel = opt.voxel_size;
   rp.max_memory_bytes = opt.max_memory_bytes;
-  rp.interior_band_mm = opt.interior_band_mm;
+  // A hollow part's cavity lies `wall` deep: the level set must hold distances that far in.
+  rp.interior_band_mm = std::max(opt.interior_band_mm, opt.hollow_wall);
   const Resolution res = choose_resolution(model.box, vdbops::surface_area(model.mesh), rp);
   report.voxel_size = res.voxel_size;
   report.voxel_size_auto = opt.voxel_size <= 0;
+  if (opt.hollow_wall > 0 && opt.hollow_wall < res.voxel_size) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "--hollow %g mm is thinner than the voxel (%.3g mm); give a thicker wall or a "
+                  "smaller --voxel-size",
+                  opt.hollow_wall, res.voxel_size);
+    throw InputError(text);
+  }
+  report.hollow_wall_mm = opt.hollow_wall;
 
   vdbops::SdfGrid sdf;
   {
@@ -253,7 +288,8 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     vdbops::MeshToSdfParams mp;
     mp.voxel_size = res.voxel_size;
     mp.exterior_band_voxels = rp.exterior_band_voxels;
-    mp.interior_band_mm = opt.interior_band_mm;
+    mp.interior_band_mm = std::max(opt.interior_band_mm,
+                                   opt.hollow_wall > 0 ? opt.hollow_wall + 3 * res.voxel_size : 0);
     mp.winding_number_sign = !model.topology.closed();
     mp.progress = [&](double f) { progress.update(f); };
     vdbops::MeshToSdfStats stats;
@@ -533,6 +569,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       vdbops::TriangleMesh mesh, printable;
       vdbops::MeshTopology topo;
       Placement place;
+      double hollowed = 0;
     };
     std::vector<Finished> done(leaves.size());
     std::atomic<size_t> finished{0};
@@ -542,9 +579,13 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       std::vector<vdbops::ShapeEdit> edits = connector_edits(plan.connectors, spec, leaf.id);
       for (const PartLabel& l : labels)
         if (l.part == leaf.id) edits.push_back(label_edit(l.text, l.at));
-      RemeshedPart r = remesh_part(sdf, leaf.bounds, edits, opt.adaptivity);
+      const vdbops::HollowSpec shell =
+          hollow_spec(opt.hollow_wall, opt.labels ? opt.label_depth : 0, leaf, plan.connectors, spec);
+      RemeshedPart r =
+          remesh_part(sdf, leaf.bounds, opt.hollow_wall > 0 ? &shell : nullptr, edits, opt.adaptivity);
       f.mesh = std::move(r.mesh);
       f.topo = r.topo;
+      f.hollowed = r.hollowed_mm3;
       progress.update(double(++finished) / double(leaves.size()));
       if (f.mesh.triangles.empty()) return;
       if (!f.topo.closed_manifold_oriented() || f.topo.signed_volume <= 0) return;
@@ -585,6 +626,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       printables.push_back(std::move(f.printable));
       write_stl(out.path(pr.assembled_file), f.mesh);
       pr.volume_mm3 = topo.signed_volume;
+      pr.hollowed_mm3 = f.hollowed;
       pr.box = vdbops::bounds(f.mesh);
       pr.print_size = f.place.print_size;
       pr.rotation = f.place.rows;

@@ -53,6 +53,7 @@ struct RunOptions {
   double plate_spacing = 5;     ///< mm between parts on a plate
   bool labels = true;           ///< deboss "N-M" on every cut face
   double label_depth = 0.6;     ///< mm
+  double hollow_wall = 0;       ///< --hollow: mm of wall; 0 = solid parts
   // structure (Section 3.2.3): the FEM runs when `up` is given, unless `fem` is false
   std::optional<vdbops::Vec3> up;
   bool fem = true;

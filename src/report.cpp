@@ -92,6 +92,7 @@ std::string report_json(const RunReport& r) {
          {"assembled_file", p.assembled_file},
          {"thumbnail", p.thumbnail},
          {"volume_mm3", p.volume_mm3},
+         {"hollowed_mm3", p.hollowed_mm3},
          {"bounding_box_mm", box(p.box)},
          {"print_size_mm", vec(p.print_size)},
          {"print_from_model",
@@ -108,6 +109,13 @@ std::string report_json(const RunReport& r) {
                  {"filament_m", t.filament_m}, {"hours", t.hours},      {"material", r.material},
                  {"plates", r.plates.size()}};
   j["unlabelled_faces"] = r.unlabelled_faces;
+  double hollowed = 0;
+  for (const PartReport& p : r.parts) hollowed += p.hollowed_mm3;
+  j["hollow"] = r.hollow_wall_mm > 0
+                    ? nlohmann::json{{"wall_mm", r.hollow_wall_mm},
+                                     {"removed_mm3", hollowed},
+                                     {"removed_fraction", hollowed / (r.parts_volume_mm3 + hollowed)}}
+                    : nlohmann::json(nullptr);
   auto terms = [](const TreeTerms& t) {
     return nlohmann::json{
         {"parts", t.parts},           {"f_part", t.part},           {"f_util", t.util},

@@ -22,6 +22,7 @@ struct PartReport {
   double area_mm2 = 0;
   double deposited_cm3 = 0, grams = 0, filament_m = 0, hours = 0;  ///< print_estimate.h
   double volume_mm3 = 0;
+  double hollowed_mm3 = 0;                 ///< taken out by --hollow (grid volumes)
   vdbops::Box3 box;                        ///< model coordinates
   vdbops::Vec3 print_size;                 ///< mm, in the printer
   std::array<vdbops::Vec3, 3> rotation{};  ///< print ← model, rows
@@ -160,6 +161,7 @@ struct RunReport {
   StructureReport structure;
   GuidanceReport guidance;
   int max_parts = 0;
+  double hollow_wall_mm = 0;        ///< --hollow; 0 = solid parts
   std::vector<PlateReport> plates;  ///< with --pack
   double plate_spacing_mm = 0;
 };

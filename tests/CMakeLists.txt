@@ -12,6 +12,7 @@ add_executable(chopper_tests
   vdb_ops/test_winding_number.cpp
   vdb_ops/test_mesh_to_sdf.cpp
   vdb_ops/test_sdf_to_mesh.cpp
+  vdb_ops/test_hollow.cpp
   src/test_readers.cpp
   src/test_printer.cpp
   src/test_search.cpp

@@ -10,6 +10,7 @@ add_library(chopper_vdb_ops STATIC
   sdf_sampling.cpp
   clip_by_planes.cpp
   shape_csg.cpp
+  hollow.cpp
 )
 add_library(chopper::vdb_ops ALIAS chopper_vdb_ops)
 target_include_directories(chopper_vdb_ops PUBLIC ${PROJECT_SOURCE_DIR})

@@ -27,39 +27,20 @@ SdfGrid clip_by_planes(const SdfGrid& model, const std::vector<HalfSpace>& keep)
     return Vec3(p.x(), p.y(), p.z());
   };
   // 1. Voxelise the inside blocks that a cut face passes through (or comes within the band of).
-  const openvdb::CoordBBox box = grid->evalActiveVoxelBoundingBox();
-  const double reach = bg + 8 * h;  // band + a block diagonal
-  {
-    auto acc = grid->getAccessor();
-    for (int x = box.min().x() & ~7; x <= box.max().x(); x += 8)
-      for (int y = box.min().y() & ~7; y <= box.max().y(); y += 8)
-        for (int z = box.min().z() & ~7; z <= box.max().z(); z += 8) {
-          const Coord o(x, y, z);
-          const Vec3 centre = world(o.offsetBy(4, 4, 4));
-          bool near = false;
-          for (const HalfSpace& hs : keep) near |= std::abs(hs.distance(centre)) < reach;
-          if (!near || cut(centre) > reach) continue;
-          if (acc.probeConstLeaf(o)) continue;
-          if (acc.getValue(o) < 0) acc.touchLeaf(o);
-        }
-  }
-  // 2. Every leaf voxel: max with the half-spaces, clamped to the band.
+  const double interior = model.interior_band();
+  const double reach = std::max(double(bg), interior) + 8 * h;  // band + a block diagonal
+  touch_inside_blocks(*grid, [&](const Vec3& centre) {
+    bool near = false;
+    for (const HalfSpace& hs : keep) near |= std::abs(hs.distance(centre)) < reach;
+    return near && cut(centre) <= reach;
+  });
+  // 2. Every leaf voxel: max with the half-spaces, clamped to the bands.
   std::vector<FloatGrid::TreeType::LeafNodeType*> leaves;
   grid->tree().getNodes(leaves);
   tbb::parallel_for(size_t(0), leaves.size(), [&](size_t i) {
-    for (auto it = leaves[i]->beginValueAll(); it; ++it) {
-      const float v = std::max(double(*it), cut(world(it.getCoord())));
-      if (v >= bg) {
-        it.setValue(bg);
-        it.setValueOff();
-      } else if (v <= -bg) {
-        it.setValue(-bg);
-        it.setValueOff();
-      } else {
-        it.setValue(v);
-        it.setValueOn();
-      }
-    }
+    for (auto it = leaves[i]->beginValueAll(); it; ++it)
+      set_band_value(it, std::max(band_value(it, interior), cut(world(it.getCoord()))), bg,
+                     interior);
   });
   // 3. Inside tiles beyond a cut become outside.
   for (auto it = grid->tree().beginValueAll(); it; ++it) {

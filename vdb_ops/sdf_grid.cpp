@@ -16,6 +16,19 @@ void ensure_openvdb_initialized() {
   std::call_once(once, [] { openvdb::initialize(); });
 }
 
+void touch_inside_blocks(openvdb::FloatGrid& grid, const std::function<bool(const Vec3&)>& near) {
+  const openvdb::CoordBBox box = grid.evalActiveVoxelBoundingBox();
+  auto acc = grid.getAccessor();
+  for (int x = box.min().x() & ~7; x <= box.max().x(); x += 8)
+    for (int y = box.min().y() & ~7; y <= box.max().y(); y += 8)
+      for (int z = box.min().z() & ~7; z <= box.max().z(); z += 8) {
+        const openvdb::Coord o(x, y, z);
+        if (acc.probeConstLeaf(o) || !(acc.getValue(o) < 0)) continue;
+        const openvdb::Vec3d c = grid.transform().indexToWorld(o.offsetBy(4, 4, 4));
+        if (near(Vec3(c.x(), c.y(), c.z()))) acc.touchLeaf(o);
+      }
+}
+
 openvdb::math::Transform::Ptr make_transform(double h, const Vec3& origin) {
   auto xform = openvdb::math::Transform::createLinearTransform(h);
   // Snap the origin to the voxel lattice so grids of the same voxel size line up, offset by an

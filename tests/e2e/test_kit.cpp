@@ -2,7 +2,9 @@
 // fixed cuts, part limits, config files) through the real chopper-vdb executable.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 
@@ -10,6 +12,7 @@
 #include "src/io/mesh_writer.h"
 #include "src/io/write_3mf.h"
 #include "test_common.h"
+#include "vdb_ops/winding_number.h"
 
 namespace fs = std::filesystem;
 
@@ -296,4 +299,52 @@ TEST_CASE("kit: --config gives options, the command line wins, --print-config ro
       test::run_chopper(bar(dir) + " --config " + (dir / "nope.ini") + " -o " + (dir / "x"));
   CHECK(missing.exit_code == 2);
   CHECK_THAT(missing.output, Catch::Contains("nope.ini: cannot open"));
+}
+
+TEST_CASE("kit: --hollow makes closed shells, solid at the cuts and around every connector",
+          "[e2e]") {
+  test::TempDir dir;
+  const Chopped c = chop(dir, "o", "--hollow 3");
+  INFO(c.run.output);
+  REQUIRE(c.run.exit_code == 0);
+  const auto& r = c.report;
+  REQUIRE(r["hollow"]["wall_mm"] == 3.0);
+  const double model = 170.0 * 50 * 50;
+  CHECK(r["hollow"]["removed_mm3"].get<double>() > 0.4 * model);
+  // Every part is closed (the run checks it) and what it lost is what the report says.
+  double kept = 0, removed = 0;
+  std::map<int, vdbops::TriangleMesh> assembled;  // by part id
+  for (const auto& p : r["parts"]) {
+    CHECK(p["closed_manifold"] == true);
+    kept += p["volume_mm3"].get<double>();
+    removed += p["hollowed_mm3"].get<double>();
+    assembled[p["id"]] = chopper::read_mesh(dir / ("o/" + p["assembled_file"].get<std::string>())).mesh;
+    CHECK(vdbops::analyze_topology(assembled[p["id"]]).shells >= 2);  // outside and cavity
+  }
+  const auto& conn = r["connectors"];
+  CHECK(kept + removed == Approx(model + conn["pegs_volume_mm3"].get<double>() -
+                                 conn["pockets_volume_mm3"].get<double>())
+                              .epsilon(0.02));
+  // Around each connector, in its pocket's wall on both sides of the cut, the parts are solid.
+  size_t checked = 0;
+  for (const auto& cut : r["tree"]["cuts"])
+    for (const auto& k : cut["connectors"]) {
+      const vdbops::Vec3 at(k["position_mm"][0], k["position_mm"][1], k["position_mm"][2]);
+      const vdbops::Vec3 axis(k["axis"][0], k["axis"][1], k["axis"][2]);
+      const vdbops::Vec3 u = vdbops::normalized(vdbops::cross(axis, {0.3, 0.5, 0.8}));
+      const vdbops::Vec3 v = vdbops::cross(axis, u);
+      const double ring = k["radius_mm"].get<double>() + 1.3 * k["clearance_mm"].get<double>() + 0.6;
+      for (int side = 0; side < 2; ++side) {
+        const vdbops::WindingNumber w(assembled.at(k["parts"][side].get<int>()));
+        // At the pocket's depth: past the cap under the face, solid only by the kept cylinder.
+        const double depth = k["depth_mm"].get<double>() * (side == 0 ? -1 : 1);
+        for (int a = 0; a < 5; ++a) {
+          const double t = 2 * M_PI * a / 5 + 0.3;
+          const vdbops::Vec3 p = at + axis * depth + (u * std::cos(t) + v * std::sin(t)) * ring;
+          CHECK(std::abs(w(p)) > 0.5);
+          ++checked;
+        }
+      }
+    }
+  CHECK(checked >= 10);
 }

@@ -143,6 +143,9 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
     ("labels", po::value(&labels)->default_value("deboss"),
        "deboss: sink \"N-M\" (this part, its partner) into every cut face; none: no labels")
     ("label-depth", po::value(&opt.label_depth)->default_value(0.6), "mm the labels are sunk")
+    ("hollow", po::value(&opt.hollow_wall)->default_value(0.0),
+       "WALL_MM: make each part a closed shell with walls this thick, solid under its cut faces "
+       "and around its connectors (0 = solid parts)")
     ("avoid", po::value(&avoid)->composing(),
        "seams should not run here: sphere:X,Y,Z,R, box:X0,Y0,Z0,X1,Y1,Z1 (INPUT's coordinates) "
        "or a file of such lines; repeatable")
@@ -282,6 +285,8 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
       throw chopper::InputError("--labels '" + labels + "': expected deboss or none");
     if (!(opt.label_depth >= 0.2 && opt.label_depth <= 5))
       throw chopper::InputError("--label-depth must be between 0.2 and 5 mm");
+    if (!(opt.hollow_wall == 0 || (opt.hollow_wall >= 0.8 && opt.hollow_wall <= 50)))
+      throw chopper::InputError("--hollow must be 0 (solid) or a wall of 0.8 to 50 mm");
     for (const auto& a : avoid)
       for (const auto& r : chopper::parse_seam_regions(a, "--avoid")) opt.avoid.push_back(r);
     for (const auto& a : prefer)
