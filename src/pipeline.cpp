@@ -103,6 +103,7 @@ RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops:
                          const vdbops::HollowSpec* hollow,
                          const std::vector<vdbops::ShapeEdit>& connectors, double adaptivity) {
   vdbops::SdfGrid part = vdbops::clip_by_planes(model, bounds);
+  if (part.empty()) return {};
   double hollowed = 0;
   if (hollow) part = vdbops::hollow(part, *hollow, &hollowed);
   if (!connectors.empty()) part = vdbops::apply_shapes(part, connectors);
@@ -266,6 +267,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
 
   ResolutionParams rp;
   rp.requested_voxel = opt.voxel_size;
+  rp.min_printer_side = std::min({opt.printer.size.x, opt.printer.size.y, opt.printer.size.z});
   rp.max_memory_bytes = opt.max_memory_bytes;
   // A hollow part's cavity lies `wall` deep: the level set must hold distances that far in.
   rp.interior_band_mm = std::max(opt.interior_band_mm, opt.hollow_wall);
@@ -317,6 +319,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   sp.plane_spacing = opt.plane_spacing;
   sp.diversity = opt.diversity;
   sp.weights = opt.weights;
+  sp.rounded_theta = theta0 <= kRoundedThetaLimit;
   const MaterialPreset material = material_preset(opt.material);
   ConnectorSpec spec = opt.connector;
   if (!(spec.radius > 0)) spec.radius = default_connector_radius(min_printer);
@@ -334,6 +337,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   sp.fragility_tau = 1.5 * 2 * spec.pocket_radius(spec.radius, ConnectorType::prism);
   sp.progress = [&](double f) { progress.update(f); };
   report.beam_width = sp.beam_width;
+  report.rounded_theta = sp.rounded_theta;
 
   vdbops::SdfGrid search_grid;
   vdbops::SolidSamples samples;
@@ -409,7 +413,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   ctx.theta0 = root.leaves[0]->theta;
   ctx.d0 = root.leaves[0]->obb.size().x == 0 ? model.box.diagonal()
                                              : vdbops::norm(root.leaves[0]->obb.size());
-  report.theta0 = ctx.theta0;
+  report.theta0 = tiling_count(root.leaves[0]->obb.size(), opt.printer, opt.rotate);
   report.occupied_grid_cells = occupied_cells(samples, model.box, opt.printer);
   if (opt.max_parts > 0) {
     const double bound = std::ceil(report.model_volume_mm3 /

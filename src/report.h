@@ -138,6 +138,7 @@ struct RunReport {
   double theta0 = 1;
   size_t occupied_grid_cells = 0;  ///< printer-sized grid cells the model occupies
   int beam_width = 0;
+  bool rounded_theta = true;  ///< Θ rounded up as in the paper (SearchParams::rounded_theta)
   int search_steps = 0;
   bool search_timed_out = false;  ///< --time-limit stopped the search (the result is its best)
   size_t candidates = 0, connector_evaluations = 0;

@@ -44,7 +44,9 @@ Resolution choose_resolution(const vdbops::Box3& box, double surface_area,
       throw InputError(msg.str());
     }
   } else {
-    double h = std::max(0.3, box.max_side() / 400.0);
+    double h = box.max_side() / 400.0;
+    if (params.min_printer_side > 0) h = std::min(h, params.min_printer_side / 150.0);
+    h = std::max(0.3, h);
     while (estimate_bytes(surface_area, params, h) > budget) h *= 1.1;
     r.voxel_size = h;
     r.estimated_bytes = estimate_bytes(surface_area, params, h);

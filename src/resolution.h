@@ -1,7 +1,10 @@
 /// @file resolution.h
 /// @brief The voxel size rule and the memory guard.
 ///
-/// Rule: h = max(0.3 mm, longest model side / 400), then enlarged until the estimated level set
+/// Rule: h = max(0.3 mm, min(longest model side / 400, smallest printer side / 150)): every
+/// printer-sized part gets at least 150 voxels across, whatever the model's size (a 790 mm
+/// shoe rack's 3 mm slats lost 0.7 % of their volume at the longest-side rule's 2 mm voxel);
+/// then enlarged until the estimated level set
 /// fits the memory budget. A user-given --voxel-size is kept as is, and refused when it would
 /// not fit, with the size that would.
 #pragma once
@@ -14,6 +17,7 @@ namespace chopper {
 
 struct ResolutionParams {
   double requested_voxel = 0;     ///< mm; 0 = automatic
+  double min_printer_side = 0;    ///< mm; 0 = no printer term in the rule
   double max_memory_bytes = 0;    ///< budget for the level set
   double exterior_band_voxels = 3;
   double interior_band_mm = 0;

@@ -68,7 +68,8 @@ double symmetry_term(const SearchContext& ctx, const BspTree& tree,
 }
 
 double theta_of_extent(const Vec3& size, const SearchContext& ctx) {
-  return tiling_count(size, ctx.params.printer, ctx.params.rotate);
+  return ctx.params.rounded_theta ? tiling_count(size, ctx.params.printer, ctx.params.rotate)
+                                  : fractional_tiling(size, ctx.params.printer, ctx.params.rotate);
 }
 
 /// RMS over sample points of the difference between two planes' signed distances (the sign of
@@ -116,14 +117,14 @@ std::shared_ptr<Part> make_part(const SearchContext& ctx, int id,
   OrientedBox best = minimum_obb(ctx.samples.interior, p->interior);
   best.hi += grow;
   best.lo -= grow;
-  double best_theta = theta(best, ctx.params.printer, ctx.params.rotate);
+  double best_theta = theta_of_extent(best.size(), ctx);
   std::vector<Frame> frames{Frame{}};
   frames.insert(frames.end(), extra_frames.begin(), extra_frames.end());
   for (const Frame& f : frames) {
     OrientedBox b = box_in_frame(ctx.samples.interior, p->interior, f);
     b.hi += grow;
     b.lo -= grow;
-    const double t = theta(b, ctx.params.printer, ctx.params.rotate);
+    const double t = theta_of_extent(b.size(), ctx);
     const Vec3 sb = b.size(), sbest = best.size();
     if (t < best_theta || (t == best_theta && sb.x * sb.y * sb.z < sbest.x * sbest.y * sbest.z)) {
       best = b;

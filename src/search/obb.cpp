@@ -150,8 +150,4 @@ OrientedBox minimum_obb(const std::vector<vdbops::Vec3f>& points,
   return box_in_frame(points, subset, best.frame);
 }
 
-double theta(const OrientedBox& box, const PrinterBox& printer, bool rotate) {
-  return tiling_count(box.size(), printer, rotate);
-}
-
 }  // namespace chopper

@@ -35,8 +35,6 @@ OrientedBox box_in_frame(const std::vector<vdbops::Vec3f>& points,
 OrientedBox minimum_obb(const std::vector<vdbops::Vec3f>& points,
                         const std::vector<uint32_t>& subset, size_t max_points = 4000);
 
-/// Θ: printer volumes tiling @p box (best axis permutation when rotation is allowed).
-double theta(const OrientedBox& box, const PrinterBox& printer, bool rotate);
 
 /// Area of the convex hull of 2D points (x, y pairs), and its perimeter.
 void convex_hull_2d(std::vector<std::array<double, 2>> pts, double& area, double& perimeter);

@@ -27,11 +27,20 @@ struct SearchParams {
   double connector_tc = 10.0;     ///< T_c of eq. 4
   double fragility_tn = 0.95;     ///< T_n of Section 3.2.3
   double fragility_tau = 15.0;    ///< mm, τ (1.5 × connector diameter)
+  /// Θ as the paper counts it (printer boxes tiling the part's OBB, rounded up per axis), or
+  /// unrounded (fractional_tiling). Rounded, Θ of a part many printers long grows under every
+  /// balanced cut (both halves round up) while a printer-sized sliver adds just 1: on a model
+  /// of over kRoundedThetaLimit printer boxes the beam shaved slivers off it one at a time (a
+  /// 1,000 mm bust for a 250 mm printer: over 300 parts). The pipeline turns rounding off there.
+  bool rounded_theta = true;
   int max_steps = 400;            ///< safety stop for degenerate inputs
   int max_parts = 0;              ///< trees with more leaves are dropped (0 = no limit)
   bool stop_at_deadline = false;  ///< stop when past_deadline() (stop_request.h): --time-limit
   std::function<void(double)> progress;
 };
+
+/// Models whose box takes more printer boxes than this are searched with unrounded Θ.
+constexpr double kRoundedThetaLimit = 32;
 
 struct SearchContext {
   const vdbops::SdfGrid& grid;            ///< search grid, interior filled

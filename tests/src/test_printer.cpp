@@ -42,6 +42,10 @@ TEST_CASE("units and the voxel size rule", "[core]") {
   ResolutionParams rp;
   rp.max_memory_bytes = 8e9;
   CHECK(choose_resolution(box, 1e5, rp).voxel_size == Approx(1.0));
+  // A 120 mm printer: 150 voxels across it.
+  rp.min_printer_side = 120;
+  CHECK(choose_resolution(box, 1e5, rp).voxel_size == Approx(0.8));
+  rp.min_printer_side = 0;
   box.hi = {40, 10, 10};
   CHECK(choose_resolution(box, 1e3, rp).voxel_size == Approx(0.3));
   // A tight budget enlarges the automatic voxel; a requested voxel that does not fit is refused

@@ -111,7 +111,8 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
     ("units", po::value(&opt.units)->default_value("mm"), "units of INPUT: mm, cm, m, in")
     ("scale", po::value(&opt.scale)->default_value(1.0), "extra scale factor applied to INPUT")
     ("voxel-size", po::value(&opt.voxel_size)->default_value(0.0),
-       "level-set voxel size in mm (0 = automatic: max(0.3, longest side / 400))")
+       "level-set voxel size in mm (0 = automatic: max(0.3, min(longest side / 400, smallest "
+       "printer side / 150)))")
     ("interior-band", po::value(&opt.interior_band_mm)->default_value(0.0),
        "mm of true distance kept inside the surface (0 = 3 voxels)")
     ("adaptivity", po::value(&opt.adaptivity)->default_value(0.0),
