@@ -1,5 +1,5 @@
 # tools: the executables. Each main is thin and maps module results onto exit codes.
-add_executable(chopper-vdb chopper-vdb/main.cpp chopper-vdb/cli_options.cpp)
+add_executable(chopper-vdb chopper-vdb/main.cpp chopper-vdb/cli_options.cpp chopper-vdb/batch.cpp)
 target_compile_definitions(chopper-vdb PRIVATE CHOPPER_VERSION="${PROJECT_VERSION}")
 target_link_libraries(chopper-vdb PRIVATE chopper::core Boost::program_options TBB::tbb chopper_warnings)
 

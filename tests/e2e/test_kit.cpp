@@ -348,3 +348,38 @@ TEST_CASE("kit: --hollow makes closed shells, solid at the cuts and around every
     }
   CHECK(checked >= 10);
 }
+
+TEST_CASE("kit: batch runs a list or a folder, one folder each, failures reported and passed",
+          "[e2e]") {
+  test::TempDir dir;
+  fs::create_directories(dir / "in");
+  chopper::write_stl(dir / "in/bar.stl", test::box_mesh({0, 0, 0}, {170, 50, 50}));
+  chopper::write_stl(dir / "in/cube.stl", test::box_mesh({0, 0, 0}, {40, 40, 40}));
+  std::ofstream(dir / "bad.stl") << "solid nothing here\n";
+  std::ofstream(dir / "list.txt") << "in/bar.stl\n# a comment\n\nin/cube.stl\nbad.stl\n";
+  const auto r = test::run_chopper("batch " + (dir / "list.txt") +
+                                   " -p 100x100x100 -q --labels none -o " + (dir / "out"));
+  INFO(r.output);
+  CHECK(r.exit_code == 2);  // bad.stl's: bad input
+  CHECK(read_json(dir / "out/bar/report.json")["parts"].size() == 2);
+  CHECK(read_json(dir / "out/cube/report.json")["parts"].size() == 1);
+  CHECK_FALSE(fs::exists(dir / "out/bad"));
+  CHECK_THAT(r.output, Catch::Contains("2 of 3 models done, 1 failed"));
+  std::ifstream tsv(dir / "out/batch_summary.tsv");
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(tsv, line);) rows.push_back(line);
+  REQUIRE(rows.size() == 4);
+  CHECK_THAT(rows[1], Catch::Contains("bar.stl") && Catch::Contains("\t0\t2\t"));
+  CHECK_THAT(rows[3], Catch::Contains("\t2\t0\t") && Catch::Contains("bad.stl:"));
+  // A folder: every model in it.
+  const auto f = test::run_chopper("batch " + (dir / "in") + " -p 100x100x100 -q --labels none -o " +
+                                   (dir / "out2"));
+  CHECK(f.exit_code == 0);
+  CHECK(fs::exists(dir / "out2/bar/report.json"));
+  CHECK(fs::exists(dir / "out2/cube/report.json"));
+  std::ofstream(dir / "empty.txt") << "# nothing\n";
+  const auto e = test::run_chopper("batch " + (dir / "empty.txt") + " -p 100x100x100 -o " +
+                                   (dir / "out3"));
+  CHECK(e.exit_code == 2);
+  CHECK_THAT(e.output, Catch::Contains("empty.txt: names no model"));
+}

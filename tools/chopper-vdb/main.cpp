@@ -1,7 +1,6 @@
 // chopper-vdb: cut a model that is too big for a 3D printer into printable parts.
-// A thin main: parse the command line into RunOptions, run the pipeline, map errors to exit
-// codes (0 ok, 2 bad usage or bad input, 3 time limit without a result, 1 anything else,
-// 128 + signal when stopped).
+// A thin main: parse the command line into RunOptions, run the pipeline (or the batch or
+// fit-test subcommands), map errors to exit codes (exit_codes.h).
 #include <tbb/global_control.h>
 #include <cstdio>
 #include <iostream>
@@ -9,7 +8,9 @@
 
 #include <boost/program_options.hpp>
 
+#include "batch.h"
 #include "cli_options.h"
+#include "exit_codes.h"
 #include "src/errors.h"
 #include "src/fit_test.h"
 #include "src/pipeline.h"
@@ -18,8 +19,6 @@
 namespace po = boost::program_options;
 
 namespace {
-
-constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2, kExitTimeLimit = 3;
 
 /// `chopper-vdb fit-test -o DIR`: the clearance calibration coupon.
 int fit_test_main(int argc, char** argv) {
@@ -95,29 +94,6 @@ void print_summary(const chopper::RunReport& r, const std::string& dir) {
                r.plates.empty() ? "" : ", plates/");
 }
 
-/// Runs @p body, mapping errors to one-line messages and exit codes.
-template <class F>
-int guarded(F body) {
-  try {
-    return body();
-  } catch (const po::error& e) {
-    std::cerr << "chopper-vdb: " << e.what() << " (see --help)\n";
-    return kExitBadInput;
-  } catch (const chopper::InputError& e) {
-    std::cerr << "chopper-vdb: " << e.what() << '\n';
-    return kExitBadInput;
-  } catch (const chopper::TimeLimitReached& e) {
-    std::cerr << "chopper-vdb: " << e.what() << '\n';
-    return kExitTimeLimit;
-  } catch (const chopper::Stopped& e) {
-    std::cerr << "chopper-vdb: " << e.what() << '\n';
-    return 128 + e.signal();
-  } catch (const std::exception& e) {
-    std::cerr << "chopper-vdb: error: " << e.what() << '\n';
-    return kExitFailure;
-  }
-}
-
 int chop_main(int argc, char** argv);
 
 }  // namespace
@@ -125,16 +101,17 @@ int chop_main(int argc, char** argv);
 int main(int argc, char** argv) {
   chopper::install_stop_handlers();
   const std::string command = argc > 1 ? argv[1] : "";
-  if (command == "fit-test") return guarded([&] { return fit_test_main(argc - 1, argv + 1); });
+  if (command == "batch") return run_guarded([&] { return batch_main(argc - 1, argv + 1); });
+  if (command == "fit-test") return run_guarded([&] { return fit_test_main(argc - 1, argv + 1); });
   if (command == "info") {
     // `chopper-vdb info INPUT` is `chopper-vdb INPUT --info`.
     std::vector<char*> args{argv[0]};
     for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
     static char info_flag[] = "--info";
     args.push_back(info_flag);
-    return guarded([&] { return chop_main(int(args.size()), args.data()); });
+    return run_guarded([&] { return chop_main(int(args.size()), args.data()); });
   }
-  return guarded([&] { return chop_main(argc, argv); });
+  return run_guarded([&] { return chop_main(argc, argv); });
 }
 
 namespace {
