@@ -122,7 +122,7 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
     ("max-file-size", po::value(&max_file), "refuse input files larger than this (default 4G)")
     ("beam-width,b", po::value(&opt.beam_width)->default_value(4), "beam width of the search")
     ("plane-spacing", po::value(&opt.plane_spacing)->default_value(5.0), "mm between candidate cut offsets")
-    ("diversity", po::value(&opt.diversity)->default_value(0.1),
+    ("diversity", po::value(&opt.diversity)->default_value(0.1, "0.1"),
        "RMS plane distance (x printer diagonal) that makes two cuts different")
     ("search-voxels", po::value(&opt.search_voxels)->default_value(160.0),
        "search-grid voxels along the model's longest side")
@@ -143,7 +143,7 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
     ("seed", po::value(&opt.anneal.seed)->default_value(1), "random seed of connector placement")
     ("labels", po::value(&labels)->default_value("deboss"),
        "deboss: sink \"N-M\" (this part, its partner) into every cut face; none: no labels")
-    ("label-depth", po::value(&opt.label_depth)->default_value(0.6), "mm the labels are sunk")
+    ("label-depth", po::value(&opt.label_depth)->default_value(0.6, "0.6"), "mm the labels are sunk")
     ("hollow", po::value(&opt.hollow_wall)->default_value(0.0),
        "WALL_MM: make each part a closed shell with walls this thick, solid under its cut faces "
        "and around its connectors (0 = solid parts)")
@@ -161,11 +161,11 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
     ("pack", po::bool_switch(&opt.pack), "arrange the parts onto build plates: plates/plate_NN.3mf")
     ("plate-spacing", po::value(&opt.plate_spacing)->default_value(5.0), "mm between parts on a plate")
     ("w-part", po::value(&opt.weights.part)->default_value(1.0), "weight of f_part")
-    ("w-util", po::value(&opt.weights.util)->default_value(0.05), "weight of f_util")
+    ("w-util", po::value(&opt.weights.util)->default_value(0.05, "0.05"), "weight of f_util")
     ("w-connector", po::value(&opt.weights.connector)->default_value(1.0), "weight of f_connector")
     ("w-fragility", po::value(&opt.weights.fragility)->default_value(1.0), "weight of f_fragility")
-    ("w-seam", po::value(&opt.weights.seam)->default_value(0.1), "weight of f_seam")
-    ("w-symmetry", po::value(&opt.weights.symmetry)->default_value(0.25), "weight of f_symmetry")
+    ("w-seam", po::value(&opt.weights.seam)->default_value(0.1, "0.1"), "weight of f_seam")
+    ("w-symmetry", po::value(&opt.weights.symmetry)->default_value(0.25, "0.25"), "weight of f_symmetry")
     ("w-structure", po::value(&opt.structure_weight)->default_value(-1.0, "0.25 with --up"),
        "weight of f_structure (the FEM stress on the cuts)")
     ("up", po::value(&up), "X,Y,Z: the model's upright direction; runs the FEM under gravity along -up")
