@@ -1,6 +1,5 @@
 #include "clip_by_planes.h"
 
-#include <openvdb/tools/Clip.h>
 #include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/Prune.h>
 #include <tbb/parallel_for.h>
@@ -12,52 +11,9 @@ namespace vdbops {
 using openvdb::Coord;
 using openvdb::FloatGrid;
 
-namespace {
-
-/// World box of the convex cell {x in box : every half-space holds}: the box of its vertices,
-/// each the meeting point of three of the planes (cut planes and box faces) that satisfies all
-/// the others. Empty when the cell is.
-Box3 cell_bounds(const std::vector<HalfSpace>& keep, const Box3& box) {
-  std::vector<HalfSpace> all = keep;
-  for (int a = 0; a < 3; ++a) {
-    Vec3 n;
-    n[a] = 1;
-    all.push_back({Plane{n, box.hi[a]}, 1});
-    all.push_back({Plane{n, box.lo[a]}, -1});
-  }
-  const double tol = 1e-6 * std::max(1.0, box.diagonal());
-  Box3 out;
-  for (size_t i = 0; i < all.size(); ++i)
-    for (size_t j = i + 1; j < all.size(); ++j)
-      for (size_t k = j + 1; k < all.size(); ++k) {
-        const Vec3 &a = all[i].plane.normal, &b = all[j].plane.normal, &c = all[k].plane.normal;
-        const double det = dot(a, cross(b, c));
-        if (std::abs(det) < 1e-9) continue;
-        // Cramer's rule for n_i·x = d_i.
-        const Vec3 x = (cross(b, c) * all[i].plane.offset + cross(c, a) * all[j].plane.offset +
-                        cross(a, b) * all[k].plane.offset) *
-                       (1.0 / det);
-        bool inside = true;
-        for (const HalfSpace& h : all) inside &= h.distance(x) <= tol;
-        if (inside) out.add(x);
-      }
-  return out;
-}
-
-}  // namespace
-
 SdfGrid clip_by_planes(const SdfGrid& model, const std::vector<HalfSpace>& keep) {
-  if (keep.empty())
-    return wrap_grid(vdb_grid(model).deepCopy(), model.exterior_band(), model.interior_band());
-  // Only the part's cell of the model is copied (plus the bands and a block), so a part costs
-  // its own size, not the model's.
-  const Box3 cell = cell_bounds(keep, model.active_bounds());
-  if (cell.empty()) return {};
-  const double pad =
-      std::max(model.exterior_band(), model.interior_band()) + 8 * model.voxel_size();
-  FloatGrid::Ptr grid = openvdb::tools::clip(
-      vdb_grid(model), openvdb::BBoxd(openvdb::Vec3d(cell.lo.x - pad, cell.lo.y - pad, cell.lo.z - pad),
-                                      openvdb::Vec3d(cell.hi.x + pad, cell.hi.y + pad, cell.hi.z + pad)));
+  FloatGrid::Ptr grid = vdb_grid(model).deepCopy();
+  if (keep.empty()) return wrap_grid(grid, model.exterior_band(), model.interior_band());
   const auto& xf = grid->transform();
   const float bg = grid->background();
   const double h = model.voxel_size();
