@@ -1,12 +1,12 @@
 #include "guidance.h"
 
 #include <unistd.h>
-#include <sstream>
 #include <unordered_map>
 
 #include "errors.h"
 #include "io/mesh_reader.h"
 #include "number_list.h"
+#include "text_lines.h"
 
 namespace chopper {
 namespace {
@@ -83,17 +83,9 @@ std::vector<SeamRegion> parse_seam_regions(const std::string& spec, const std::s
   if (access(spec.c_str(), F_OK) != 0)
     throw InputError(option + " '" + spec +
                      "': neither sphere:X,Y,Z,R, box:X0,Y0,Z0,X1,Y1,Z1 nor an existing file");
-  std::istringstream in(read_file_bytes(spec, 1 << 20, "region file"));
   std::vector<SeamRegion> out;
-  std::string line;
-  for (int n = 1; std::getline(in, line); ++n) {
-    line = line.substr(0, line.find('#'));
-    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
-    size_t start = 0;
-    while (start < line.size() && std::isspace(static_cast<unsigned char>(line[start]))) ++start;
-    if (start == line.size()) continue;
-    out.push_back(parse_one(line.substr(start), spec + ":" + std::to_string(n)));
-  }
+  for (const TextLine& line : meaningful_lines(read_file_bytes(spec, 1 << 20, "region file")))
+    out.push_back(parse_one(line.text, spec + ":" + std::to_string(line.number)));
   if (out.empty()) throw InputError(option + " '" + spec + "': the file lists no region");
   return out;
 }

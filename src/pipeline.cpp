@@ -583,10 +583,12 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       std::vector<vdbops::ShapeEdit> edits = connector_edits(plan.connectors, spec, leaf.id);
       for (const PartLabel& l : labels)
         if (l.part == leaf.id) edits.push_back(label_edit(l.text, l.at));
-      const vdbops::HollowSpec shell =
-          hollow_spec(opt.hollow_wall, opt.labels ? opt.label_depth : 0, leaf, plan.connectors, spec);
+      std::optional<vdbops::HollowSpec> shell;
+      if (opt.hollow_wall > 0)
+        shell = hollow_spec(opt.hollow_wall, opt.labels ? opt.label_depth : 0, leaf,
+                            plan.connectors, spec);
       RemeshedPart r =
-          remesh_part(sdf, leaf.bounds, opt.hollow_wall > 0 ? &shell : nullptr, edits, opt.adaptivity);
+          remesh_part(sdf, leaf.bounds, shell ? &*shell : nullptr, edits, opt.adaptivity);
       f.mesh = std::move(r.mesh);
       f.topo = r.topo;
       f.hollowed = r.hollowed_mm3;

@@ -30,6 +30,9 @@ struct ReadResult {
 std::string read_file_bytes(const std::string& path, uint64_t max_bytes, const std::string& kind,
                             const std::string& limit_option = "");
 
+/// Does @p path end in .stl, .obj, .ply or .off (any case)?
+bool has_mesh_extension(const std::string& path);
+
 /// Reads @p path by its extension (or by content when the extension is unknown), checks that
 /// there is at least one triangle and that every coordinate is finite.
 ReadResult read_mesh(const std::string& path, const ReadOptions& options = {});

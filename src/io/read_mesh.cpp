@@ -22,6 +22,11 @@ std::string lower_extension(const std::string& path) {
 
 }  // namespace
 
+bool has_mesh_extension(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  return ext == "stl" || ext == "obj" || ext == "ply" || ext == "off";
+}
+
 std::string read_file_bytes(const std::string& path, uint64_t max_bytes, const std::string& kind,
                             const std::string& limit_option) {
   struct stat st {};
@@ -55,7 +60,7 @@ ReadResult read_mesh(const std::string& path, const ReadOptions& options) {
       read_file_bytes(path, options.max_file_bytes, "mesh file", "--max-file-size");
   if (bytes.empty()) throw InputError(path + ": file is empty");
   std::string ext = lower_extension(path);
-  if (ext != "stl" && ext != "obj" && ext != "ply" && ext != "off") {
+  if (!has_mesh_extension(path)) {
     // Unknown extension: sniff the content.
     if (bytes.compare(0, 3, "ply") == 0)
       ext = "ply";

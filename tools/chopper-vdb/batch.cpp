@@ -16,6 +16,7 @@
 #include "src/io/mesh_reader.h"
 #include "src/pipeline.h"
 #include "src/report.h"
+#include "src/text_lines.h"
 
 namespace fs = std::filesystem;
 
@@ -23,27 +24,16 @@ std::vector<std::string> batch_models(const std::string& list) {
   std::vector<std::string> models;
   std::error_code ec;
   if (fs::is_directory(list, ec)) {
-    for (const auto& e : fs::directory_iterator(list, ec)) {
-      std::string ext = e.path().extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-      if (e.is_regular_file() && (ext == ".stl" || ext == ".obj" || ext == ".ply" || ext == ".off"))
+    for (const auto& e : fs::directory_iterator(list, ec))
+      if (e.is_regular_file() && chopper::has_mesh_extension(e.path().string()))
         models.push_back(e.path().string());
-    }
     std::sort(models.begin(), models.end());
   } else {
-    const std::string text = chopper::read_file_bytes(list, 16u << 20, "batch list", "");
     const fs::path base = fs::path(list).parent_path();
-    size_t start = 0;
-    while (start < text.size()) {
-      size_t end = text.find('\n', start);
-      if (end == std::string::npos) end = text.size();
-      std::string line = text.substr(start, end - start);
-      start = end + 1;
-      line.erase(0, line.find_first_not_of(" \t\r"));
-      line.erase(line.find_last_not_of(" \t\r") + 1);
-      if (line.empty() || line[0] == '#') continue;
-      const fs::path p(line);
-      models.push_back(p.is_absolute() ? line : (base / p).lexically_normal().string());
+    for (const chopper::TextLine& line :
+         chopper::meaningful_lines(chopper::read_file_bytes(list, 16u << 20, "batch list"))) {
+      const fs::path p(line.text);
+      models.push_back(p.is_absolute() ? line.text : (base / p).lexically_normal().string());
     }
   }
   if (models.empty()) throw chopper::InputError(list + ": names no model (.stl, .obj, .ply, .off)");
