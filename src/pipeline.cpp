@@ -31,6 +31,7 @@
 #include "vdb_ops/clip_by_planes.h"
 #include "vdb_ops/hollow.h"
 #include "vdb_ops/mesh_to_sdf.h"
+#include "vdb_ops/part_level_set.h"
 #include "vdb_ops/sdf_sampling.h"
 #include "vdb_ops/sdf_to_mesh.h"
 
@@ -99,9 +100,11 @@ struct RemeshedPart {
 /// A leaf on the fine grid: clipped, hollowed (when @p hollow), connectors grown and carved,
 /// remeshed, cut faces snapped flat, slivers collapsed; with the topology census the output
 /// check reads.
+/// @param model  the model's level set over (at least) the leaf's cell
 RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops::HalfSpace>& bounds,
                          const vdbops::HollowSpec* hollow,
                          const std::vector<vdbops::ShapeEdit>& connectors, double adaptivity) {
+  if (model.empty()) return {};
   vdbops::SdfGrid part = vdbops::clip_by_planes(model, bounds);
   if (part.empty()) return {};
   double hollowed = 0;
@@ -272,7 +275,16 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   // A hollow part's cavity lies `wall` deep: the level set must hold distances that far in.
   rp.interior_band_mm = std::max(opt.interior_band_mm, opt.hollow_wall);
   const Resolution res = choose_resolution(model.box, vdbops::surface_area(model.mesh), rp);
+  // Two resolutions where the parts can be rebuilt from the triangles (closed, oriented input):
+  // the model-wide grid serves the search and needs no more than 400 voxels along the model;
+  // each part is rebuilt at the output voxel. Other inputs are clipped from one grid at the
+  // output voxel.
+  const bool part_grids = vdbops::PartLevelSets::signable(model.topology);
+  const double model_voxel =
+      part_grids ? std::max(res.voxel_size, model.box.max_side() / 400.0) : res.voxel_size;
   report.voxel_size = res.voxel_size;
+  report.model_voxel_size = model_voxel;
+  report.part_grids = part_grids;
   report.voxel_size_auto = opt.voxel_size <= 0;
   if (opt.hollow_wall > 0 && opt.hollow_wall < res.voxel_size) {
     char text[200];
@@ -284,23 +296,27 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   }
   report.hollow_wall_mm = opt.hollow_wall;
 
+  // A hollow part's cavity lies `wall` deep: its grid holds distances that far in, and more.
+  const double part_interior_band = std::max(
+      opt.interior_band_mm, opt.hollow_wall > 0 ? opt.hollow_wall + 3 * res.voxel_size : 0);
   vdbops::SdfGrid sdf;
+  std::unique_ptr<vdbops::PartLevelSets> part_level_sets;
   {
     StageTimer t(report, progress, "level set");
     vdbops::MeshToSdfParams mp;
-    mp.voxel_size = res.voxel_size;
+    mp.voxel_size = model_voxel;
     mp.exterior_band_voxels = rp.exterior_band_voxels;
-    mp.interior_band_mm = std::max(opt.interior_band_mm,
-                                   opt.hollow_wall > 0 ? opt.hollow_wall + 3 * res.voxel_size : 0);
+    mp.interior_band_mm = part_grids ? 0 : part_interior_band;
     mp.winding_number_sign = !model.topology.closed();
     mp.progress = [&](double f) { progress.update(f); };
     vdbops::MeshToSdfStats stats;
     sdf = vdbops::mesh_to_sdf(model.mesh, mp, &stats);
     report.sdf_method = stats.method;
+    if (part_grids && !sdf.empty()) part_level_sets = vdbops::PartLevelSets::create(model.mesh, sdf);
   }
   if (sdf.empty())
     throw InputError(opt.input + ": the model encloses no volume at voxel size " +
-                     std::to_string(res.voxel_size) + " mm (too thin or flat)");
+                     std::to_string(model_voxel) + " mm (too thin or flat)");
   report.exterior_band_mm = sdf.exterior_band();
   report.interior_band_mm = sdf.interior_band();
   report.active_voxels = sdf.active_voxels();
@@ -573,7 +589,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       vdbops::TriangleMesh mesh, printable;
       vdbops::MeshTopology topo;
       Placement place;
-      double hollowed = 0;
+      double hollowed = 0, voxel = 0;
     };
     std::vector<Finished> done(leaves.size());
     std::atomic<size_t> finished{0};
@@ -587,8 +603,18 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       if (opt.hollow_wall > 0)
         shell = hollow_spec(opt.hollow_wall, opt.labels ? opt.label_depth : 0, leaf,
                             plan.connectors, spec);
+      // Small parts get a finer voxel: 150 across, as a printer-sized part has.
+      f.voxel = res.voxel_size;
+      if (opt.voxel_size <= 0) {
+        const vdbops::Box3 cell = part_level_sets ? part_level_sets->cell_box(leaf.bounds)
+                                                  : vdbops::Box3();
+        if (!cell.empty()) f.voxel = std::max(0.3, std::min(f.voxel, cell.max_side() / 150));
+      }
+      const vdbops::SdfGrid near =
+          part_level_sets ? part_level_sets->around(leaf.bounds, f.voxel, part_interior_band) : sdf;
+      if (!part_level_sets) f.voxel = sdf.voxel_size();
       RemeshedPart r =
-          remesh_part(sdf, leaf.bounds, shell ? &*shell : nullptr, edits, opt.adaptivity);
+          remesh_part(near, leaf.bounds, shell ? &*shell : nullptr, edits, opt.adaptivity);
       f.mesh = std::move(r.mesh);
       f.topo = r.topo;
       f.hollowed = r.hollowed_mm3;
@@ -596,7 +622,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       if (f.mesh.triangles.empty()) return;
       if (!f.topo.closed_manifold_oriented() || f.topo.signed_volume <= 0) return;
       // (A face with pegs, or with anything else beyond its plane, never goes on the bed.)
-      const std::vector<double> areas = cut_face_areas(f.mesh, leaf.bounds, 1e-3 * res.voxel_size);
+      const std::vector<double> areas = cut_face_areas(f.mesh, leaf.bounds, 1e-3 * f.voxel);
       f.place = place_for_print(f.mesh, leaf.bounds, areas, opt.printer, opt.rotate,
                                 &leaf.obb.frame.axis);
       f.printable = transformed(f.mesh, f.place);
@@ -633,6 +659,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       write_stl(out.path(pr.assembled_file), f.mesh);
       pr.volume_mm3 = topo.signed_volume;
       pr.hollowed_mm3 = f.hollowed;
+      pr.voxel_mm = f.voxel;
       pr.box = vdbops::bounds(f.mesh);
       pr.print_size = f.place.print_size;
       pr.rotation = f.place.rows;

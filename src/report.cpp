@@ -63,6 +63,8 @@ std::string report_json(const RunReport& r) {
                    {"interior_band_mm", r.interior_band_mm},
                    {"threads", r.threads}};
   j["level_set"] = {{"method", r.sdf_method},
+                    {"voxel_size_mm", r.model_voxel_size},
+                    {"part_grids", r.part_grids ? "per part, from the triangles" : "clipped from this grid"},
                     {"volume_mm3", r.model_volume_mm3},
                     {"area_mm2", r.model_area_mm2},
                     {"active_voxels", r.active_voxels}};
@@ -93,6 +95,7 @@ std::string report_json(const RunReport& r) {
          {"thumbnail", p.thumbnail},
          {"volume_mm3", p.volume_mm3},
          {"hollowed_mm3", p.hollowed_mm3},
+         {"voxel_size_mm", p.voxel_mm},
          {"bounding_box_mm", box(p.box)},
          {"print_size_mm", vec(p.print_size)},
          {"print_from_model",

@@ -23,6 +23,7 @@ struct PartReport {
   double deposited_cm3 = 0, grams = 0, filament_m = 0, hours = 0;  ///< print_estimate.h
   double volume_mm3 = 0;
   double hollowed_mm3 = 0;                 ///< taken out by --hollow (grid volumes)
+  double voxel_mm = 0;                     ///< of the grid the part was meshed from
   vdbops::Box3 box;                        ///< model coordinates
   vdbops::Vec3 print_size;                 ///< mm, in the printer
   std::array<vdbops::Vec3, 3> rotation{};  ///< print ← model, rows
@@ -126,6 +127,8 @@ struct RunReport {
   bool voxel_size_auto = true;
   double exterior_band_mm = 0, interior_band_mm = 0;
   std::string sdf_method;
+  double model_voxel_size = 0;  ///< the model-wide level set's (search, connectors)
+  bool part_grids = false;      ///< parts rebuilt from the triangles at their own voxel
   int threads = 0;
   // results
   double model_volume_mm3 = 0;

@@ -11,6 +11,7 @@ add_library(chopper_vdb_ops STATIC
   clip_by_planes.cpp
   shape_csg.cpp
   hollow.cpp
+  part_level_set.cpp
 )
 add_library(chopper::vdb_ops ALIAS chopper_vdb_ops)
 target_include_directories(chopper_vdb_ops PUBLIC ${PROJECT_SOURCE_DIR})

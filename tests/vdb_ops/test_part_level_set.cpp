@@ -1,0 +1,88 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "test_common.h"
+#include "vdb_ops/clip_by_planes.h"
+#include "vdb_ops/mesh_to_sdf.h"
+#include "vdb_ops/part_level_set.h"
+#include "vdb_ops/sdf_to_mesh.h"
+
+using namespace vdbops;
+
+namespace {
+
+SdfGrid level_set(const TriangleMesh& mesh, double h) {
+  MeshToSdfParams p;
+  p.voxel_size = h;
+  return mesh_to_sdf(mesh, p);
+}
+
+}  // namespace
+
+TEST_CASE("part level sets: a torus rebuilt at a quarter of the model voxel matches the fine grid",
+          "[vdb_ops][part_level_set]") {
+  const TriangleMesh torus = test::torus_mesh(30, 8, 192, 96);
+  const SdfGrid coarse = level_set(torus, 2.0);
+  const SdfGrid fine = level_set(torus, 0.5);
+  const auto parts = PartLevelSets::create(torus, coarse);
+  REQUIRE(parts);
+  const SdfGrid whole = parts->around({}, 0.5, 0);
+  CHECK(whole.voxel_size() == Approx(0.5));
+  CHECK(whole.volume() == Approx(fine.volume()).epsilon(0.002));
+  // Distances near the surface agree with the fine model-wide grid to a fraction of a voxel.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-40, 40), uz(-10, 10);
+  int near = 0, agree = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec3 p(u(rng), u(rng), uz(rng));
+    const double f = fine.sample(p);
+    if (std::abs(f) > 1.0) continue;
+    ++near;
+    agree += std::abs(whole.sample(p) - f) < 0.1;
+  }
+  REQUIRE(near > 1000);
+  CHECK(agree > 0.99 * near);
+  // Clipped by a plane through the hole, the half torus remeshes closed with half the volume.
+  const std::vector<HalfSpace> keep{HalfSpace{Plane{{1, 0, 0}, 0.3}, 1}};
+  const SdfGrid near_half = parts->around(keep, 0.5, 0);
+  const TriangleMesh half = sdf_to_mesh(clip_by_planes(near_half, keep), {});
+  const MeshTopology t = analyze_topology(half);
+  CHECK(t.closed_manifold_oriented());
+  CHECK(t.shells == 1);
+  const double torus_volume = 2 * M_PI * M_PI * 30 * 8 * 8;
+  CHECK(t.signed_volume == Approx(0.5 * torus_volume + 0.3 * 2 * M_PI * 64).epsilon(0.01));
+  // The cell's box: the model's box cut at x = 0.3.
+  const Box3 b = parts->cell_box(keep);
+  CHECK(b.lo.x == Approx(bounds(torus).lo.x));
+  CHECK(b.hi.x == Approx(0.3));
+  CHECK(b.hi.y == Approx(bounds(torus).hi.y));
+  // A cell beyond the model has no level set.
+  CHECK(parts->around({HalfSpace{Plane{{1, 0, 0}, 50}, -1}}, 0.5, 0).empty());
+}
+
+TEST_CASE("part level sets: an interior band for hollowing; open meshes are refused",
+          "[vdb_ops][part_level_set]") {
+  const TriangleMesh cube = test::box_mesh({0, 0, 0}, {40, 40, 40});
+  const auto parts = PartLevelSets::create(cube, level_set(cube, 2.0));
+  REQUIRE(parts);
+  const SdfGrid deep = parts->around({}, 0.5, 4.0);
+  CHECK(deep.interior_band() == Approx(4.0));
+  CHECK(deep.sample({3.5, 20, 20}) == Approx(-3.5).margin(0.05));
+  CHECK(deep.sample({20, 20, 20}) < 0);  // inside, beyond the band
+  CHECK(deep.sample({-1, 20, 20}) == Approx(1).margin(0.05));
+  // Inverted faces are fine (the sign flips with the volume); a missing face is not.
+  TriangleMesh inverted = cube;
+  for (auto& t : inverted.triangles) std::swap(t[1], t[2]);
+  const auto flipped = PartLevelSets::create(inverted, level_set(cube, 2.0));
+  REQUIRE(flipped);
+  // The same remesh as from a fine model-wide grid.
+  auto meshed_volume = [](const SdfGrid& g) { return signed_volume(sdf_to_mesh(g, {})); };
+  const double fine = meshed_volume(level_set(cube, 0.5));
+  CHECK(meshed_volume(parts->around({}, 0.5, 0)) == Approx(fine).epsilon(1e-4));
+  CHECK(meshed_volume(flipped->around({}, 0.5, 0)) == Approx(fine).epsilon(1e-4));
+  TriangleMesh open = cube;
+  open.triangles.pop_back();
+  CHECK_FALSE(PartLevelSets::create(open, level_set(cube, 2.0)));
+}

@@ -1,0 +1,275 @@
+#include "part_level_set.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <openvdb/tools/Interpolation.h>
+#include <openvdb/tools/MeshToVolume.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include "detail/openvdb_grid.h"
+
+namespace vdbops {
+namespace {
+
+using openvdb::Coord;
+using openvdb::FloatGrid;
+using LeafT = FloatGrid::TreeType::LeafNodeType;
+
+/// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5) and the
+/// feature it lies on: 0 the face, 1 + k corner k, 4 + k the edge from corner k to k + 1.
+Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, int& feature) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return feature = 1, a;
+  const Vec3 bp = p - b;
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return feature = 2, b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return feature = 4, a + ab * (d1 / (d1 - d3));
+  const Vec3 cp = p - c;
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return feature = 3, c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return feature = 6, a + ac * (d2 / (d2 - d6));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+    return feature = 5, b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const double s = 1.0 / (va + vb + vc);
+  return feature = 0, a + ab * (vb * s) + ac * (vc * s);
+}
+
+/// a · x ≤ b.
+struct Bound {
+  Vec3 a;
+  double b;
+};
+
+}  // namespace
+
+struct PartLevelSets::Impl {
+  TriangleMesh mesh;            // welded, outward
+  std::vector<Vec3> face_normal;    // unit, per triangle
+  std::vector<Vec3> vertex_normal;  // angle-weighted
+  std::vector<Vec3> edge_normal;    // 3 per triangle: edge k runs from corner k to k + 1
+  Box3 box;                         // of the mesh
+  SdfGrid model;
+
+  /// Pseudonormal of the feature of triangle t the point lies nearest to.
+  const Vec3& pseudonormal(uint32_t t, int feature) const {
+    if (feature == 0) return face_normal[t];
+    if (feature <= 3) return vertex_normal[mesh.triangles[t][feature - 1]];
+    return edge_normal[3 * size_t(t) + size_t(feature - 4)];
+  }
+};
+
+PartLevelSets::PartLevelSets(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+PartLevelSets::~PartLevelSets() = default;
+
+std::unique_ptr<PartLevelSets> PartLevelSets::create(const TriangleMesh& input, SdfGrid model) {
+  auto impl = std::make_unique<Impl>();
+  impl->mesh = weld_exact(input);
+  const MeshTopology topo = analyze_topology(impl->mesh);
+  if (!signable(topo) || model.empty()) return nullptr;
+  TriangleMesh& m = impl->mesh;
+  if (topo.signed_volume < 0)
+    for (auto& t : m.triangles) std::swap(t[1], t[2]);
+  const size_t nt = m.triangles.size();
+  impl->face_normal.resize(nt);
+  impl->vertex_normal.assign(m.vertices.size(), Vec3());
+  for (size_t t = 0; t < nt; ++t) {
+    const auto& tri = m.triangles[t];
+    const Vec3 &a = m.vertices[tri[0]], &b = m.vertices[tri[1]], &c = m.vertices[tri[2]];
+    const Vec3 n = normalized(cross(b - a, c - a));
+    impl->face_normal[t] = n;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& p = m.vertices[tri[k]];
+      const Vec3 u = m.vertices[tri[(k + 1) % 3]] - p, v = m.vertices[tri[(k + 2) % 3]] - p;
+      impl->vertex_normal[tri[k]] += n * std::atan2(norm(cross(u, v)), dot(u, v));
+    }
+  }
+  // Edge pseudonormals: the two faces of each edge, found by sorting the half-edges.
+  struct HalfEdge {
+    uint64_t key;
+    uint32_t slot;  // 3 t + k
+  };
+  std::vector<HalfEdge> half(3 * nt);
+  for (size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const uint64_t u = m.triangles[t][k], v = m.triangles[t][(k + 1) % 3];
+      half[3 * t + k] = {std::min(u, v) << 32 | std::max(u, v), uint32_t(3 * t + k)};
+    }
+  tbb::parallel_sort(half.begin(), half.end(),
+                     [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
+  impl->edge_normal.resize(3 * nt);
+  for (size_t i = 0; i + 1 < half.size(); i += 2) {  // closed and manifold: exactly pairs
+    const uint32_t s = half[i].slot, r = half[i + 1].slot;
+    const Vec3 n = normalized(impl->face_normal[s / 3] + impl->face_normal[r / 3]);
+    impl->edge_normal[s] = impl->edge_normal[r] = n;
+  }
+  impl->box = bounds(m);
+  impl->model = std::move(model);
+  return std::unique_ptr<PartLevelSets>(new PartLevelSets(std::move(impl)));
+}
+
+Box3 PartLevelSets::cell_box(const std::vector<HalfSpace>& keep, double grow) const {
+  Box3 box = impl_->box;
+  box.lo -= Vec3(grow, grow, grow);
+  box.hi += Vec3(grow, grow, grow);
+  std::vector<Bound> bounds;
+  for (const HalfSpace& hs : keep)
+    bounds.push_back({hs.plane.normal * double(hs.side), hs.plane.offset * hs.side});
+  for (int axis = 0; axis < 3; ++axis) {
+    Vec3 e;
+    e[axis] = 1;
+    bounds.push_back({e, box.hi[axis]});
+    bounds.push_back({e * -1.0, -box.lo[axis]});
+  }
+  // The cell is a convex polytope: its box is the box of its vertices, each the meeting point
+  // of three of the planes that satisfies all the others.
+  const double eps = 1e-9 * (1 + box.diagonal());
+  Box3 out;
+  const size_t n = bounds.size();
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j)
+      for (size_t k = j + 1; k < n; ++k) {
+        const Vec3 &a = bounds[i].a, &b = bounds[j].a, &c = bounds[k].a;
+        const Vec3 bc = cross(b, c);
+        const double det = dot(a, bc);
+        if (std::abs(det) < 1e-12) continue;
+        const Vec3 x = (bc * bounds[i].b + cross(c, a) * bounds[j].b + cross(a, b) * bounds[k].b) *
+                       (1.0 / det);
+        if (std::all_of(bounds.begin(), bounds.end(),
+                        [&](const Bound& f) { return dot(f.a, x) <= f.b + eps; }))
+          out.add(x);
+      }
+  return out;
+}
+
+SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h,
+                              double interior_band_mm) const {
+  const Impl& im = *impl_;
+  const double hm = im.model.voxel_size();
+  const float ex = 3.0f, in = float(std::max(3.0, interior_band_mm / h));
+  // The unsigned band reaches past both final bands and 1.5 model voxels: farther out than that
+  // (√3/2 voxel of interpolation past the surface) a trilinear sample of the model grid has the
+  // right sign, and that classifies every voxel and block the band leaves out.
+  const float band = std::max({ex, in, float(1.5 * hm / h)});
+  const double margin = (band + 2) * h;
+  // Band voxels lie within the model's box grown by the band; every triangle within the band
+  // of such a voxel in the cell lies within `reach`, so its closest triangle is among those kept.
+  const Box3 cell = cell_box(keep, margin);
+  if (cell.empty()) return {};
+  Box3 reach = cell;
+  reach.lo -= Vec3(margin, margin, margin);
+  reach.hi += Vec3(margin, margin, margin);
+
+  // The triangles that can be within the band of the cell's box.
+  std::vector<uint32_t> tris;
+  std::vector<int32_t> local(im.mesh.vertices.size(), -1);
+  std::vector<openvdb::Vec3s> points;
+  std::vector<openvdb::Vec3I> faces;
+  const auto xform = make_transform(h, cell.center());
+  for (size_t t = 0; t < im.mesh.triangles.size(); ++t) {
+    const auto& tri = im.mesh.triangles[t];
+    Box3 b;
+    for (uint32_t v : tri) b.add(im.mesh.vertices[v]);
+    if (b.hi.x < reach.lo.x || b.lo.x > reach.hi.x || b.hi.y < reach.lo.y ||
+        b.lo.y > reach.hi.y || b.hi.z < reach.lo.z || b.lo.z > reach.hi.z)
+      continue;
+    openvdb::Vec3I f;
+    for (int k = 0; k < 3; ++k) {
+      int32_t& l = local[tri[k]];
+      if (l < 0) {
+        l = int32_t(points.size());
+        const Vec3& p = im.mesh.vertices[tri[k]];
+        const openvdb::Vec3d q = xform->worldToIndex(openvdb::Vec3d(p.x, p.y, p.z));
+        points.emplace_back(float(q.x()), float(q.y()), float(q.z()));
+      }
+      f[k] = uint32_t(l);
+    }
+    faces.push_back(f);
+    tris.push_back(uint32_t(t));
+  }
+
+  const FloatGrid& model = vdb_grid(im.model);
+  FloatGrid::Ptr grid;
+  if (faces.empty()) {
+    grid = FloatGrid::create(float(ex * h));  // the cell is all inside or all outside
+    grid->setTransform(xform);
+  } else {
+    openvdb::Int32Grid nearest(0);
+    openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(points,
+                                                                                        faces);
+    grid = openvdb::tools::meshToVolume<FloatGrid>(
+        adapter, *xform, band, band, openvdb::tools::UNSIGNED_DISTANCE_FIELD, &nearest);
+    // Sign every band voxel and trim it to the final bands; the leaves' other voxels lie beyond
+    // the band, where the model grid's sign is right.
+    std::vector<LeafT*> leaves;
+    grid->tree().getNodes(leaves);
+    const float ex_mm = float(ex * h), in_mm = float(in * h);
+    grid->tree().root().setBackground(ex_mm, false);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 8), [&](const auto& range) {
+      const FloatGrid::ConstAccessor model_acc = model.getConstAccessor();
+      openvdb::tools::GridSampler<FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> phi(
+          model_acc, model.transform());
+      auto index = nearest.getConstAccessor();
+      for (size_t i = range.begin(); i < range.end(); ++i)
+        for (auto it = leaves[i]->beginValueAll(); it; ++it) {
+          const openvdb::Vec3d w = xform->indexToWorld(it.getCoord());
+          const double coarse = phi.wsSample(w);
+          if (!it.isValueOn()) {
+            it.setValue(coarse < 0 ? -ex_mm : ex_mm);
+            continue;
+          }
+          bool inside;
+          if (coarse < -2 * hm) inside = true;
+          else if (coarse > 2 * hm) inside = false;
+          else {
+            const Vec3 p(w.x(), w.y(), w.z());
+            const uint32_t t = tris[size_t(index.getValue(it.getCoord()))];
+            const auto& tri = im.mesh.triangles[t];
+            int feature = 0;
+            const Vec3 q = closest_on_triangle(p, im.mesh.vertices[tri[0]],
+                                               im.mesh.vertices[tri[1]], im.mesh.vertices[tri[2]],
+                                               feature);
+            inside = dot(p - q, im.pseudonormal(t, feature)) < 0;
+          }
+          const float u = std::abs(*it);
+          if (u >= (inside ? in_mm : ex_mm)) {
+            leaves[i]->setValueOff(it.pos(), inside ? -ex_mm : ex_mm);
+          } else {
+            it.setValue(inside ? -std::max(u, float(1e-3 * h)) : u);
+          }
+        }
+    });
+  }
+  // Tiles: the blocks the band left empty are at least two model voxels from the surface, where
+  // the model grid's sign is right.
+  const float bg = grid->background();
+  for (auto it = grid->tree().beginValueAll(); it; ++it)
+    if (it.isTileValue()) it.setValue(bg);
+  const openvdb::Vec3d lo = xform->worldToIndex(openvdb::Vec3d(reach.lo.x, reach.lo.y, reach.lo.z));
+  const openvdb::Vec3d hi = xform->worldToIndex(openvdb::Vec3d(reach.hi.x, reach.hi.y, reach.hi.z));
+  const Coord b0(int(std::floor(lo.x())) & ~7, int(std::floor(lo.y())) & ~7,
+                 int(std::floor(lo.z())) & ~7);
+  const Coord b1(int(std::ceil(hi.x())), int(std::ceil(hi.y())), int(std::ceil(hi.z())));
+  {
+    const FloatGrid::ConstAccessor model_acc = model.getConstAccessor();
+    openvdb::tools::GridSampler<FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> phi(
+        model_acc, model.transform());
+    auto acc = grid->getAccessor();
+    for (int x = b0.x(); x <= b1.x(); x += 8)
+      for (int y = b0.y(); y <= b1.y(); y += 8)
+        for (int z = b0.z(); z <= b1.z(); z += 8) {
+          const Coord o(x, y, z);
+          if (acc.probeConstLeaf(o)) continue;
+          if (phi.wsSample(xform->indexToWorld(o.offsetBy(4, 4, 4))) < 0)
+            acc.addTile(1, o, -bg, false);
+        }
+  }
+  return wrap_grid(grid, ex * h, in * h);
+}
+
+}  // namespace vdbops
