@@ -17,7 +17,11 @@ void ensure_openvdb_initialized() {
 }
 
 void touch_inside_blocks(openvdb::FloatGrid& grid, const std::function<bool(const Vec3&)>& near) {
-  const openvdb::CoordBBox box = grid.evalActiveVoxelBoundingBox();
+  // Inside tiles can reach beyond the band (a part rebuilt around its cell can be all inside
+  // at one end), so the blocks to visit span the inside tiles too.
+  openvdb::CoordBBox box = grid.evalActiveVoxelBoundingBox();
+  for (auto it = grid.tree().cbeginValueOff(); it; ++it)
+    if (it.isTileValue() && *it < 0) box.expand(it.getBoundingBox());
   auto acc = grid.getAccessor();
   for (int x = box.min().x() & ~7; x <= box.max().x(); x += 8)
     for (int y = box.min().y() & ~7; y <= box.max().y(); y += 8)

@@ -18,6 +18,9 @@ struct Part {
   std::vector<vdbops::HalfSpace> bounds;  ///< the cuts that bound it
   std::vector<uint32_t> interior;         ///< indices into SolidSamples::interior
   std::vector<uint32_t> surface;  ///< indices into SolidSamples::surface (model surface only)
+  /// The interior samples within two search voxels of the model surface or a cut face: the
+  /// only ones that can be extreme in any direction (the sample beyond is not in the part).
+  std::vector<uint32_t> rim;
   double volume = 0;              ///< mm³
   OrientedBox obb;
   double theta = 1;  ///< printer volumes to tile its box

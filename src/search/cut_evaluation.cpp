@@ -18,6 +18,9 @@ using vdbops::Vec3;
 
 namespace {
 
+/// Above this many samples a part's volume histograms are counted from a regular subset.
+constexpr size_t kCountedSamples = 150000;
+
 double printer_volume(const PrinterBox& p) {
   return p.size.x * p.size.y * p.size.z;
 }
@@ -114,14 +117,19 @@ std::shared_ptr<Part> make_part(const SearchContext& ctx, int id,
   // than the search grid's.
   const double h = ctx.grid.voxel_size();
   const Vec3 grow(h, h, h);
-  OrientedBox best = minimum_obb(ctx.samples.interior, p->interior);
+  for (uint32_t i : p->interior) {
+    bool r = ctx.samples.interior_phi[i] > -2 * h;
+    for (const auto& hs : p->bounds) r = r || hs.distance(ctx.samples.interior[i].d()) > -2 * h;
+    if (r) p->rim.push_back(i);
+  }
+  OrientedBox best = minimum_obb(ctx.samples.interior, p->interior, p->rim);
   best.hi += grow;
   best.lo -= grow;
   double best_theta = theta_of_extent(best.size(), ctx);
   std::vector<Frame> frames{Frame{}};
   frames.insert(frames.end(), extra_frames.begin(), extra_frames.end());
   for (const Frame& f : frames) {
-    OrientedBox b = box_in_frame(ctx.samples.interior, p->interior, f);
+    OrientedBox b = box_in_frame(ctx.samples.interior, p->rim, f);
     b.hi += grow;
     b.lo -= grow;
     const double t = theta_of_extent(b.size(), ctx);
@@ -149,26 +157,15 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
   const double spacing = std::max(ctx.params.plane_spacing, h);
   std::vector<std::vector<CutCandidate>> per_normal(normals.size());
   // The extremes of either side in any direction lie on its boundary: the model surface or a
-  // cut face, whose rim is again on a surface. So the boxes need only the part's samples within
-  // two voxels of the surface or of one of its cuts; the volumes need them all.
-  std::vector<uint32_t> rim;
-  {
-    std::vector<char> on_rim(part.interior.size(), 0);
-    tbb::parallel_for(size_t(0), part.interior.size(), [&](size_t s) {
-      const uint32_t i = part.interior[s];
-      bool r = ctx.samples.interior_phi[i] > -2 * h;
-      for (const auto& hs : part.bounds) r = r || hs.distance(V[i].d()) > -2 * h;
-      on_rim[s] = r;
-    });
-    for (size_t s = 0; s < on_rim.size(); ++s)
-      if (on_rim[s]) rim.push_back(uint32_t(s));
-  }
+  // cut face, whose rim is again on a surface. So the boxes need only the part's rim samples
+  // (and the new cut's), the volumes need them all.
+  const std::vector<uint32_t>& rim = part.rim;
   std::vector<vdbops::Vec3f> positions(part.interior.size());
   for (size_t s = 0; s < positions.size(); ++s) positions[s] = V[part.interior[s]];
   // Projections on the part's own box frame do not depend on the normal: once per part.
   std::vector<double> part_proj(rim.size() * 3);
   tbb::parallel_for(size_t(0), rim.size(), [&](size_t r) {
-    const Vec3 p = V[part.interior[rim[r]]].d();
+    const Vec3 p = V[rim[r]].d();
     for (int a = 0; a < 3; ++a) part_proj[3 * r + a] = vdbops::dot(part.obb.frame.axis[a], p);
   });
 
@@ -176,7 +173,7 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
     const Vec3 n = normals[ni];
     double tmin = 1e300, tmax = -1e300;
     for (uint32_t r : rim) {
-      const double t = vdbops::dot(n, V[part.interior[r]].d());
+      const double t = vdbops::dot(n, V[r].d());
       tmin = std::min(tmin, t);
       tmax = std::max(tmax, t);
     }
@@ -201,19 +198,22 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
       const float inv_h = float(1.0 / h);
       std::vector<uint32_t> c4(4 * size_t(nb), 0);
       const size_t m = positions.size();
-      for (size_t s = 0; s < m; ++s) {
+      // Large parts are counted from every stride-th sample (a volume to well under 1 %; the
+      // boxes below still see every rim sample).
+      const size_t stride = 1 + m / kCountedSamples;
+      for (size_t s = 0; s < m; s += stride) {
         const vdbops::Vec3f& p = positions[s];
         const int b = std::clamp(int((nx * p.x + ny * p.y + nz * p.z - t0) * inv_h), 0, nb - 1);
         ++c4[4 * size_t(b) + (s & 3)];
       }
       for (int b = 0; b < nb; ++b)
-        count[b] = c4[4 * b] + c4[4 * b + 1] + c4[4 * b + 2] + c4[4 * b + 3];
+        count[b] = double(stride) * (c4[4 * b] + c4[4 * b + 1] + c4[4 * b + 2] + c4[4 * b + 3]);
       if (!load.empty())
         for (uint32_t i : part.interior)
           load[bin_of(vdbops::dot(n, V[i].d()))] += structural_load(ctx, i, n);
     }
     for (size_t r = 0; r < rim.size(); ++r) {
-      const Vec3 p = V[part.interior[rim[r]]].d();
+      const Vec3 p = V[rim[r]].d();
       const double tn = vdbops::dot(n, p);
       const int b = bin_of(tn);
       // World frame: the coordinates; part frame: precomputed; normal frame: t and two dots.

@@ -104,7 +104,8 @@ void convex_hull_2d(std::vector<std::array<double, 2>> pts, double& area, double
 }
 
 OrientedBox minimum_obb(const std::vector<vdbops::Vec3f>& points,
-                        const std::vector<uint32_t>& subset, size_t max_points) {
+                        const std::vector<uint32_t>& subset,
+                        const std::vector<uint32_t>& boundary, size_t max_points) {
   std::vector<uint32_t> sample;
   const size_t stride = std::max<size_t>(1, subset.size() / max_points);
   for (size_t i = 0; i < subset.size(); i += stride) sample.push_back(subset[i]);
@@ -147,7 +148,7 @@ OrientedBox minimum_obb(const std::vector<vdbops::Vec3f>& points,
       if (box_volume(cand) < box_volume(best)) best = cand;
     }
   }
-  return box_in_frame(points, subset, best.frame);
+  return box_in_frame(points, boundary.empty() ? subset : boundary, best.frame);
 }
 
 }  // namespace chopper

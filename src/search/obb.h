@@ -30,10 +30,13 @@ Frame frame_on_normal(const vdbops::Vec3& n);
 OrientedBox box_in_frame(const std::vector<vdbops::Vec3f>& points,
                          const std::vector<uint32_t>& subset, const Frame& frame);
 
-/// Approximate minimum-volume oriented box: PCA axes, then rounds of 2D minimum-area rectangles
-/// (rotating calipers on the projected hull) about each axis. At most @p max_points are used.
+/// Approximate minimum-volume oriented box: PCA axes of @p subset, then rounds of 2D
+/// minimum-area rectangles (rotating calipers on the projected hull) about each axis; the box
+/// itself is that of @p boundary, the points of @p subset that can be extreme (all of them when
+/// empty). At most @p max_points are used for the axes.
 OrientedBox minimum_obb(const std::vector<vdbops::Vec3f>& points,
-                        const std::vector<uint32_t>& subset, size_t max_points = 4000);
+                        const std::vector<uint32_t>& subset,
+                        const std::vector<uint32_t>& boundary = {}, size_t max_points = 4000);
 
 
 /// Area of the convex hull of 2D points (x, y pairs), and its perimeter.

@@ -86,3 +86,20 @@ TEST_CASE("part level sets: an interior band for hollowing; open meshes are refu
   open.triangles.pop_back();
   CHECK_FALSE(PartLevelSets::create(open, level_set(cube, 2.0)));
 }
+
+TEST_CASE("part level sets: a cell that is all inside at one end still closes",
+          "[vdb_ops][part_level_set]") {
+  // Only the cube's top face is near this cell: below it the cell is all inside, beyond the
+  // band, so its cut faces there cross nothing but inside tiles.
+  const TriangleMesh cube = test::box_mesh({0, 0, 0}, {200, 200, 200});
+  const auto parts = PartLevelSets::create(cube, level_set(cube, 4.0));
+  REQUIRE(parts);
+  const std::vector<HalfSpace> keep{
+      HalfSpace{Plane{{1, 0, 0}, 50}, -1}, HalfSpace{Plane{{1, 0, 0}, 150}, 1},
+      HalfSpace{Plane{{0, 1, 0}, 50}, -1}, HalfSpace{Plane{{0, 1, 0}, 150}, 1},
+      HalfSpace{Plane{{0, 0, 1}, 120}, -1}};
+  const TriangleMesh m = sdf_to_mesh(clip_by_planes(parts->around(keep, 1.0, 0), keep), {});
+  const MeshTopology t = analyze_topology(m);
+  CHECK(t.closed_manifold_oriented());
+  CHECK(t.signed_volume == Approx(100.0 * 100 * 80).epsilon(0.002));
+}

@@ -26,7 +26,8 @@ inline const openvdb::FloatGrid& vdb_grid(const SdfGrid& sdf) { return *sdf.impl
 /// that models far from the world origin keep full float precision in index space.
 openvdb::math::Transform::Ptr make_transform(double h, const Vec3& origin);
 
-/// Turns into leaves the inside tiles under every 8³ block of the grid's active box whose centre
+/// Turns into leaves the inside tiles under every 8³ block of the box of the grid's active voxels
+/// and inside tiles whose centre
 /// (world) @p near accepts: an edit is about to put a zero crossing there, and volumeToMesh only
 /// sees crossings inside leaves.
 void touch_inside_blocks(openvdb::FloatGrid& grid, const std::function<bool(const Vec3&)>& near);
