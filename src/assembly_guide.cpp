@@ -55,14 +55,18 @@ std::string step_image(size_t step) {
 /// What to do at the step that closes cut @p k: the connectors, pins, labels and bare faces.
 std::string step_text(const RunReport& r, size_t k, const std::map<int, int>& number_of_id) {
   const CutReport& cut = r.cuts[k];
+  // A leaf thinner than the output voxel meshes empty and is not a part.
+  auto number = [&](int id) {
+    const auto it = number_of_id.find(id);
+    return it == number_of_id.end() ? std::string("(a sliver, not printed)")
+                                    : std::to_string(it->second);
+  };
   std::ostringstream html;
-  std::map<std::pair<int, int>, int> pegs;  // (male, female) numbers → count
+  std::map<std::pair<std::string, std::string>, int> pegs;  // (male, female) numbers → count
   int dowels = 0;
   for (const ConnectorReport& c : cut.connectors) {
     if (c.type == "prism") {
-      const int male = number_of_id.at(c.male_part);
-      const int female = number_of_id.at(c.parts[0] == c.male_part ? c.parts[1] : c.parts[0]);
-      ++pegs[{male, female}];
+      ++pegs[{number(c.male_part), number(c.parts[0] == c.male_part ? c.parts[1] : c.parts[0])}];
     } else {
       ++dowels;
     }
@@ -87,7 +91,7 @@ std::string step_text(const RunReport& r, size_t k, const std::map<int, int>& nu
   for (const ComponentReport& g : cut.interfaces)
     if (g.connectors == 0)
       html << "<li>The " << format("%.0f", g.area_mm2) << " mm² contact of parts "
-           << number_of_id.at(g.parts[0]) << " and " << number_of_id.at(g.parts[1])
+           << number(g.parts[0]) << " and " << number(g.parts[1])
            << " has no connector (" << escaped(g.problem) << "): glue it.</li>\n";
   if (cut.connectors.empty() && cut.interfaces.empty())
     html << "<li>Glue the faces together.</li>\n";

@@ -630,7 +630,15 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     for (size_t k = 0; k < leaves.size(); ++k) {
       const Part& leaf = *leaves[k];
       Finished& f = done[k];
-      if (f.mesh.triangles.empty()) continue;
+      if (f.mesh.triangles.empty()) {
+        char text[160];
+        std::snprintf(text, sizeof text,
+                      "part %zu (%.0f mm³ on the search grid) is thinner than the %.2g mm output "
+                      "voxel everywhere: not written",
+                      k, leaf.volume, f.voxel);
+        progress.warn(text);
+        continue;
+      }
       const vdbops::MeshTopology& topo = f.topo;
       if (!topo.closed_manifold_oriented() || topo.signed_volume <= 0)
         throw std::runtime_error("internal error: part " + std::to_string(k) +

@@ -49,7 +49,7 @@ struct Bound {
 }  // namespace
 
 struct PartLevelSets::Impl {
-  TriangleMesh mesh;            // welded, outward
+  TriangleMesh mesh;                // welded, outward
   std::vector<Vec3> face_normal;    // unit, per triangle
   std::vector<Vec3> vertex_normal;  // angle-weighted
   std::vector<Vec3> edge_normal;    // 3 per triangle: edge k runs from corner k to k + 1
@@ -128,7 +128,7 @@ Box3 PartLevelSets::cell_box(const std::vector<HalfSpace>& keep, double grow) co
   }
   // The cell is a convex polytope: its box is the box of its vertices, each the meeting point
   // of three of the planes that satisfies all the others.
-  const double eps = 1e-9 * (1 + box.diagonal());
+  const double eps = 1e-6 * (1 + box.diagonal());  // a micron per metre: rounding, not geometry
   Box3 out;
   const size_t n = bounds.size();
   for (size_t i = 0; i < n; ++i)
@@ -175,8 +175,8 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h,
     const auto& tri = im.mesh.triangles[t];
     Box3 b;
     for (uint32_t v : tri) b.add(im.mesh.vertices[v]);
-    if (b.hi.x < reach.lo.x || b.lo.x > reach.hi.x || b.hi.y < reach.lo.y ||
-        b.lo.y > reach.hi.y || b.hi.z < reach.lo.z || b.lo.z > reach.hi.z)
+    if (b.hi.x < reach.lo.x || b.lo.x > reach.hi.x || b.hi.y < reach.lo.y || b.lo.y > reach.hi.y ||
+        b.hi.z < reach.lo.z || b.lo.z > reach.hi.z)
       continue;
     openvdb::Vec3I f;
     for (int k = 0; k < 3; ++k) {
@@ -201,7 +201,7 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h,
   } else {
     openvdb::Int32Grid nearest(0);
     openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(points,
-                                                                                        faces);
+                                                                                       faces);
     grid = openvdb::tools::meshToVolume<FloatGrid>(
         adapter, *xform, band, band, openvdb::tools::UNSIGNED_DISTANCE_FIELD, &nearest);
     // Sign every band voxel and trim it to the final bands; the leaves' other voxels lie beyond
@@ -224,16 +224,18 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h,
             continue;
           }
           bool inside;
-          if (coarse < -2 * hm) inside = true;
-          else if (coarse > 2 * hm) inside = false;
+          if (coarse < -2 * hm)
+            inside = true;
+          else if (coarse > 2 * hm)
+            inside = false;
           else {
             const Vec3 p(w.x(), w.y(), w.z());
             const uint32_t t = tris[size_t(index.getValue(it.getCoord()))];
             const auto& tri = im.mesh.triangles[t];
             int feature = 0;
-            const Vec3 q = closest_on_triangle(p, im.mesh.vertices[tri[0]],
-                                               im.mesh.vertices[tri[1]], im.mesh.vertices[tri[2]],
-                                               feature);
+            const Vec3 q =
+                closest_on_triangle(p, im.mesh.vertices[tri[0]], im.mesh.vertices[tri[1]],
+                                    im.mesh.vertices[tri[2]], feature);
             inside = dot(p - q, im.pseudonormal(t, feature)) < 0;
           }
           const float u = std::abs(*it);

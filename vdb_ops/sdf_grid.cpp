@@ -58,7 +58,12 @@ SdfGrid::SdfGrid() = default;
 SdfGrid::SdfGrid(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
 
 bool SdfGrid::empty() const {
-  return !impl_ || impl_->grid->activeVoxelCount() == 0;
+  if (!impl_) return true;
+  if (impl_->grid->activeVoxelCount() > 0) return false;
+  // No band, but possibly inside tiles: a part's grid around a cell deep inside the model.
+  for (auto it = impl_->grid->tree().cbeginValueOff(); it; ++it)
+    if (*it < 0) return false;
+  return true;
 }
 double SdfGrid::voxel_size() const {
   return impl_ ? impl_->grid->voxelSize()[0] : 0.0;

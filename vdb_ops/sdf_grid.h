@@ -19,7 +19,7 @@ class SdfGrid {
   SdfGrid();
   explicit SdfGrid(std::shared_ptr<const Impl> impl);
 
-  bool empty() const;
+  bool empty() const;                     ///< no surface and nothing inside
   double voxel_size() const;              ///< mm
   double exterior_band() const;           ///< mm of distance kept outside the surface
   double interior_band() const;           ///< mm of distance kept inside the surface

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <unordered_map>
 
 namespace chopper {
 
@@ -77,6 +78,7 @@ class State {
       term_[i] = component_term(p.component_area[i], 0, eps_);
       sum_terms_ += term_[i];
     }
+    find_neighbours();
   }
   double energy() const { return wi_ * interfering_ + sum_terms_; }
   bool present(int k) const { return present_[k]; }
@@ -92,8 +94,7 @@ class State {
     for (int l : members_[g])
       if (l != k) d_cov -= overlap(s, p_.sites[l], rc);
     int d_int = 0;
-    for (int l : all_)
-      if (l != k && interfere(s, p_.sites[l])) ++d_int;
+    for (int l : neighbours_[k]) d_int += present_[l];
     if (present_[k]) {
       remove_from(members_[g], k);
       remove_all(k);
@@ -118,6 +119,41 @@ class State {
     *it = v.back();
     v.pop_back();
   }
+  /// For each site, the sites it interferes with, found through a hash grid whose cells are as
+  /// wide as the farthest two interfering sites can be apart (a model with a hundred cuts has
+  /// thousands of sites; a toggle then looks at its neighbours, not at every chosen site).
+  void find_neighbours() {
+    const auto& sites = p_.sites;
+    neighbours_.assign(sites.size(), {});
+    double reach = 1e-9;
+    for (const AnnealSite& x : sites) reach = std::max(reach, x.radius + vdbops::norm(x.b - x.a));
+    const double cell = 2 * reach;
+    auto key = [&](int i, int j, int k) {
+      return (uint64_t(uint32_t(i)) << 42) ^ (uint64_t(uint32_t(j) & 0x1fffff) << 21) ^
+             (uint64_t(uint32_t(k)) & 0x1fffff);
+    };
+    auto cell_of = [&](const Vec3& p, int c[3]) {
+      for (int a = 0; a < 3; ++a) c[a] = int(std::floor(p[a] / cell));
+    };
+    std::unordered_map<uint64_t, std::vector<int>> grid;
+    for (int k = 0; k < int(sites.size()); ++k) {
+      int c[3];
+      cell_of(sites[k].position, c);
+      grid[key(c[0], c[1], c[2])].push_back(k);
+    }
+    for (int k = 0; k < int(sites.size()); ++k) {
+      int c[3];
+      cell_of(sites[k].position, c);
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const auto it = grid.find(key(c[0] + dx, c[1] + dy, c[2] + dz));
+            if (it == grid.end()) continue;
+            for (int l : it->second)
+              if (l != k && interfere(sites[k], sites[l])) neighbours_[k].push_back(l);
+          }
+    }
+  }
   void remove_all(int k) {
     const int i = where_[k];
     all_[i] = all_.back();
@@ -132,6 +168,7 @@ class State {
   std::vector<int> where_, all_;
   std::vector<double> covered_, term_;
   std::vector<std::vector<int>> members_;
+  std::vector<std::vector<int>> neighbours_;  // per site: the sites it interferes with
   double sum_terms_ = 0;
   int interfering_ = 0;
 };

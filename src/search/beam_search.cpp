@@ -1,6 +1,7 @@
 #include "beam_search.h"
 
 #include <algorithm>
+#include <map>
 #include <numeric>
 
 #include "cut_evaluation.h"
@@ -26,15 +27,44 @@ BspTree root_tree(const SearchContext& ctx) {
 
 namespace {
 
-const Part& largest_part(const BspTree& t) {
-  const Part* best = nullptr;
+const std::shared_ptr<const Part>& largest_part(const BspTree& t) {
+  const std::shared_ptr<const Part>* best = nullptr;
   for (const auto& p : t.leaves) {
     if (p->fits) continue;
-    if (!best || p->theta > best->theta || (p->theta == best->theta && p->volume > best->volume))
-      best = p.get();
+    if (!best || p->theta > (*best)->theta ||
+        (p->theta == (*best)->theta && p->volume > (*best)->volume))
+      best = &p;
   }
   return *best;
 }
+
+/// The candidates of the parts cut in the last step and this one: trees of a beam share most of
+/// their parts, and a part's candidates (all but the tree's terms) are the same in each.
+class CandidateCache {
+ public:
+  const std::vector<CutCandidate>& of(const SearchContext& ctx,
+                                      const std::shared_ptr<const Part>& part) {
+    auto it = now_.find(part.get());
+    if (it == now_.end()) {
+      auto old = last_.find(part.get());
+      it = now_.emplace(part.get(), old != last_.end() ? std::move(old->second)
+                                                       : Entry{part, part_cuts(ctx, *part)})
+               .first;
+    }
+    return it->second.candidates;
+  }
+  void next_step() {
+    last_ = std::move(now_);
+    now_.clear();
+  }
+
+ private:
+  struct Entry {
+    std::shared_ptr<const Part> part;  // keeps the key's address from being reused
+    std::vector<CutCandidate> candidates;
+  };
+  std::map<const Part*, Entry> now_, last_;
+};
 
 bool by_score(const BspTree& a, const BspTree& b) {
   if (a.score != b.score) return a.score < b.score;
@@ -64,6 +94,7 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
   const size_t max_parts = ctx.params.max_parts > 0 ? size_t(ctx.params.max_parts) : SIZE_MAX;
   const size_t b = size_t(std::max(1, ctx.params.beam_width));
   const double theta0 = std::max(1.0, ctx.theta0);
+  CandidateCache cache;
   while (result.stats.steps < ctx.params.max_steps) {
     bool all_goal = true;
     for (const auto& t : current) all_goal &= t.at_goal();
@@ -73,14 +104,16 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
       break;
     }
     ++result.stats.steps;
+    cache.next_step();
     std::vector<BspTree> next, extensions;
     for (const BspTree& t : current) {
       if (t.at_goal()) {
         next.push_back(t);
         continue;
       }
-      const Part& part = largest_part(t);
-      std::vector<CutCandidate> cands = enumerate_cuts(ctx, t, part);
+      const Part& part = *largest_part(t);
+      std::vector<CutCandidate> cands =
+          with_tree_terms(ctx, t, part, cache.of(ctx, largest_part(t)));
       result.stats.candidates += cands.size();
       for (const CutCandidate& c :
            select_cuts(ctx, t, part, std::move(cands), &result.stats.connector_evaluations))

@@ -145,12 +145,10 @@ std::shared_ptr<Part> make_part(const SearchContext& ctx, int id,
   return p;
 }
 
-std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree& tree,
-                                         const Part& part) {
+std::vector<CutCandidate> part_cuts(const SearchContext& ctx, const Part& part) {
   static const std::vector<Vec3> base_normals = octahedron_normals(3);
   std::vector<Vec3> normals = base_normals;
   for (const Vec3& a : part.obb.frame.axis) normals.push_back(a);
-  const TreeBase base = tree_base(tree, part);
   const auto& S = ctx.samples.surface;
   const auto& V = ctx.samples.interior;
   const double h = ctx.grid.voxel_size();
@@ -322,14 +320,27 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
       if (!load.empty() && count[b - 1] + count[b] > 0)
         c.structure = (load[b - 1] + load[b]) / (count[b - 1] + count[b]);
       c.fragile = running > 0;
-      c.terms = cheap_terms(ctx, base, c);
-      c.lower_bound = c.terms.total(ctx.params.weights);
       out.push_back(c);
     }
   });
   std::vector<CutCandidate> all;
   for (auto& v : per_normal) all.insert(all.end(), v.begin(), v.end());
   return all;
+}
+
+std::vector<CutCandidate> with_tree_terms(const SearchContext& ctx, const BspTree& tree,
+                                          const Part& part, std::vector<CutCandidate> cands) {
+  const TreeBase base = tree_base(tree, part);
+  for (CutCandidate& c : cands) {
+    c.terms = cheap_terms(ctx, base, c);
+    c.lower_bound = c.terms.total(ctx.params.weights);
+  }
+  return cands;
+}
+
+std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree& tree,
+                                         const Part& part) {
+  return with_tree_terms(ctx, tree, part, part_cuts(ctx, part));
 }
 
 std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& tree,

@@ -25,8 +25,16 @@ struct CutCandidate {
   bool evaluated = false;
 };
 
-/// Every plane through @p part from the candidate normals (plus the part's OBB axes), with the
-/// cheap terms of the tree they would make.
+/// Every plane through @p part from the candidate normals (plus the part's OBB axes): what
+/// depends on the part alone (volumes, boxes, seam, fragility), no terms yet.
+std::vector<CutCandidate> part_cuts(const SearchContext& ctx, const Part& part);
+
+/// @p candidates of @p part with the cheap terms (and lower bounds) of the trees they would
+/// make from @p tree.
+std::vector<CutCandidate> with_tree_terms(const SearchContext& ctx, const BspTree& tree,
+                                          const Part& part, std::vector<CutCandidate> candidates);
+
+/// part_cuts with the terms of @p tree.
 std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree& tree,
                                          const Part& part);
 

@@ -102,4 +102,14 @@ TEST_CASE("part level sets: a cell that is all inside at one end still closes",
   const MeshTopology t = analyze_topology(m);
   CHECK(t.closed_manifold_oriented());
   CHECK(t.signed_volume == Approx(100.0 * 100 * 80).epsilon(0.002));
+  // A cell with no surface within its reach at all: nothing but inside tiles until clipped.
+  const std::vector<HalfSpace> inner{
+      HalfSpace{Plane{{1, 0, 0}, 50}, -1}, HalfSpace{Plane{{1, 0, 0}, 150}, 1},
+      HalfSpace{Plane{{0, 1, 0}, 50}, -1}, HalfSpace{Plane{{0, 1, 0}, 150}, 1},
+      HalfSpace{Plane{{0, 0, 1}, 50}, -1}, HalfSpace{Plane{{0, 0, 1}, 150}, 1}};
+  const SdfGrid solid = parts->around(inner, 1.0, 0);
+  CHECK_FALSE(solid.empty());
+  const MeshTopology ti = analyze_topology(sdf_to_mesh(clip_by_planes(solid, inner), {}));
+  CHECK(ti.closed_manifold_oriented());
+  CHECK(ti.signed_volume == Approx(1e6).epsilon(0.002));
 }

@@ -1,8 +1,11 @@
 // chopper-make-samples OUTDIR: writes the project's own sample models (samples/README.md).
+// chopper-make-samples --sculpture VOXEL_MM OUT.stl: the sculpture alone, meshed at that voxel
+// (the same shape at any triangle count, for tools/bench/large.py's scaling study).
 // Every sample is generated here from implicit shapes, so the repository ships no third-party
 // meshes. Deterministic: the same binary writes the same files.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -121,25 +124,40 @@ void write_ply_ascii(const std::string& path, const vdbops::TriangleMesh& m) {
   std::fclose(f);
 }
 
+vdbops::TriangleMesh sculpture_mesh(double h, double adaptivity) {
+  vdbops::Box3 b;
+  b.add({-90, -60, -2});
+  b.add({90, 60, 335});
+  return mesh_of(sculpture, b, h, adaptivity);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: chopper-make-samples OUTDIR\n");
+  const bool one = argc == 4 && std::string(argv[1]) == "--sculpture";
+  if (argc != 2 && !one) {
+    std::fprintf(stderr,
+                 "usage: chopper-make-samples OUTDIR\n"
+                 "       chopper-make-samples --sculpture VOXEL_MM OUT.stl\n");
     return 2;
   }
-  const std::string dir = argv[1];
   try {
-    vdbops::Box3 b;
-    b.add({-90, -60, -2});
-    b.add({90, 60, 335});
-    const vdbops::TriangleMesh figure = mesh_of(sculpture, b, 2.5, 0.2);
+    if (one) {
+      const double h = std::atof(argv[2]);
+      if (!(h >= 0.1 && h <= 20)) throw std::runtime_error("VOXEL_MM must be in [0.1, 20]");
+      const vdbops::TriangleMesh m = sculpture_mesh(h, 0.0);
+      chopper::write_stl(argv[3], m);
+      std::printf("wrote %s (%zu triangles)\n", argv[3], m.triangles.size());
+      return 0;
+    }
+    const std::string dir = argv[1];
+    const vdbops::TriangleMesh figure = sculpture_mesh(2.5, 0.2);
     chopper::write_stl(dir + "/sculpture.stl", figure);
     chopper::write_obj(dir + "/scan_holes.obj", scan_with_holes());
     write_ply_ascii(dir + "/assembly_nonmanifold.ply", nonmanifold_assembly());
     std::printf(
         "wrote sculpture.stl (%zu triangles), scan_holes.obj, assembly_nonmanifold.ply to %s\n",
-        figure.triangles.size(), dir.c_str());
+        figure.triangles.size(), argv[1]);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "chopper-make-samples: %s\n", e.what());
     return 1;
