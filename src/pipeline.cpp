@@ -275,13 +275,16 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   // A hollow part's cavity lies `wall` deep: the level set must hold distances that far in.
   rp.interior_band_mm = std::max(opt.interior_band_mm, opt.hollow_wall);
   const Resolution res = choose_resolution(model.box, vdbops::surface_area(model.mesh), rp);
-  // Two resolutions where the parts can be rebuilt from the triangles (closed, oriented input):
-  // the model-wide grid serves the search and needs no more than 400 voxels along the model;
-  // each part is rebuilt at the output voxel. Other inputs are clipped from one grid at the
-  // output voxel.
-  const bool part_grids = vdbops::PartLevelSets::signable(model.topology);
-  const double model_voxel =
-      part_grids ? std::max(res.voxel_size, model.box.max_side() / 400.0) : res.voxel_size;
+  // Two resolutions for models far larger than the printer whose parts can be rebuilt from the
+  // triangles (closed, oriented input): the model-wide grid serves the search and needs no more
+  // than 400 voxels along the model; each part is rebuilt at its own voxel. Everything else is
+  // clipped from one grid at the output voxel. (Rebuilt parts of small models with prism
+  // connectors can come out non-manifold next to a pocket: not understood yet, so the rebuild is
+  // used only where the single grid would be finer than the search needs.)
+  const double coarse_voxel = std::max(res.voxel_size, model.box.max_side() / 400.0);
+  const bool part_grids =
+      vdbops::PartLevelSets::signable(model.topology) && coarse_voxel > 1.25 * res.voxel_size;
+  const double model_voxel = part_grids ? coarse_voxel : res.voxel_size;
   report.voxel_size = res.voxel_size;
   report.model_voxel_size = model_voxel;
   report.part_grids = part_grids;

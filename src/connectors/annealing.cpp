@@ -1,6 +1,7 @@
 #include "annealing.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <unordered_map>
@@ -78,7 +79,7 @@ class State {
       term_[i] = component_term(p.component_area[i], 0, eps_);
       sum_terms_ += term_[i];
     }
-    find_neighbours();
+    set_up_cells();
   }
   double energy() const { return wi_ * interfering_ + sum_terms_; }
   bool present(int k) const { return present_[k]; }
@@ -93,15 +94,18 @@ class State {
     double d_cov = M_PI * rc * rc;
     for (int l : members_[g])
       if (l != k) d_cov -= overlap(s, p_.sites[l], rc);
-    int d_int = 0;
-    for (int l : neighbours_[k]) d_int += present_[l];
+    const int d_int = interfering_with(k);
+    const auto c = cell_of(s.position);
+    std::vector<int>& in_cell = chosen_cells_[cell_key(c[0], c[1], c[2])];
     if (present_[k]) {
       remove_from(members_[g], k);
+      remove_from(in_cell, k);
       remove_all(k);
       covered_[g] -= d_cov;
       interfering_ -= d_int;
     } else {
       members_[g].push_back(k);
+      in_cell.push_back(k);
       where_[k] = int(all_.size());
       all_.push_back(k);
       covered_[g] += d_cov;
@@ -119,40 +123,35 @@ class State {
     *it = v.back();
     v.pop_back();
   }
-  /// For each site, the sites it interferes with, found through a hash grid whose cells are as
-  /// wide as the farthest two interfering sites can be apart (a model with a hundred cuts has
-  /// thousands of sites; a toggle then looks at its neighbours, not at every chosen site).
-  void find_neighbours() {
-    const auto& sites = p_.sites;
-    neighbours_.assign(sites.size(), {});
+  /// Chosen sites are kept in a hash grid whose cells are as wide as two interfering sites can
+  /// be apart (a model with a hundred cuts has hundreds of thousands of sites and hundreds of
+  /// chosen ones): a toggle looks at the chosen sites in the 27 cells around it only.
+  void set_up_cells() {
     double reach = 1e-9;
-    for (const AnnealSite& x : sites) reach = std::max(reach, x.radius + vdbops::norm(x.b - x.a));
-    const double cell = 2 * reach;
-    auto key = [&](int i, int j, int k) {
-      return (uint64_t(uint32_t(i)) << 42) ^ (uint64_t(uint32_t(j) & 0x1fffff) << 21) ^
-             (uint64_t(uint32_t(k)) & 0x1fffff);
-    };
-    auto cell_of = [&](const Vec3& p, int c[3]) {
-      for (int a = 0; a < 3; ++a) c[a] = int(std::floor(p[a] / cell));
-    };
-    std::unordered_map<uint64_t, std::vector<int>> grid;
-    for (int k = 0; k < int(sites.size()); ++k) {
-      int c[3];
-      cell_of(sites[k].position, c);
-      grid[key(c[0], c[1], c[2])].push_back(k);
-    }
-    for (int k = 0; k < int(sites.size()); ++k) {
-      int c[3];
-      cell_of(sites[k].position, c);
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) {
-            const auto it = grid.find(key(c[0] + dx, c[1] + dy, c[2] + dz));
-            if (it == grid.end()) continue;
-            for (int l : it->second)
-              if (l != k && interfere(sites[k], sites[l])) neighbours_[k].push_back(l);
-          }
-    }
+    for (const AnnealSite& x : p_.sites)
+      reach = std::max(reach, x.radius + vdbops::norm(x.b - x.a));
+    cell_ = 2 * reach;
+  }
+  std::array<int, 3> cell_of(const Vec3& p) const {
+    return {int(std::floor(p.x / cell_)), int(std::floor(p.y / cell_)),
+            int(std::floor(p.z / cell_))};
+  }
+  static uint64_t cell_key(int i, int j, int k) {
+    return (uint64_t(uint32_t(i)) << 42) ^ (uint64_t(uint32_t(j) & 0x1fffff) << 21) ^
+           (uint64_t(uint32_t(k)) & 0x1fffff);
+  }
+  int interfering_with(int k) const {
+    const AnnealSite& s = p_.sites[k];
+    const auto c = cell_of(s.position);
+    int n = 0;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = chosen_cells_.find(cell_key(c[0] + dx, c[1] + dy, c[2] + dz));
+          if (it == chosen_cells_.end()) continue;
+          for (int l : it->second) n += l != k && interfere(s, p_.sites[l]);
+        }
+    return n;
   }
   void remove_all(int k) {
     const int i = where_[k];
@@ -168,7 +167,8 @@ class State {
   std::vector<int> where_, all_;
   std::vector<double> covered_, term_;
   std::vector<std::vector<int>> members_;
-  std::vector<std::vector<int>> neighbours_;  // per site: the sites it interferes with
+  double cell_ = 1;
+  std::unordered_map<uint64_t, std::vector<int>> chosen_cells_;  // cell → chosen sites in it
   double sum_terms_ = 0;
   int interfering_ = 0;
 };
