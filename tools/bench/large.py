@@ -2,7 +2,7 @@
 """Large models (issue 8): the two target runs and the scaling study, through the real chopper-vdb.
 
     python3 tools/bench/large.py [--exe build/chopper-vdb] [--models ../shared/models]
-                                 [--only targets|triangles|size] [--plot large_scaling.png]
+                                 [--only targets|triangles|size|scaling] [--plot large_scaling.png]
 
 targets    igea_subdiv_1075k at 1,000 mm and bunny_rangescans_merged at 600 mm, printer
            250 x 210 x 210 (targets: under 180 s end to end, igea under 6 GB and fewer parts
@@ -11,6 +11,7 @@ triangles  the generated sculpture (chopper-make-samples --sculpture) meshed at 
            (17k -> 1.07M triangles), always 750 mm tall on a 150 mm printer: cost against input size
 size       the 67k-triangle sculpture at 2x, 4x, 6x, 8x a 150 mm printer: cost against part count
            (the cost per part should stay near flat)
+scaling    triangles and size (the plot needs both)
 
 Prints markdown tables (stage seconds from report.json, wall time and peak RSS from GNU time) and,
 when gnuplot is installed, a PNG plot of the two studies.
@@ -108,7 +109,7 @@ def main():
     ap.add_argument("--exe", default=os.path.join(root, "build", "chopper-vdb"))
     ap.add_argument("--make-samples", default=os.path.join(root, "build", "chopper-make-samples"))
     ap.add_argument("--models", default=os.path.join(root, "..", "shared", "models"))
-    ap.add_argument("--only", choices=["targets", "triangles", "size"])
+    ap.add_argument("--only", choices=["targets", "triangles", "size", "scaling"])
     ap.add_argument("--plot", default="large_scaling.png")
     args = ap.parse_args()
     tri_rows, size_rows = [], []
@@ -123,22 +124,22 @@ def main():
                     continue
                 rows.append(run(args.exe, path, size, "250x210x210", tmp))
             table("Targets: printer 250 x 210 x 210 mm", rows)
-        if args.only in (None, "triangles", "size"):
+        if args.only in (None, "triangles", "size", "scaling"):
             meshes = {}
             for h in ([4, 2, 1, 0.5] if args.only != "size" else [2]):
                 p = os.path.join(tmp, f"sculpture_{h}mm.stl")
                 subprocess.run([args.make_samples, "--sculpture", str(h), p], check=True,
                                capture_output=True)
                 meshes[h] = p
-            if args.only in (None, "triangles"):
+            if args.only in (None, "triangles", "scaling"):
                 tri_rows = [run(args.exe, meshes[h], 750, "150x150x150", tmp) for h in [4, 2, 1, 0.5]]
                 table("Input size: sculpture 750 mm on a 150 mm printer", tri_rows)
-            if args.only in (None, "size"):
+            if args.only in (None, "size", "scaling"):
                 size_rows = [run(args.exe, meshes[2], 150 * k, "150x150x150", tmp)
                              for k in [2, 4, 6, 8]]
                 table("Model size / printer size: the 67k-triangle sculpture, 150 mm printer",
                       size_rows)
-    if tri_rows or size_rows:
+    if any(r["ok"] for r in tri_rows) and any(r["ok"] for r in size_rows):
         plot(tri_rows, size_rows, args.plot)
 
 
