@@ -299,7 +299,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   }
   report.hollow_wall_mm = opt.hollow_wall;
 
-  // A hollow part's cavity lies `wall` deep: its grid holds distances that far in, and more.
+  // Each part's grid holds distances 3 voxels beyond a hollow part's wall.
   const double part_interior_band = std::max(
       opt.interior_band_mm, opt.hollow_wall > 0 ? opt.hollow_wall + 3 * res.voxel_size : 0);
   vdbops::SdfGrid sdf;
@@ -606,16 +606,14 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       if (opt.hollow_wall > 0)
         shell = hollow_spec(opt.hollow_wall, opt.labels ? opt.label_depth : 0, leaf,
                             plan.connectors, spec);
-      // Small parts get a finer voxel: 150 across, as a printer-sized part has.
-      f.voxel = res.voxel_size;
-      if (opt.voxel_size <= 0) {
-        const vdbops::Box3 cell = part_level_sets ? part_level_sets->cell_box(leaf.bounds)
-                                                  : vdbops::Box3();
+      f.voxel = part_level_sets ? res.voxel_size : sdf.voxel_size();
+      if (part_level_sets && opt.voxel_size <= 0) {
+        // Small parts get a finer voxel: 150 across, as a printer-sized part has.
+        const vdbops::Box3 cell = part_level_sets->cell_box(leaf.bounds);
         if (!cell.empty()) f.voxel = std::max(0.3, std::min(f.voxel, cell.max_side() / 150));
       }
       const vdbops::SdfGrid near =
           part_level_sets ? part_level_sets->around(leaf.bounds, f.voxel, part_interior_band) : sdf;
-      if (!part_level_sets) f.voxel = sdf.voxel_size();
       RemeshedPart r =
           remesh_part(near, leaf.bounds, shell ? &*shell : nullptr, edits, opt.adaptivity);
       f.mesh = std::move(r.mesh);
