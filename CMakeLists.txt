@@ -21,7 +21,7 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(CHOPPER_SANITIZE)
-  add_compile_options(-fsanitize=${CHOPPER_SANITIZE} -fno-omit-frame-pointer -g)
+  add_compile_options(-fsanitize=${CHOPPER_SANITIZE} -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${CHOPPER_SANITIZE})
 endif()
 
