@@ -278,12 +278,11 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   // Two resolutions for models far larger than the printer whose parts can be rebuilt from the
   // triangles (closed, oriented input): the model-wide grid serves the search and needs no more
   // than 400 voxels along the model; each part is rebuilt at its own voxel. Everything else is
-  // clipped from one grid at the output voxel. (Rebuilt parts of small models with prism
-  // connectors can come out non-manifold next to a pocket: not understood yet, so the rebuild is
-  // used only where the single grid would be finer than the search needs.)
+  // clipped from one grid at the output voxel (where that grid is no finer than the search
+  // needs, it is the cheaper path: no second pass over the triangles per part).
   const double coarse_voxel = std::max(res.voxel_size, model.box.max_side() / 400.0);
   const bool part_grids =
-      vdbops::PartLevelSets::signable(model.topology) && coarse_voxel > 1.25 * res.voxel_size;
+      vdbops::PartLevelSets::signable(model.topology) && coarse_voxel > res.voxel_size;
   const double model_voxel = part_grids ? coarse_voxel : res.voxel_size;
   report.voxel_size = res.voxel_size;
   report.model_voxel_size = model_voxel;

@@ -71,15 +71,19 @@ size_t snap_to_planes(TriangleMesh& mesh, const SdfGrid& model, const std::vecto
   openvdb::tools::GridSampler<FloatGrid, openvdb::tools::BoxSampler> phi(grid);
   const std::vector<Vec3> original = mesh.vertices;
   std::vector<char> snapped(mesh.vertices.size(), 0);
+  // A marching-cubes vertex lies on a lattice edge with one end inside every half-space.
+  const double rim_overshoot = 1.001 * model.voxel_size();
   for (size_t i = 0; i < mesh.vertices.size(); ++i) {
     Vec3& v = mesh.vertices[i];
     // On the model's surface only vertices beyond a cut move (marching cubes can put a rim vertex
     // up to a voxel outside, where the surface grazes the plane; it would stand proud of the
-    // face, e.g. lift a part off the bed); inside, every vertex near a cut face.
+    // face, e.g. lift a part off the bed); inside, every vertex near a cut face. Anything farther
+    // beyond is a connector grown out of the face (a peg), whose shape is its own; there the
+    // model grid may not even reach (a part rebuilt around its cell).
     const bool surface = phi.wsSample(openvdb::Vec3d(v.x, v.y, v.z)) > -tolerance;
     for (const HalfSpace& hs : keep) {
-      const double f = hs.plane.signed_distance(v);
-      if (surface ? hs.distance(v) > 0 : std::abs(f) < tolerance) {
+      const double f = hs.plane.signed_distance(v), beyond = hs.distance(v);
+      if (surface ? beyond > 0 && beyond <= rim_overshoot : std::abs(f) < tolerance) {
         v -= hs.plane.normal * f;
         snapped[i] = 1;
       }

@@ -16,7 +16,7 @@ SdfGrid clip_by_planes(const SdfGrid& model, const std::vector<HalfSpace>& keep)
 
 /// Move every vertex that lies on a cut face (within @p tolerance of a plane and at least
 /// @p tolerance inside the model) exactly onto that plane, so mating faces are coplanar, and every
-/// vertex beyond a plane back onto it.
+/// surface vertex up to a voxel beyond a plane back onto it.
 /// @return the number of vertices moved
 size_t snap_to_planes(TriangleMesh& mesh, const SdfGrid& model,
                       const std::vector<HalfSpace>& keep, double tolerance);

@@ -219,6 +219,15 @@ TEST_CASE("kit: --cut fixes planes the search continues from, --max-parts limits
   CHECK(cuts[1]["fixed"] == false);
   CHECK(fixed.report["guidance"]["fixed_cuts"] == 1);
   for (const auto& p : fixed.report["parts"]) CHECK(p["fits_printer"] == true);
+  // Parts rebuilt at their own voxel (the model grid at 0.425 mm, part 1 at 0.33 mm): the pegs
+  // standing beyond x = 60, where that grid does not reach, were once flattened onto the face
+  // (non-manifold part, internal error).
+  const Chopped rebuilt = chop(dir, "rebuilt", "--cut 2,0,0,120 --voxel-size 0.33");
+  INFO(rebuilt.run.output);
+  REQUIRE(rebuilt.run.exit_code == 0);
+  CHECK(rebuilt.report["level_set"]["part_grids"] == "per part, from the triangles");
+  CHECK(rebuilt.report["connectors"]["type"] == "prism");
+  CHECK(rebuilt.report["connectors"]["pegs_volume_mm3"].get<double>() > 0);
 
   const Chopped miss = chop(dir, "miss", "--cut 1,0,0,500");
   CHECK(miss.run.exit_code == 2);
