@@ -1,5 +1,6 @@
 #include "connector_feasibility.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "grid_components.h"
@@ -64,15 +65,29 @@ ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part&
       ok = phi_axis[4 * d + k] <= -r && bound(axis[4 * d + k]) <= -r;
     feasible[deep[d]] = ok;
   }
-  // 4-connected components, each with its feasible sites (grid mm, for the hull).
+  // 4-connected components, each with its feasible sites (grid mm, for the hull). The hull of
+  // a raster's points is the hull of each row's two extremes: at most 2 points a row.
   std::vector<int> cls(inside.size());
   for (size_t c = 0; c < inside.size(); ++c) cls[c] = inside[c] ? 0 : -1;
   std::vector<std::vector<std::array<double, 2>>> comp_sites;
+  std::vector<int> row_lo(nv, nu), row_hi(nv, -1);
   for (const std::vector<int>& comp : grid_components(nu, nv, cls)) {
     ++out.components;
     comp_sites.emplace_back();
-    for (int c : comp)
-      if (feasible[c]) comp_sites.back().push_back({(c % nu) * h, (c / nu) * h});
+    std::vector<int> rows;
+    for (int c : comp) {
+      if (!feasible[c]) continue;
+      const int i = c % nu, j = c / nu;
+      if (row_hi[j] < 0) rows.push_back(j);
+      row_lo[j] = std::min(row_lo[j], i);
+      row_hi[j] = std::max(row_hi[j], i);
+    }
+    for (int j : rows) {
+      comp_sites.back().push_back({row_lo[j] * h, j * h});
+      if (row_hi[j] != row_lo[j]) comp_sites.back().push_back({row_hi[j] * h, j * h});
+      row_lo[j] = nu;
+      row_hi[j] = -1;
+    }
     out.component_areas.push_back(double(comp.size()) * h * h);
   }
   // Centroid and spread of the cross-section, for the symmetry term.
