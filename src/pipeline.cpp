@@ -561,6 +561,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   // Every cut face gets "this-partner" debossed.
   std::vector<PartLabel> labels;
   if (opt.labels) {
+    StageTimer t(report, progress, "labels");
     LabelSettings ls;
     ls.depth = opt.label_depth;
     labels = place_labels(search_grid, samples, found.best, plan.connectors, spec, number, ls,

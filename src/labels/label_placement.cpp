@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <tbb/parallel_for.h>
+
 #include "src/search/obb.h"
 
 namespace chopper {
@@ -34,12 +36,15 @@ std::vector<PartLabel> place_labels(const vdbops::SdfGrid& solid,
                                     const std::vector<Connector>& connectors,
                                     const ConnectorSpec& spec, const std::map<int, int>& number,
                                     const LabelSettings& set, std::vector<std::string>* skipped) {
-  std::vector<PartLabel> labels;
   const double h = solid.voxel_size();
   const double pixel = std::min(h, 1.0);
-  for (const auto& leaf_ptr : tree.leaves) {
-    const Part& leaf = *leaf_ptr;
-    if (!number.count(leaf.id)) continue;
+  // Leaves are independent: placed in parallel, collected in leaf order.
+  std::vector<std::vector<PartLabel>> per_leaf(tree.leaves.size());
+  std::vector<std::vector<std::string>> skipped_per_leaf(tree.leaves.size());
+  tbb::parallel_for(size_t(0), tree.leaves.size(), [&](size_t li) {
+    const Part& leaf = *tree.leaves[li];
+    if (!number.count(leaf.id)) return;
+    std::vector<PartLabel>& labels = per_leaf[li];
     for (const auto& hs : leaf.bounds) {
       const int cut = tree.cut_index(hs.plane);
       const Vec3 out = hs.outward();
@@ -63,6 +68,9 @@ std::vector<PartLabel> place_labels(const vdbops::SdfGrid& solid,
         for (int i = 0; i < nu; ++i)
           pts[size_t(j) * nu + i] = origin + right * (i * pixel) + up * (j * pixel);
       const std::vector<double> phi = solid.sample(pts);
+      std::vector<const Connector*> on_face;
+      for (const Connector& k : connectors)
+        if (hs.plane == tree.cuts[k.cut].plane) on_face.push_back(&k);
       // Room at each face point: to the model's surface, the part's other cuts, the pockets.
       double best = 0;
       size_t best_at = 0;
@@ -71,9 +79,8 @@ std::vector<PartLabel> place_labels(const vdbops::SdfGrid& solid,
         for (const auto& b : leaf.bounds)
           if (b.plane != hs.plane) room = std::min(room, -b.distance(pts[c]));
         if (room <= best) continue;
-        for (const Connector& k : connectors)
-          if (hs.plane == tree.cuts[k.cut].plane)
-            room = std::min(room, vdbops::norm(k.position - pts[c]) - spec.footprint(k.radius));
+        for (const Connector* k : on_face)
+          room = std::min(room, vdbops::norm(k->position - pts[c]) - spec.footprint(k->radius));
         if (room > best) {
           best = room;
           best_at = c;
@@ -93,9 +100,8 @@ std::vector<PartLabel> place_labels(const vdbops::SdfGrid& solid,
       };
       while (height >= set.min_height && half_diagonal(height) + margin > best) height -= 0.5;
       if (height < set.min_height || phi.empty()) {
-        if (skipped)
-          skipped->push_back("part " + std::to_string(number.at(leaf.id)) + ", cut " +
-                             std::to_string(cut) + ": no room for a label on this face");
+        skipped_per_leaf[li].push_back("part " + std::to_string(number.at(leaf.id)) + ", cut " +
+                                       std::to_string(cut) + ": no room for a label on this face");
         continue;
       }
       PartLabel l;
@@ -112,6 +118,12 @@ std::vector<PartLabel> place_labels(const vdbops::SdfGrid& solid,
       l.at.emboss = set.emboss;
       labels.push_back(l);
     }
+  });
+  std::vector<PartLabel> labels;
+  for (size_t li = 0; li < per_leaf.size(); ++li) {
+    labels.insert(labels.end(), per_leaf[li].begin(), per_leaf[li].end());
+    if (skipped)
+      skipped->insert(skipped->end(), skipped_per_leaf[li].begin(), skipped_per_leaf[li].end());
   }
   return labels;
 }
