@@ -10,7 +10,8 @@ namespace chopper {
 using vdbops::Vec3;
 
 Frame frame_on_normal(const Vec3& n) {
-  const Vec3 a = std::abs(n.x) < 0.6 ? Vec3(1, 0, 0) : (std::abs(n.y) < 0.6 ? Vec3(0, 1, 0) : Vec3(0, 0, 1));
+  const Vec3 a =
+      std::abs(n.x) < 0.6 ? Vec3(1, 0, 0) : (std::abs(n.y) < 0.6 ? Vec3(0, 1, 0) : Vec3(0, 0, 1));
   const Vec3 u = vdbops::normalized(vdbops::cross(n, a));
   return Frame{{n, u, vdbops::cross(n, u)}};
 }
@@ -36,13 +37,44 @@ namespace {
 
 using P2 = std::array<double, 2>;
 
+double cross(const P2& o, const P2& a, const P2& b) {
+  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+
+/// Drops the points strictly inside the octagon of the extremes along x, y, x + y and x − y
+/// (Akl–Toussaint): none of them is a hull vertex, and they are most of a compact cloud.
+void drop_interior(std::vector<P2>& p) {
+  if (p.size() < 64) return;
+  // Extremes in counter-clockwise order of direction: min y, max x − y, max x, max x + y, ...
+  const double dir[8][2] = {{0, -1}, {1, -1}, {1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}};
+  std::array<P2, 8> ext;
+  for (int d = 0; d < 8; ++d) {
+    double best = -1e300;
+    for (const P2& q : p) {
+      const double t = dir[d][0] * q[0] + dir[d][1] * q[1];
+      if (t > best) {
+        best = t;
+        ext[d] = q;
+      }
+    }
+  }
+  std::vector<P2> oct;
+  for (const P2& e : ext)
+    if (oct.empty() || (e != oct.back() && e != oct.front())) oct.push_back(e);
+  if (oct.size() < 3) return;
+  auto strictly_inside = [&](const P2& q) {
+    for (size_t i = 0; i < oct.size(); ++i)
+      if (!(cross(oct[i], oct[(i + 1) % oct.size()], q) > 0)) return false;
+    return true;
+  };
+  p.erase(std::remove_if(p.begin(), p.end(), strictly_inside), p.end());
+}
+
 std::vector<P2> hull(std::vector<P2> p) {
+  drop_interior(p);
   std::sort(p.begin(), p.end());
   p.erase(std::unique(p.begin(), p.end()), p.end());
   if (p.size() < 3) return p;
-  auto cross = [](const P2& o, const P2& a, const P2& b) {
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-  };
   std::vector<P2> h(2 * p.size());
   size_t k = 0;
   for (size_t i = 0; i < p.size(); ++i) {
@@ -104,8 +136,8 @@ void convex_hull_2d(std::vector<std::array<double, 2>> pts, double& area, double
 }
 
 OrientedBox minimum_obb(const std::vector<vdbops::Vec3f>& points,
-                        const std::vector<uint32_t>& subset,
-                        const std::vector<uint32_t>& boundary, size_t max_points) {
+                        const std::vector<uint32_t>& subset, const std::vector<uint32_t>& boundary,
+                        size_t max_points) {
   std::vector<uint32_t> sample;
   const size_t stride = std::max<size_t>(1, subset.size() / max_points);
   for (size_t i = 0; i < subset.size(); i += stride) sample.push_back(subset[i]);

@@ -57,6 +57,34 @@ TEST_CASE("search: minimum OBB of a rotated box", "[search]") {
   CHECK(e[2] == Approx(100).margin(0.5));
 }
 
+TEST_CASE("search: convex hull of a cloud keeps every hull vertex", "[search]") {
+  // 720 points on a circle among 20,000 inside it (the interior filter must drop only the
+  // latter): the hull is the regular 720-gon.
+  const int n = 720;
+  const double r = 50;
+  std::vector<std::array<double, 2>> pts;
+  for (int k = 0; k < n; ++k)
+    pts.push_back({r * std::cos(2 * M_PI * k / n), r * std::sin(2 * M_PI * k / n)});
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  while (pts.size() < 20000 + size_t(n)) {
+    const double x = u(rng), y = u(rng);
+    if (x * x + y * y < 0.98) pts.push_back({r * x, r * y});
+  }
+  std::shuffle(pts.begin(), pts.end(), rng);
+  double area = 0, perimeter = 0;
+  convex_hull_2d(pts, area, perimeter);
+  CHECK(area == Approx(0.5 * n * r * r * std::sin(2 * M_PI / n)).epsilon(1e-12));
+  CHECK(perimeter == Approx(2 * n * r * std::sin(M_PI / n)).epsilon(1e-12));
+  // A raster square with collinear edge points: the hull is the square.
+  pts.clear();
+  for (int i = 0; i <= 40; ++i)
+    for (int j = 0; j <= 40; ++j) pts.push_back({i * 0.5, j * 0.5});
+  convex_hull_2d(pts, area, perimeter);
+  CHECK(area == Approx(400));
+  CHECK(perimeter == Approx(80));
+}
+
 TEST_CASE("search: a box twice the printer is cut once, in the middle", "[search]") {
   Fixture f(test::box_mesh({0, 0, 0}, {180, 60, 60}), 2.0, "100x100x100");
   CHECK(f.ctx->theta0 == 2);
