@@ -27,7 +27,7 @@ struct RunOptions {
   double max_memory_bytes = 0;  ///< 0 = half the physical memory
   double max_file_bytes = 4.0 * (1ULL << 30);
   double interior_band_mm = 0;  ///< mm of true distance inside (0 = 3 voxels)
-  double adaptivity = 0;
+  double adaptivity = 0.001;  ///< remesh: flat cut faces merge (normals within 2.6°)
   bool rotate = true;           ///< parts may be turned to fit the printer
   bool overwrite = false;
   int threads = 0;

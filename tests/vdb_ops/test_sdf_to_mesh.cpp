@@ -30,6 +30,22 @@ TEST_CASE("sdf_to_mesh: adaptivity reduces the triangle count on flat faces", "[
   CHECK(adaptive < uniform / 2);
 }
 
+TEST_CASE("sdf_to_mesh: the default adaptivity (0.001) merges flat faces, keeps curved volume",
+          "[vdb_ops]") {
+  MeshToSdfParams p;
+  p.voxel_size = 0.5;
+  const SdfGrid box = mesh_to_sdf(test::box_mesh({0, 0, 0}, {20, 20, 20}), p);
+  const TriangleMesh flat = sdf_to_mesh(box, {0.001});
+  CHECK(flat.triangles.size() < sdf_to_mesh(box, {0.0}).triangles.size() / 4);
+  CHECK(analyze_topology(flat).closed_manifold_oriented());
+  const SdfGrid torus = mesh_to_sdf(test::torus_mesh(20, 8), p);
+  const TriangleMesh uniform = sdf_to_mesh(torus, {0.0}), merged = sdf_to_mesh(torus, {0.001});
+  const MeshTopology t = analyze_topology(merged);
+  CHECK(t.closed_manifold_oriented());
+  CHECK(merged.triangles.size() < uniform.triangles.size());
+  CHECK(t.signed_volume == Approx(analyze_topology(uniform).signed_volume).epsilon(0.001));
+}
+
 TEST_CASE("sdf_to_mesh: empty grid gives an empty mesh", "[vdb_ops]") {
   CHECK(sdf_to_mesh(SdfGrid{}).triangles.empty());
 }

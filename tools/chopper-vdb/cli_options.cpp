@@ -115,8 +115,9 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
        "printer side / 150)))")
     ("interior-band", po::value(&opt.interior_band_mm)->default_value(0.0),
        "mm of true distance kept inside the surface (0 = 3 voxels)")
-    ("adaptivity", po::value(&opt.adaptivity)->default_value(0.0),
-       "remesh adaptivity 0..1 (0 = uniform, more = fewer triangles on flat areas)")
+    ("adaptivity", po::value(&opt.adaptivity)->default_value(0.001),
+       "remesh adaptivity 0..1 (0 = uniform voxels; the default merges flat cut faces and "
+       "nearly flat surface; more = fewer triangles, less detail)")
     ("no-rotate", po::bool_switch(&no_rotate), "parts must fit the printer in model orientation")
     ("max-memory", po::value(&max_memory), "memory budget for the level set, e.g. 8G (default: half the RAM)")
     ("max-file-size", po::value(&max_file), "refuse input files larger than this (default 4G)")
