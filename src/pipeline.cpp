@@ -91,6 +91,21 @@ TreeTerms tree_terms(const BspTree& t, const SearchContext& ctx) {
   return r;
 }
 
+/// The mesh as the files store it, in single precision (STL, 3MF), with its topology. Marching
+/// cubes can leave micron slivers, and rounding (after a rotation, too) can flatten one into a
+/// zero-area face: those are collapsed when that keeps the mesh closed.
+vdbops::MeshTopology settle_to_float(vdbops::TriangleMesh& mesh) {
+  for (vdbops::Vec3& v : mesh.vertices) v = vdbops::Vec3(float(v.x), float(v.y), float(v.z));
+  vdbops::MeshTopology topo = vdbops::analyze_topology(mesh);
+  if (topo.degenerate_faces == 0) return topo;
+  const double diag = vdbops::bounds(mesh).diagonal();
+  vdbops::TriangleMesh fixed = vdbops::remove_degenerate_faces(mesh, 1e-12 * diag * diag);
+  const vdbops::MeshTopology t = vdbops::analyze_topology(fixed);
+  if (!t.closed_manifold_oriented()) return topo;
+  mesh = std::move(fixed);
+  return t;
+}
+
 struct RemeshedPart {
   vdbops::TriangleMesh mesh;
   vdbops::MeshTopology topo;  ///< of mesh
@@ -118,17 +133,7 @@ RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops:
     mesh = vdbops::collapse_short_edges(mesh, 1e-4 * h);
   RemeshedPart out{std::move(mesh), {}, hollowed};
   if (out.mesh.triangles.empty()) return out;  // a sliver below the output resolution
-  out.topo = vdbops::analyze_topology(out.mesh);
-  // Marching cubes can leave micron slivers: collapse them when that keeps the mesh closed.
-  if (out.topo.degenerate_faces > 0) {
-    const double diag = vdbops::bounds(out.mesh).diagonal();
-    vdbops::TriangleMesh fixed = vdbops::remove_degenerate_faces(out.mesh, 1e-12 * diag * diag);
-    const vdbops::MeshTopology t = vdbops::analyze_topology(fixed);
-    if (t.closed_manifold_oriented() && t.degenerate_faces == 0) {
-      out.mesh = std::move(fixed);
-      out.topo = t;
-    }
-  }
+  out.topo = settle_to_float(out.mesh);
   return out;
 }
 
@@ -136,15 +141,16 @@ RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops:
 /// face, and a solid cylinder (the connector's footprint and reach plus the wall) around each
 /// of its connectors.
 vdbops::HollowSpec hollow_spec(double wall, double label_depth, const Part& leaf,
-                               const std::vector<Connector>& connectors, const ConnectorSpec& spec) {
+                               const std::vector<Connector>& connectors,
+                               const ConnectorSpec& spec) {
   vdbops::HollowSpec h;
   h.wall = wall;
   h.cap = wall + label_depth;
   h.faces = leaf.bounds;
   for (const Connector& c : connectors)
     if (c.parts[0] == leaf.id || c.parts[1] == leaf.id)
-      h.keep.push_back({c.position, c.axis, spec.footprint(c.radius) + wall,
-                        spec.reach(c.radius) + wall});
+      h.keep.push_back(
+          {c.position, c.axis, spec.footprint(c.radius) + wall, spec.reach(c.radius) + wall});
   return h;
 }
 
@@ -314,7 +320,8 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     vdbops::MeshToSdfStats stats;
     sdf = vdbops::mesh_to_sdf(model.mesh, mp, &stats);
     report.sdf_method = stats.method;
-    if (part_grids && !sdf.empty()) part_level_sets = vdbops::PartLevelSets::create(model.mesh, sdf);
+    if (part_grids && !sdf.empty())
+      part_level_sets = vdbops::PartLevelSets::create(model.mesh, sdf);
   }
   if (sdf.empty())
     throw InputError(opt.input + ": the model encloses no volume at voxel size " +
@@ -627,6 +634,8 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       f.place = place_for_print(f.mesh, leaf.bounds, areas, opt.printer, opt.rotate,
                                 &leaf.obb.frame.axis);
       f.printable = transformed(f.mesh, f.place);
+      const vdbops::MeshTopology placed = settle_to_float(f.printable);
+      if (!placed.closed_manifold_oriented()) f.topo = placed;  // reported below
     });
     for (size_t k = 0; k < leaves.size(); ++k) {
       const Part& leaf = *leaves[k];

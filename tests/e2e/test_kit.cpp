@@ -327,7 +327,8 @@ TEST_CASE("kit: --hollow makes closed shells, solid at the cuts and around every
     CHECK(p["closed_manifold"] == true);
     kept += p["volume_mm3"].get<double>();
     removed += p["hollowed_mm3"].get<double>();
-    assembled[p["id"]] = chopper::read_mesh(dir / ("o/" + p["assembled_file"].get<std::string>())).mesh;
+    assembled[p["id"]] =
+        chopper::read_mesh(dir / ("o/" + p["assembled_file"].get<std::string>())).mesh;
     CHECK(vdbops::analyze_topology(assembled[p["id"]]).shells >= 2);  // outside and cavity
   }
   const auto& conn = r["connectors"];
@@ -342,7 +343,8 @@ TEST_CASE("kit: --hollow makes closed shells, solid at the cuts and around every
       const vdbops::Vec3 axis(k["axis"][0], k["axis"][1], k["axis"][2]);
       const vdbops::Vec3 u = vdbops::normalized(vdbops::cross(axis, {0.3, 0.5, 0.8}));
       const vdbops::Vec3 v = vdbops::cross(axis, u);
-      const double ring = k["radius_mm"].get<double>() + 1.3 * k["clearance_mm"].get<double>() + 0.6;
+      const double ring =
+          k["radius_mm"].get<double>() + 1.3 * k["clearance_mm"].get<double>() + 0.6;
       for (int side = 0; side < 2; ++side) {
         const vdbops::WindingNumber w(assembled.at(k["parts"][side].get<int>()));
         // At the pocket's depth: past the cap under the face, solid only by the kept cylinder.
@@ -381,14 +383,52 @@ TEST_CASE("kit: batch runs a list or a folder, one folder each, failures reporte
   CHECK_THAT(rows[1], Catch::Contains("bar.stl") && Catch::Contains("\t0\t2\t"));
   CHECK_THAT(rows[3], Catch::Contains("\t2\t0\t") && Catch::Contains("bad.stl:"));
   // A folder: every model in it.
-  const auto f = test::run_chopper("batch " + (dir / "in") + " -p 100x100x100 -q --labels none -o " +
-                                   (dir / "out2"));
+  const auto f = test::run_chopper("batch " + (dir / "in") +
+                                   " -p 100x100x100 -q --labels none -o " + (dir / "out2"));
   CHECK(f.exit_code == 0);
   CHECK(fs::exists(dir / "out2/bar/report.json"));
   CHECK(fs::exists(dir / "out2/cube/report.json"));
   std::ofstream(dir / "empty.txt") << "# nothing\n";
-  const auto e = test::run_chopper("batch " + (dir / "empty.txt") + " -p 100x100x100 -o " +
-                                   (dir / "out3"));
+  const auto e =
+      test::run_chopper("batch " + (dir / "empty.txt") + " -p 100x100x100 -o " + (dir / "out3"));
   CHECK(e.exit_code == 2);
   CHECK_THAT(e.output, Catch::Contains("empty.txt: names no model"));
+}
+
+TEST_CASE("kit: a sculpture five times the printer: closed parts that fit, each on its own grid",
+          "[e2e]") {
+  test::TempDir dir;
+  // The 328 mm sample on a 66 mm printer, coarse settings to stay within the CI budget; the
+  // model grid is at 328/400 = 0.82 mm, every part is rebuilt from the triangles at 0.6 mm.
+  const std::string sample = std::string(CHOPPER_SOURCE_DIR) + "/samples/sculpture.stl";
+  const auto r = test::run_chopper(sample + " -p 66x66x66 -q -o " + (dir / "o") +
+                                   " --beam-width 1 --plane-spacing 8 --voxel-size 0.6");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto report = read_json(dir / "o/report.json");
+  CHECK(report["level_set"]["part_grids"] == "per part, from the triangles");
+  const auto& parts = report["parts"];
+  const size_t cells = report["search"]["occupied_grid_cells"];
+  INFO(parts.size() << " parts, " << cells << " occupied printer cells");
+  CHECK(parts.size() >= 15);
+  CHECK(parts.size() <= cells + cells / 2);
+  double total = 0;
+  for (const auto& p : parts) {
+    CHECK(p["fits_printer"] == true);
+    CHECK(p["voxel_size_mm"].get<double>() <= 0.6 + 1e-9);
+    const auto mesh = chopper::read_mesh(dir / ("o/" + p["file"].get<std::string>())).mesh;
+    const auto topo = vdbops::analyze_topology(mesh);
+    CHECK(topo.closed_manifold_oriented());
+    const vdbops::Box3 b = vdbops::bounds(mesh);
+    CHECK(b.hi.x <= 66 + 1e-3);
+    CHECK(b.hi.y <= 66 + 1e-3);
+    CHECK(b.hi.z <= 66 + 1e-3);
+    total += topo.signed_volume;
+  }
+  // Volume: the rebuilt parts add up to the model-wide measure, connectors accounted.
+  const auto& conn = report["connectors"];
+  CHECK(total ==
+        Approx(report["level_set"]["volume_mm3"].get<double>() +
+               conn["pegs_volume_mm3"].get<double>() - conn["pockets_volume_mm3"].get<double>())
+            .epsilon(0.01));
 }
