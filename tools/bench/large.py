@@ -18,7 +18,7 @@ when gnuplot is installed, a PNG plot of the two studies.
 """
 import argparse, json, os, shutil, subprocess, sys, tempfile
 
-STAGES = ["level set", "search grid", "search", "connectors", "parts", "3mf"]
+STAGES = ["level set", "search grid", "search", "connectors", "labels", "parts", "3mf"]
 
 
 def longest_side(exe, path):
