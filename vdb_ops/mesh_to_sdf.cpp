@@ -6,10 +6,10 @@
 #include <unordered_set>
 
 #include <openvdb/tools/Composite.h>
-#include <openvdb/tools/LevelSetRebuild.h>
 #include <openvdb/tools/MeshToVolume.h>
 #include <openvdb/tools/Prune.h>
 #include <openvdb/tools/SignedFloodFill.h>
+#include <openvdb/tools/VolumeToMesh.h>
 #include <tbb/parallel_for.h>
 
 #include "detail/openvdb_grid.h"
@@ -40,7 +40,9 @@ IndexSpaceMesh to_index_space(const TriangleMesh& mesh, const openvdb::math::Tra
   return out;
 }
 
-bool inside(double w) { return std::abs(w) >= 0.5; }
+bool inside(double w) {
+  return std::abs(w) >= 0.5;
+}
 
 using LeafT = FloatGrid::TreeType::LeafNodeType;
 
@@ -58,9 +60,18 @@ class WindingSigner {
   /// @param open_points  world points along the mesh's open edges
   /// @param enclosed     level set of what the mesh encloses by flood fill (same transform);
   ///                     points it calls inside need no query
+  /// @param mesh_box     index box of the mesh's vertices: nothing beyond it is inside. The cap
+  ///                     w = 0.5 of a large hole bulges out of the model (a scanned statue's
+  ///                     open base would grow a dome); this cuts it flat at the box instead.
   WindingSigner(FloatGrid& grid, const WindingNumber& wn, const MeshToSdfParams& params,
-                const std::vector<Vec3>& open_points, const FloatGrid& enclosed)
-      : grid_(grid), wn_(wn), params_(params), bg_(grid.background()), enclosed_(enclosed) {
+                const std::vector<Vec3>& open_points, const FloatGrid& enclosed,
+                const openvdb::CoordBBox& mesh_box)
+      : grid_(grid),
+        wn_(wn),
+        params_(params),
+        bg_(grid.background()),
+        enclosed_(enclosed),
+        mesh_box_(mesh_box) {
     for (const Vec3& p : open_points) {
       const Coord c = grid.transform().worldToIndexCellCentered(openvdb::Vec3d(p.x, p.y, p.z));
       const Coord leaf = c & ~7;
@@ -91,11 +102,15 @@ class WindingSigner {
     classify_blocks();
     if (params_.progress) params_.progress(0.85);
     grow_until_consistent();
+    // Every sign change is now inside or between leaves; volumeToMesh meshes only those at an
+    // active voxel, so a flood-filled one next to another would leave a hole.
+    for (auto it = grid_.tree().beginLeaf(); it; ++it) it->setValuesOn();
     return queries_;
   }
 
  private:
   double w_at(const Coord& c) const {
+    if (!mesh_box_.isInside(c)) return 0.0;
     if (enclosed_.tree().getValue(c) < 0) return 1.0;
     const openvdb::Vec3d p = grid_.transform().indexToWorld(c);
     return std::abs(wn_(Vec3(p.x(), p.y(), p.z())));
@@ -143,14 +158,15 @@ class WindingSigner {
         const Coord o = leaf.origin();
         for (int a = 0; a < 5; ++a)
           for (int b = 0; b < 5; ++b)
-            for (int c = 0; c < 5; ++c)
-              sub[a][b][c] = float(w_at(o + Coord(2 * a, 2 * b, 2 * c)));
+            for (int c = 0; c < 5; ++c) sub[a][b][c] = float(w_at(o + Coord(2 * a, 2 * b, 2 * c)));
         q += 125;
         for (auto it = leaf.beginValueAll(); it; ++it) {
           if (band && it.isValueOn()) {
             ++q;
-            if (inside(w_at(it.getCoord()))) it.setValue(inside_value(*it));
-            else it.setValue(std::abs(*it));
+            if (inside(w_at(it.getCoord())))
+              it.setValue(inside_value(*it));
+            else
+              it.setValue(std::abs(*it));
             continue;
           }
           const Coord l = it.getCoord() - o;
@@ -158,11 +174,11 @@ class WindingSigner {
           const float fx = 0.5f * float(l.x() & 1), fy = 0.5f * float(l.y() & 1),
                       fz = 0.5f * float(l.z() & 1);
           auto lerp = [](float u, float v, float t) { return u + (v - u) * t; };
-          const float w = lerp(
-              lerp(lerp(sub[a][b][c], sub[a][b][c + 1], fz), lerp(sub[a][b + 1][c], sub[a][b + 1][c + 1], fz), fy),
-              lerp(lerp(sub[a + 1][b][c], sub[a + 1][b][c + 1], fz),
-                   lerp(sub[a + 1][b + 1][c], sub[a + 1][b + 1][c + 1], fz), fy),
-              fx);
+          const float w = lerp(lerp(lerp(sub[a][b][c], sub[a][b][c + 1], fz),
+                                    lerp(sub[a][b + 1][c], sub[a][b + 1][c + 1], fz), fy),
+                               lerp(lerp(sub[a + 1][b][c], sub[a + 1][b][c + 1], fz),
+                                    lerp(sub[a + 1][b + 1][c], sub[a + 1][b + 1][c + 1], fz), fy),
+                               fx);
           // Active: volumeToMesh only looks for crossings at active voxels.
           it.setValue(cap_value(w));
           it.setValueOn();
@@ -180,15 +196,15 @@ class WindingSigner {
     lo_ = Coord((box.min().x() >> 3) - 1, (box.min().y() >> 3) - 1, (box.min().z() >> 3) - 1);
     const Coord hi((box.max().x() >> 3) + 1, (box.max().y() >> 3) + 1, (box.max().z() >> 3) + 1);
     n_ = hi - lo_ + Coord(1);
-    lattice_ = openvdb::CoordBBox(block_origin(0, 0, 0), block_origin(n_.x(), n_.y(), n_.z()) - Coord(1));
+    lattice_ =
+        openvdb::CoordBBox(block_origin(0, 0, 0), block_origin(n_.x(), n_.y(), n_.z()) - Coord(1));
     std::vector<float> corner(size_t(n_.x() + 1) * (n_.y() + 1) * (n_.z() + 1));
     auto at = [&](int i, int j, int k) {
       return (size_t(i) * (n_.y() + 1) + size_t(j)) * (n_.z() + 1) + size_t(k);
     };
     tbb::parallel_for(0, n_.x() + 1, [&](int i) {
       for (int j = 0; j <= n_.y(); ++j)
-        for (int k = 0; k <= n_.z(); ++k)
-          corner[at(i, j, k)] = float(w_at(block_origin(i, j, k)));
+        for (int k = 0; k <= n_.z(); ++k) corner[at(i, j, k)] = float(w_at(block_origin(i, j, k)));
     });
     queries_ += corner.size();
     std::vector<LeafT*> mixed;
@@ -201,8 +217,10 @@ class WindingSigner {
           int in = 0;
           for (int c = 0; c < 8; ++c)
             in += inside(corner[at(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1))]);
-          if (in == 0 || in == 8) acc.addTile(1, origin, in == 8 ? -bg_ : bg_, false);
-          else mixed.push_back(acc.touchLeaf(origin));
+          if (in == 0 || in == 8)
+            acc.addTile(1, origin, in == 8 ? -bg_ : bg_, false);
+          else
+            mixed.push_back(acc.touchLeaf(origin));
         }
     fill_leaves(mixed, false, 0.7, 0.8);
   }
@@ -244,7 +262,7 @@ class WindingSigner {
               if (dx == 0 && dy == 0 && dz == 0) continue;
               const Coord d(dx, dy, dz);
               const Coord n = o + Coord(dx * 8, dy * 8, dz * 8);
-              // Beyond the lattice everything is outside (w ≈ 0): no growth there.
+              // Beyond the lattice everything is outside (w_at is 0 off the mesh's box).
               if (!lattice_.isInside(n) || acc.probeConstLeaf(n)) continue;
               if (disagrees(*leaf, d, acc.getValue(n))) grow.push_back(n);
             }
@@ -262,15 +280,58 @@ class WindingSigner {
   const MeshToSdfParams& params_;
   const float bg_;
   const FloatGrid& enclosed_;
+  const openvdb::CoordBBox mesh_box_;
   Coord lo_, n_;
-  openvdb::CoordBBox lattice_;  // index box of the classified blocks
+  openvdb::CoordBBox lattice_;                      // index box of the classified blocks
   std::unordered_set<Coord, CoordHash> near_open_;  // leaf origins
   size_t queries_ = 0;
 };
 
+/// True distances (ex voxels outside, in voxels inside) around the zero crossing of
+/// @p signs, keeping its signs. levelSetRebuild re-derives inside by a flood fill of its own
+/// remesh: one gap in that remesh and the whole inside comes back outside (the merged bunny
+/// scans did: a one-voxel shell). Copied signs keep a flaw where it is.
+FloatGrid::Ptr redistance_keeping_signs(const FloatGrid& signs, float ex, float in) {
+  std::vector<openvdb::Vec3s> points;
+  std::vector<openvdb::Vec4I> quads;
+  openvdb::tools::volumeToMesh(signs, points, quads, 0.0);
+  // meshToVolume takes index-space points; volumeToMesh gives world-space ones.
+  tbb::parallel_for(size_t(0), points.size(), [&](size_t i) {
+    points[i] = openvdb::Vec3s(signs.transform().worldToIndex(points[i]));
+  });
+  const openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec4I> adapter(points,
+                                                                                           quads);
+  FloatGrid::Ptr grid = openvdb::tools::meshToVolume<FloatGrid>(
+      adapter, signs.transform(), std::max(ex, in), 0.0f, openvdb::tools::UNSIGNED_DISTANCE_FIELD);
+  const float h = float(signs.voxelSize()[0]), out_w = ex * h, in_w = in * h;
+  // Every value takes its sign from @p signs; a scanline flood fill (signedFloodFill) would
+  // trust each node's corner voxel to speak for the empty space beside it.
+  std::vector<LeafT*> leaves;
+  grid->tree().getNodes(leaves);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 16), [&](const auto& range) {
+    auto acc = signs.getConstAccessor();
+    for (size_t i = range.begin(); i < range.end(); ++i)
+      for (auto it = leaves[i]->beginValueAll(); it; ++it) {
+        const bool inside = acc.getValue(it.getCoord()) < 0;
+        const float d = inside ? -*it : *it;
+        const bool beyond = !it.isValueOn() || d > out_w || d < -in_w;
+        it.setValue(beyond ? (inside ? -in_w : out_w) : d);
+        if (beyond) it.setValueOff();
+      }
+  });
+  grid->tree().root().setBackground(out_w, /*updateChildNodes=*/false);
+  auto acc = signs.getConstAccessor();
+  for (auto it = grid->tree().beginValueAll(); it; ++it)
+    if (it.isTileValue()) it.setValue(acc.getValue(it.getCoord()) < 0 ? -in_w : out_w);
+  grid->setGridClass(openvdb::GRID_LEVEL_SET);
+  openvdb::tools::pruneLevelSet(grid->tree());
+  return grid;
+}
+
 }  // namespace
 
-SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params, MeshToSdfStats* stats) {
+SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params,
+                    MeshToSdfStats* stats) {
   if (!(params.voxel_size > 0) || !std::isfinite(params.voxel_size))
     throw std::invalid_argument("voxel size must be positive");
   if (mesh.triangles.empty()) throw std::invalid_argument("mesh has no triangles");
@@ -310,12 +371,14 @@ SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params, Mes
     // too: that keeps cells walled off by single-sided internal faces, which cancel in w, and
     // spares the winding-number queries there. Where the surface leaks it encloses nothing.
     FloatGrid::Ptr enclosed = openvdb::tools::meshToVolume<FloatGrid>(adapter, *xform, 2.0f, 2.0f);
+    openvdb::CoordBBox mesh_box;
+    for (const auto& p : im.points) mesh_box.expand(Coord::round(p));
     local.winding_queries =
-        WindingSigner(*unsigned_band, wn, params, open_points, *enclosed).run();
+        WindingSigner(*unsigned_band, wn, params, open_points, *enclosed, mesh_box).run();
     unsigned_band->setGridClass(openvdb::GRID_LEVEL_SET);
     const auto t1 = std::chrono::steady_clock::now();
     local.sign_seconds = std::chrono::duration<double>(t1 - t0).count();
-    grid = openvdb::tools::levelSetRebuild(*unsigned_band, 0.0f, ex, in);
+    grid = redistance_keeping_signs(*unsigned_band, ex, in);
     FloatGrid::Ptr enclosed_full = openvdb::tools::meshToVolume<FloatGrid>(adapter, *xform, ex, in);
     openvdb::tools::csgUnion(*grid, *enclosed_full);
     local.rebuild_seconds =

@@ -3,10 +3,11 @@
 // without ../shared the suite says so and runs nothing.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <fstream>
 #include <map>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "src/io/mesh_reader.h"
 #include "test_common.h"
@@ -51,4 +52,20 @@ TEST_CASE("shared model: level set and remesh give a closed manifold part", "[mo
   const auto topo = vdbops::analyze_topology(part.mesh);
   CHECK(topo.closed_manifold_oriented());
   CHECK(topo.signed_volume > 0);
+  // The level set keeps the solid: a closed input's own volume, or for the merged range scans
+  // (199 overlapping open shells, where a lost inside leaves a one-voxel shell) the volume of
+  // the hole-free remesh of the same bunny at the same size; within 15 %, as the scans' open
+  // base is capped flat at the bounding box, which fills in under the belly.
+  const double level_set = report["level_set"]["volume_mm3"];
+  if (report["input"]["closed"].get<bool>())
+    CHECK(level_set ==
+          Approx(std::abs(report["input"]["signed_volume_mm3"].get<double>())).epsilon(0.1));
+  if (name == "bunny_rangescans_merged.ply") {
+    auto closed = chopper::read_mesh(std::filesystem::path(model).parent_path().parent_path() /
+                                     "classic" / "bunny_closed.obj")
+                      .mesh;
+    const double s = 200.0 / vdbops::bounds(closed).max_side();
+    CHECK(level_set ==
+          Approx(vdbops::analyze_topology(closed).signed_volume * s * s * s).epsilon(0.15));
+  }
 }

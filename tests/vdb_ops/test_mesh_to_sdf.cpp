@@ -91,7 +91,9 @@ TEST_CASE("mesh_to_sdf: broken inputs keep the intact volume within 2%", "[vdb_o
     m = test::punch_hole(m, {0, 0, -r}, 4);
     check(m, "holes", intact);
   }
-  SECTION("30% of faces flipped") { check(test::flip_random_faces(sphere, 0.3, 5), "flipped", intact); }
+  SECTION("30% of faces flipped") {
+    check(test::flip_random_faces(sphere, 0.3, 5), "flipped", intact);
+  }
   SECTION("flipped faces and a hole") {
     check(test::punch_hole(test::flip_random_faces(sphere, 0.2, 9), {0, r, 0}, 8), "flipped_hole",
           intact);
@@ -115,6 +117,36 @@ TEST_CASE("mesh_to_sdf: broken inputs keep the intact volume within 2%", "[vdb_o
     CHECK(sdf.volume() == Approx(intact).epsilon(0.02));
     require_closed_output(sdf, "soup");
   }
+}
+
+TEST_CASE("mesh_to_sdf: overlapping open range scans keep the solid they wrap", "[vdb_ops]") {
+  // Like merged range scans: six open patches, each the part of a sphere seen from one axis
+  // direction, overlapping at their rims and a little off each other (scanner noise).
+  const double r = 20, h = 0.5;
+  TriangleMesh scans;
+  const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int k = 0; k < 6; ++k) {
+    const TriangleMesh sphere = test::icosphere(r + 0.05 * k, 4);
+    TriangleMesh patch;
+    patch.vertices = sphere.vertices;
+    for (const auto& t : sphere.triangles) {
+      const Vec3 c = (sphere.vertices[t[0]] + sphere.vertices[t[1]] + sphere.vertices[t[2]]) / 3.0;
+      if (dot(c, axes[k]) > 0.3 * norm(c)) patch.triangles.push_back(t);
+    }
+    append(scans, patch);
+  }
+  REQUIRE_FALSE(analyze_topology(scans).closed());
+  MeshToSdfParams p;
+  p.voxel_size = h;
+  p.winding_number_sign = true;
+  p.interior_band_mm = 6;
+  const SdfGrid sdf = mesh_to_sdf(scans, p);
+  const double ball = 4.0 / 3.0 * kPi * std::pow(r + 0.15, 3);
+  CHECK(sdf.volume() == Approx(ball).epsilon(0.03));
+  CHECK(sdf.sample({0, 0, 0}) < 0);
+  CHECK(sdf.sample({0, 0, 15}) == Approx(-5.0).margin(0.4));  // true distance inside
+  CHECK(sdf.sample({0, 0, 40}) > 0);
+  require_closed_output(sdf, "range_scans");
 }
 
 TEST_CASE("mesh_to_sdf: interior band reaches the requested depth", "[vdb_ops]") {
