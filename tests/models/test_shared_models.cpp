@@ -52,14 +52,23 @@ TEST_CASE("shared model: level set and remesh give a closed manifold part", "[mo
   const auto topo = vdbops::analyze_topology(part.mesh);
   CHECK(topo.closed_manifold_oriented());
   CHECK(topo.signed_volume > 0);
-  // The level set keeps the solid: a closed input's own volume, or for the merged range scans
-  // (199 overlapping open shells, where a lost inside leaves a one-voxel shell) the volume of
-  // the hole-free remesh of the same bunny at the same size; within 15 %, as the scans' open
-  // base is capped flat at the bounding box, which fills in under the belly.
+  // The level set keeps the solid: a closed single-shell input's own volume (unless it is a
+  // sliver under 5 % of its box, which a 1 mm voxel must inflate, or a broken/ file, whose
+  // overlapping bodies make its signed volume no reference), or for the merged range
+  // scans (199 overlapping open shells, where a lost inside leaves a one-voxel shell) the
+  // volume of the hole-free remesh of the same bunny at the same size; within 15 %, as the
+  // scans' open base is capped flat at the bounding box, which fills in under the belly.
   const double level_set = report["level_set"]["volume_mm3"];
-  if (report["input"]["closed"].get<bool>())
-    CHECK(level_set ==
-          Approx(std::abs(report["input"]["signed_volume_mm3"].get<double>())).epsilon(0.1));
+  const auto& input = report["input"];
+  const double input_volume = std::abs(input["signed_volume_mm3"].get<double>());
+  double box_volume = 1;
+  for (int a = 0; a < 3; ++a)
+    box_volume *= input["bounding_box_mm"]["max"][a].get<double>() -
+                  input["bounding_box_mm"]["min"][a].get<double>();
+  const bool broken = std::filesystem::path(model).parent_path().filename() == "broken";
+  if (input["closed"].get<bool>() && input["shells"] == 1 && input_volume > 0.05 * box_volume &&
+      !broken)
+    CHECK(level_set == Approx(input_volume).epsilon(0.1));
   if (name == "bunny_rangescans_merged.ply") {
     auto closed = chopper::read_mesh(std::filesystem::path(model).parent_path().parent_path() /
                                      "classic" / "bunny_closed.obj")
