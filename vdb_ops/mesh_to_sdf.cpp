@@ -54,7 +54,10 @@ using LeafT = FloatGrid::TreeType::LeafNodeType;
 ///  2. other 8³ blocks: classified from a lattice of block-corner queries; uniform → tile,
 ///     mixed → a leaf queried per voxel;
 ///  3. any tile whose sign disagrees with a touching leaf voxel becomes a queried leaf, until
-///     none does.
+///     none does;
+///  4. every leaf voxel is made active, so volumeToMesh meshes every one of those changes.
+/// Nothing outside the mesh's box is inside (w_at is 0 there), so no cap reaches the lattice's
+/// edge, where an inside tile would meet the outside tiles beyond unmeshed.
 class WindingSigner {
  public:
   /// @param open_points  world points along the mesh's open edges
