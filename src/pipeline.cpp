@@ -110,6 +110,7 @@ struct RemeshedPart {
   vdbops::TriangleMesh mesh;
   vdbops::MeshTopology topo;  ///< of mesh
   double hollowed_mm3 = 0;    ///< the cavity (grid volumes)
+  bool unsnapped = false;     ///< cut faces left as meshed: snapping broke the topology
 };
 
 /// A leaf on the fine grid: clipped, hollowed (when @p hollow), connectors grown and carved,
@@ -127,13 +128,28 @@ RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops:
   if (!connectors.empty()) part = vdbops::apply_shapes(part, connectors);
   vdbops::SdfToMeshParams mp;
   mp.adaptivity = adaptivity;
-  vdbops::TriangleMesh mesh = vdbops::sdf_to_mesh(part, mp);
-  const double h = model.voxel_size();
-  if (vdbops::snap_to_planes(mesh, model, bounds, 0.5 * h) > 0)
-    mesh = vdbops::collapse_short_edges(mesh, 1e-4 * h);
-  RemeshedPart out{std::move(mesh), {}, hollowed};
+  RemeshedPart out{vdbops::sdf_to_mesh(part, mp), {}, hollowed};
   if (out.mesh.triangles.empty()) return out;  // a sliver below the output resolution
-  out.topo = settle_to_float(out.mesh);
+  // Snapping can land two vertices on one point (two sheets of a thin fold within the
+  // tolerance of a plane) and the sliver collapse can pinch a fan; marching cubes' own mesh is
+  // closed. So the first of snapped + collapsed, snapped, as meshed that is closed and manifold.
+  const double h = model.voxel_size();
+  vdbops::TriangleMesh snapped = out.mesh;
+  if (vdbops::snap_to_planes(snapped, model, bounds, 0.5 * h) == 0) {
+    out.topo = settle_to_float(out.mesh);
+    return out;
+  }
+  vdbops::TriangleMesh collapsed = vdbops::collapse_short_edges(snapped, 1e-4 * h);
+  for (vdbops::TriangleMesh* m : {&collapsed, &snapped, &out.mesh}) {
+    const vdbops::MeshTopology topo = settle_to_float(*m);
+    const bool good = topo.closed_manifold_oriented() && topo.signed_volume > 0;
+    if (good || m == &out.mesh) {
+      out.unsnapped = m == &out.mesh;
+      if (m != &out.mesh) out.mesh = std::move(*m);
+      out.topo = topo;
+      break;
+    }
+  }
   return out;
 }
 
@@ -344,7 +360,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   sp.plane_spacing = opt.plane_spacing;
   sp.diversity = opt.diversity;
   sp.weights = opt.weights;
-  sp.rounded_theta = theta0 <= kRoundedThetaLimit;
+  sp.theta_in_model_frame = theta0 > kRoundedThetaLimit;
   const MaterialPreset material = material_preset(opt.material);
   ConnectorSpec spec = opt.connector;
   if (!(spec.radius > 0)) spec.radius = default_connector_radius(min_printer);
@@ -362,7 +378,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   sp.fragility_tau = 1.5 * 2 * spec.pocket_radius(spec.radius, ConnectorType::prism);
   sp.progress = [&](double f) { progress.update(f); };
   report.beam_width = sp.beam_width;
-  report.rounded_theta = sp.rounded_theta;
+  report.theta_frame = sp.theta_in_model_frame ? "model" : "part";
 
   vdbops::SdfGrid search_grid;
   vdbops::SolidSamples samples;
@@ -600,6 +616,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       vdbops::MeshTopology topo;
       Placement place;
       double hollowed = 0, voxel = 0;
+      bool unsnapped = false;
     };
     std::vector<Finished> done(leaves.size());
     std::atomic<size_t> finished{0};
@@ -626,6 +643,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       f.mesh = std::move(r.mesh);
       f.topo = r.topo;
       f.hollowed = r.hollowed_mm3;
+      f.unsnapped = r.unsnapped;
       progress.update(double(++finished) / double(leaves.size()));
       if (f.mesh.triangles.empty()) return;
       if (!f.topo.closed_manifold_oriented() || f.topo.signed_volume <= 0) return;
@@ -658,6 +676,10 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
                                  std::to_string(topo.nonmanifold_vertices) + " pinched vertices, " +
                                  std::to_string(topo.inconsistent_edges) + " flipped edges, " +
                                  std::to_string(topo.degenerate_faces) + " degenerate faces)");
+      if (f.unsnapped)
+        progress.warn("part " + std::to_string(k) +
+                      ": cut faces left as meshed (within half a voxel of their planes): "
+                      "snapping them flat would have made the mesh non-manifold");
       PartReport pr;
       pr.id = leaf.id;
       pr.number = int(k);

@@ -71,30 +71,16 @@ bool fits_printer(const vdbops::Vec3& extent, const PrinterBox& printer, bool ro
   return false;
 }
 
-namespace {
-
-double tiling(const vdbops::Vec3& extent, const PrinterBox& printer, bool rotate, bool round_up) {
+double tiling_count(const vdbops::Vec3& extent, const PrinterBox& printer, bool rotate) {
   double best = HUGE_VAL;
   for (const auto& perm : kPermutations) {
     double n = 1;
-    for (int k = 0; k < 3; ++k) {
-      const double f = extent[perm[k]] / printer.size[k];
-      n *= std::max(1.0, round_up ? std::ceil(f - 1e-9) : f);
-    }
+    for (int k = 0; k < 3; ++k)
+      n *= std::max(1.0, std::ceil(extent[perm[k]] / printer.size[k] - 1e-9));
     best = std::min(best, n);
     if (!rotate) break;
   }
   return best;
-}
-
-}  // namespace
-
-double tiling_count(const vdbops::Vec3& extent, const PrinterBox& printer, bool rotate) {
-  return tiling(extent, printer, rotate, true);
-}
-
-double fractional_tiling(const vdbops::Vec3& extent, const PrinterBox& printer, bool rotate) {
-  return tiling(extent, printer, rotate, false);
 }
 
 }  // namespace chopper

@@ -30,8 +30,4 @@ bool rectangle_fits_rotated(double a, double b, double A, double B);
 /// best axis permutation when @p rotate.
 double tiling_count(const vdbops::Vec3& extent, const PrinterBox& printer, bool rotate);
 
-/// The tiling without rounding up: Π max(1, extent / printer side), best axis order; 1 for a
-/// box that fits in some axis order. The search's Θ for very large models (see SearchParams).
-double fractional_tiling(const vdbops::Vec3& extent, const PrinterBox& printer, bool rotate);
-
 }  // namespace chopper

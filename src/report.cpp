@@ -214,7 +214,7 @@ std::string report_json(const RunReport& r) {
       {"theta0", r.theta0},
       {"occupied_grid_cells", r.occupied_grid_cells},
       {"beam_width", r.beam_width},
-      {"rounded_theta", r.rounded_theta},
+      {"theta_frame", r.theta_frame},
       {"steps", r.search_steps},
       {"timed_out", r.search_timed_out},
       {"candidates", r.candidates},

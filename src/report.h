@@ -76,7 +76,7 @@ struct GuidanceReport {
 };
 
 struct PlateItemReport {
-  std::string file;    ///< the part or pin, relative to OUTDIR
+  std::string file;     ///< the part or pin, relative to OUTDIR
   double x = 0, y = 0;  ///< mm, the print box's low corner on the bed
   bool turned = false;  ///< turned 90° about z from its print pose
 };
@@ -141,7 +141,7 @@ struct RunReport {
   double theta0 = 1;
   size_t occupied_grid_cells = 0;  ///< printer-sized grid cells the model occupies
   int beam_width = 0;
-  bool rounded_theta = true;  ///< Θ rounded up as in the paper (SearchParams::rounded_theta)
+  std::string theta_frame = "part";  ///< Θ in each part's frames, or the model's (SearchParams)
   int search_steps = 0;
   bool search_timed_out = false;  ///< --time-limit stopped the search (the result is its best)
   size_t candidates = 0, connector_evaluations = 0;

@@ -1,5 +1,9 @@
 #include "clip_by_planes.h"
 
+#include <algorithm>
+#include <numeric>
+#include <tuple>
+
 #include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/Prune.h>
 #include <tbb/parallel_for.h>
@@ -90,20 +94,33 @@ size_t snap_to_planes(TriangleMesh& mesh, const SdfGrid& model, const std::vecto
     }
   }
   // A snap that flattens a triangle (three corners onto one line) is undone, so the mesh gains
-  // no degenerate faces; those few vertices stay within the tolerance of their plane.
+  // no degenerate faces, and so is one that lands on another vertex (two sheets of a thin wedge
+  // between nearly parallel planes): welded, they would join four faces at an edge. Those few
+  // vertices stay within the tolerance of their plane.
   const double eps = 1e-10 * tolerance * tolerance;
+  auto undo = [&](uint32_t k) {
+    if (!snapped[k]) return false;
+    mesh.vertices[k] = original[k];
+    snapped[k] = 0;
+    return true;
+  };
+  std::vector<uint32_t> order(mesh.vertices.size());
   for (int round = 0; round < 4; ++round) {
     bool changed = false;
     for (const auto& t : mesh.triangles) {
       const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
       if (norm(cross(b - a, c - a)) > eps) continue;
-      for (uint32_t k : t)
-        if (snapped[k]) {
-          mesh.vertices[k] = original[k];
-          snapped[k] = 0;
-          changed = true;
-        }
+      for (uint32_t k : t) changed |= undo(k);
     }
+    std::iota(order.begin(), order.end(), 0u);
+    const auto& v = mesh.vertices;
+    auto key = [&](uint32_t i) { return std::make_tuple(v[i].x, v[i].y, v[i].z); };
+    std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return key(a) < key(b); });
+    for (size_t i = 0; i + 1 < order.size(); ++i)
+      if (key(order[i]) == key(order[i + 1]) && (snapped[order[i]] || snapped[order[i + 1]])) {
+        changed |= undo(order[i]);
+        changed |= undo(order[i + 1]);
+      }
     if (!changed) break;
   }
   size_t moved = 0;

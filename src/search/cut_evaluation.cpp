@@ -71,8 +71,13 @@ double symmetry_term(const SearchContext& ctx, const BspTree& tree,
 }
 
 double theta_of_extent(const Vec3& size, const SearchContext& ctx) {
-  return ctx.params.rounded_theta ? tiling_count(size, ctx.params.printer, ctx.params.rotate)
-                                  : fractional_tiling(size, ctx.params.printer, ctx.params.rotate);
+  return tiling_count(size, ctx.params.printer, ctx.params.rotate);
+}
+
+/// Θ in the model's frame (SearchParams::theta_in_model_frame) of a part whose box there is
+/// @p model_box and which @p fits the printer in some frame.
+double model_frame_theta(const Vec3& model_box, bool fits, const SearchContext& ctx) {
+  return fits ? 1.0 : std::max(2.0, theta_of_extent(model_box, ctx));
 }
 
 /// RMS over sample points of the difference between two planes' signed distances (the sign of
@@ -142,6 +147,10 @@ std::shared_ptr<Part> make_part(const SearchContext& ctx, int id,
   p->obb = best;
   p->theta = best_theta;
   p->fits = fits_printer(best.size(), ctx.params.printer, ctx.params.rotate);
+  if (ctx.params.theta_in_model_frame) {
+    OrientedBox model_box = box_in_frame(ctx.samples.interior, p->rim, Frame{});
+    p->theta = model_frame_theta(model_box.size() + 2 * grow, p->fits, ctx);
+  }
   return p;
 }
 
@@ -246,12 +255,17 @@ std::vector<CutCandidate> part_cuts(const SearchContext& ctx, const Part& part) 
         suf[b][k] = k % 2 ? std::max(suf[b + 1][k], mm[b][k]) : std::min(suf[b + 1][k], mm[b][k]);
     auto side_theta = [&](const std::array<double, 18>& m) {
       double best = 1e300;
+      bool fits = false;
+      Vec3 sizes[3];
       for (int f = 0; f < 3; ++f) {
-        Vec3 size;
-        for (int a = 0; a < 3; ++a) size[a] = m[2 * (3 * f + a) + 1] - m[2 * (3 * f + a)] + 2 * h;
-        best = std::min(best, theta_of_extent(size, ctx));
+        for (int a = 0; a < 3; ++a)
+          sizes[f][a] = m[2 * (3 * f + a) + 1] - m[2 * (3 * f + a)] + 2 * h;
+        best = std::min(best, theta_of_extent(sizes[f], ctx));
+        if (ctx.params.theta_in_model_frame)
+          fits = fits || fits_printer(sizes[f], ctx.params.printer, ctx.params.rotate);
       }
-      return best;
+      // frames[0] is the world's: the model's frame.
+      return ctx.params.theta_in_model_frame ? model_frame_theta(sizes[0], fits, ctx) : best;
     };
     // Offsets every `spacing` strictly inside the part.
     std::vector<double> offsets;

@@ -18,36 +18,39 @@ namespace chopper {
 struct SearchParams {
   PrinterBox printer;
   bool rotate = true;
-  double plane_spacing = 5.0;     ///< mm between candidate offsets
+  double plane_spacing = 5.0;  ///< mm between candidate offsets
   int beam_width = 4;
-  double diversity = 0.1;         ///< × printer diagonal: RMS plane distance for "different"
+  double diversity = 0.1;  ///< × printer diagonal: RMS plane distance for "different"
   Weights weights;
   double connector_radius = 5.0;  ///< mm, the connector's bounding radius (+ clearance)
   double connector_depth = 10.0;  ///< mm each side of the cut
   double connector_tc = 10.0;     ///< T_c of eq. 4
   double fragility_tn = 0.95;     ///< T_n of Section 3.2.3
   double fragility_tau = 15.0;    ///< mm, τ (1.5 × connector diameter)
-  /// Θ as the paper counts it (printer boxes tiling the part's OBB, rounded up per axis), or
-  /// unrounded (fractional_tiling). Rounded, Θ of a part many printers long grows under every
-  /// balanced cut (both halves round up) while a printer-sized sliver adds just 1: on a model
-  /// of over kRoundedThetaLimit printer boxes the beam shaved slivers off it one at a time (a
-  /// 1,000 mm bust for a 250 mm printer: over 300 parts). The pipeline turns rounding off there.
-  bool rounded_theta = true;
+  /// Θ counted as the paper does (the best of each part's own frames: its minimum OBB, the
+  /// world's, its parent's, its cut's), or in the model's frame only: rounded up per axis
+  /// there, 1 for a part that fits in any frame. With each part free to turn its own printer
+  /// grid, a model of many printer boxes is cut into pieces whose grids drift out of step —
+  /// every balanced cut rounds both halves up, so the beam shaves printer-thick slivers (a
+  /// 1,000 mm bust for a 250 mm printer: over 300 parts). One frame for every part keeps the
+  /// cuts on a common grid of printer boxes whose offsets the search still chooses. The
+  /// pipeline uses it above kRoundedThetaLimit printer boxes.
+  bool theta_in_model_frame = false;
   int max_steps = 400;            ///< safety stop for degenerate inputs
   int max_parts = 0;              ///< trees with more leaves are dropped (0 = no limit)
   bool stop_at_deadline = false;  ///< stop when past_deadline() (stop_request.h): --time-limit
   std::function<void(double)> progress;
 };
 
-/// Models whose box takes more printer boxes than this are searched with unrounded Θ.
+/// Models whose box takes more printer boxes than this count Θ in the model's frame.
 constexpr double kRoundedThetaLimit = 32;
 
 struct SearchContext {
-  const vdbops::SdfGrid& grid;            ///< search grid, interior filled
+  const vdbops::SdfGrid& grid;  ///< search grid, interior filled
   const vdbops::SolidSamples& samples;
-  std::vector<float> seam_penalty;        ///< per surface sample; < 0 where seams are preferred
-  double d0 = 1;                          ///< diagonal of the model's OBB (eq. 7)
-  double theta0 = 1;                      ///< Θ of the whole model
+  std::vector<float> seam_penalty;  ///< per surface sample; < 0 where seams are preferred
+  double d0 = 1;                    ///< diagonal of the model's OBB (eq. 7)
+  double theta0 = 1;                ///< Θ of the whole model
   SearchParams params;
   std::optional<vdbops::Plane> symmetry;  ///< the model's mirror plane, if it has one
   /// Stress per interior sample (empty without FEM) and the weights of eq. 5 that turn a plane's
