@@ -21,7 +21,9 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(CHOPPER_SANITIZE)
-  add_compile_options(-fsanitize=${CHOPPER_SANITIZE} -fno-omit-frame-pointer -g1)
+  # Every report is fatal (UBSan would print and go on: a test, or a run, could pass with it).
+  add_compile_options(-fsanitize=${CHOPPER_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${CHOPPER_SANITIZE})
 endif()
 

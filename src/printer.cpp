@@ -46,10 +46,15 @@ double unit_scale(const std::string& units) {
 bool rectangle_fits_rotated(double a, double b, double A, double B) {
   // Carver's condition by sweep: the a × b rectangle turned by θ needs a cosθ + b sinθ by
   // a sinθ + b cosθ. Half-degree steps; the sweep is exact at 0° and 90°.
-  for (int step = 0; step <= 180; ++step) {
-    const double t = step * M_PI / 360.0, c = std::cos(t), s = std::sin(t);
+  // (The search asks this for every candidate side: the angles' cosines are tabled once.)
+  static const std::array<std::array<double, 2>, 181> turns = [] {
+    std::array<std::array<double, 2>, 181> t{};
+    for (int step = 0; step <= 180; ++step)
+      t[step] = {std::cos(step * M_PI / 360.0), std::sin(step * M_PI / 360.0)};
+    return t;
+  }();
+  for (const auto& [c, s] : turns)
     if (a * c + b * s <= A && a * s + b * c <= B) return true;
-  }
   return false;
 }
 

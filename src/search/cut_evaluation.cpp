@@ -260,9 +260,11 @@ std::vector<CutCandidate> part_cuts(const SearchContext& ctx, const Part& part) 
       for (int f = 0; f < 3; ++f) {
         for (int a = 0; a < 3; ++a)
           sizes[f][a] = m[2 * (3 * f + a) + 1] - m[2 * (3 * f + a)] + 2 * h;
-        best = std::min(best, theta_of_extent(sizes[f], ctx));
-        if (ctx.params.theta_in_model_frame)
-          fits = fits || fits_printer(sizes[f], ctx.params.printer, ctx.params.rotate);
+        const double t = theta_of_extent(sizes[f], ctx);
+        best = std::min(best, t);
+        // (A box that fits, turned or not, tiles in at most 2: the costly turned test only then.)
+        if (ctx.params.theta_in_model_frame && !fits && t <= 2)
+          fits = fits_printer(sizes[f], ctx.params.printer, ctx.params.rotate);
       }
       // frames[0] is the world's: the model's frame.
       return ctx.params.theta_in_model_frame ? model_frame_theta(sizes[0], fits, ctx) : best;

@@ -398,15 +398,17 @@ TEST_CASE("kit: batch runs a list or a folder, one folder each, failures reporte
 TEST_CASE("kit: a sculpture five times the printer: closed parts that fit, each on its own grid",
           "[e2e]") {
   test::TempDir dir;
-  // The 328 mm sample on a 66 mm printer, coarse settings to stay within the CI budget; the
-  // model grid is at 328/400 = 0.82 mm, every part is rebuilt from the triangles at 0.6 mm.
+  // The 328 mm sample on a 60 mm printer (36 printer boxes: Θ in the model's frame), coarse
+  // settings to stay within the CI budget; the model grid is at 328/400 = 0.82 mm, every part
+  // is rebuilt from the triangles at 0.6 mm.
   const std::string sample = std::string(CHOPPER_SOURCE_DIR) + "/samples/sculpture.stl";
-  const auto r = test::run_chopper(sample + " -p 66x66x66 -q -o " + (dir / "o") +
+  const auto r = test::run_chopper(sample + " -p 60x60x60 -q -o " + (dir / "o") +
                                    " --beam-width 1 --plane-spacing 8 --voxel-size 0.6");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const auto report = read_json(dir / "o/report.json");
   CHECK(report["level_set"]["part_grids"] == "per part, from the triangles");
+  CHECK(report["search"]["theta_frame"] == "model");
   const auto& parts = report["parts"];
   const size_t cells = report["search"]["occupied_grid_cells"];
   INFO(parts.size() << " parts, " << cells << " occupied printer cells");
@@ -420,9 +422,9 @@ TEST_CASE("kit: a sculpture five times the printer: closed parts that fit, each 
     const auto topo = vdbops::analyze_topology(mesh);
     CHECK(topo.closed_manifold_oriented());
     const vdbops::Box3 b = vdbops::bounds(mesh);
-    CHECK(b.hi.x <= 66 + 1e-3);
-    CHECK(b.hi.y <= 66 + 1e-3);
-    CHECK(b.hi.z <= 66 + 1e-3);
+    CHECK(b.hi.x <= 60 + 1e-3);
+    CHECK(b.hi.y <= 60 + 1e-3);
+    CHECK(b.hi.z <= 60 + 1e-3);
     total += topo.signed_volume;
   }
   // Volume: the rebuilt parts add up to the model-wide measure, connectors accounted.
