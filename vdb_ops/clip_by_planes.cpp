@@ -1,14 +1,11 @@
 #include "clip_by_planes.h"
 
-#include <algorithm>
-#include <numeric>
-#include <tuple>
-
 #include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/Prune.h>
 #include <tbb/parallel_for.h>
 
 #include "detail/openvdb_grid.h"
+#include "mesh_topology.h"
 
 namespace vdbops {
 
@@ -104,7 +101,6 @@ size_t snap_to_planes(TriangleMesh& mesh, const SdfGrid& model, const std::vecto
     snapped[k] = 0;
     return true;
   };
-  std::vector<uint32_t> order(mesh.vertices.size());
   for (int round = 0; round < 4; ++round) {
     bool changed = false;
     for (const auto& t : mesh.triangles) {
@@ -112,14 +108,11 @@ size_t snap_to_planes(TriangleMesh& mesh, const SdfGrid& model, const std::vecto
       if (norm(cross(b - a, c - a)) > eps) continue;
       for (uint32_t k : t) changed |= undo(k);
     }
-    std::iota(order.begin(), order.end(), 0u);
-    const auto& v = mesh.vertices;
-    auto key = [&](uint32_t i) { return std::make_tuple(v[i].x, v[i].y, v[i].z); };
-    std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return key(a) < key(b); });
-    for (size_t i = 0; i + 1 < order.size(); ++i)
-      if (key(order[i]) == key(order[i + 1]) && (snapped[order[i]] || snapped[order[i + 1]])) {
-        changed |= undo(order[i]);
-        changed |= undo(order[i + 1]);
+    const std::vector<uint32_t> same = weld_map(mesh);
+    for (uint32_t i = 0; i < same.size(); ++i)
+      if (same[i] != i && (snapped[i] || snapped[same[i]])) {
+        changed |= undo(i);
+        changed |= undo(same[i]);
       }
     if (!changed) break;
   }

@@ -18,16 +18,6 @@ struct PositionHash {
 };
 
 /// Index of the first vertex with the same position, for every vertex.
-std::vector<uint32_t> weld_map(const TriangleMesh& mesh) {
-  std::unordered_map<Vec3, uint32_t, PositionHash> first;
-  first.reserve(mesh.vertices.size());
-  std::vector<uint32_t> map(mesh.vertices.size());
-  for (uint32_t i = 0; i < mesh.vertices.size(); ++i) {
-    map[i] = first.emplace(mesh.vertices[i], i).first->second;
-  }
-  return map;
-}
-
 struct UnionFind {
   std::vector<uint32_t> parent;
   explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
@@ -39,6 +29,16 @@ struct UnionFind {
 };
 
 }  // namespace
+
+std::vector<uint32_t> weld_map(const TriangleMesh& mesh) {
+  std::unordered_map<Vec3, uint32_t, PositionHash> first;
+  first.reserve(mesh.vertices.size());
+  std::vector<uint32_t> map(mesh.vertices.size());
+  for (uint32_t i = 0; i < mesh.vertices.size(); ++i) {
+    map[i] = first.emplace(mesh.vertices[i], i).first->second;
+  }
+  return map;
+}
 
 TriangleMesh weld_exact(const TriangleMesh& mesh) {
   const std::vector<uint32_t> map = weld_map(mesh);

@@ -33,6 +33,9 @@ struct MeshTopology {
 
 MeshTopology analyze_topology(const TriangleMesh& mesh);
 
+/// Per vertex, the first vertex at exactly its position (itself if none before it).
+std::vector<uint32_t> weld_map(const TriangleMesh& mesh);
+
 /// Merge vertices with identical coordinates, drop unreferenced vertices and faces that repeat a
 /// vertex after merging. Face order and orientation are kept.
 TriangleMesh weld_exact(const TriangleMesh& mesh);
