@@ -26,6 +26,7 @@ add_library(chopper_core STATIC
   search/connector_feasibility.cpp
   search/cut_evaluation.cpp
   search/beam_search.cpp
+  search/grid_partition.cpp
   search/symmetry.cpp
   material.cpp
   connectors/connector.cpp

@@ -360,7 +360,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   sp.plane_spacing = opt.plane_spacing;
   sp.diversity = opt.diversity;
   sp.weights = opt.weights;
-  sp.theta_in_model_frame = theta0 > kRoundedThetaLimit;
+  sp.theta_in_model_frame = theta0 > kModelFrameThetaLimit;
   const MaterialPreset material = material_preset(opt.material);
   ConnectorSpec spec = opt.connector;
   if (!(spec.radius > 0)) spec.radius = default_connector_radius(min_printer);
@@ -509,6 +509,9 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     progress.warn("the search stopped before every part fit the printer");
   }
   report.search_steps = found.stats.steps;
+  report.chosen = found.best.grid ? "grid" : "beam";
+  report.beam_parts = found.beam_parts;
+  report.grid_parts = found.grid_parts;
   report.candidates = found.stats.candidates;
   report.connector_evaluations = found.stats.connector_evaluations;
   report.objective = tree_terms(found.best, ctx);

@@ -69,14 +69,20 @@ double bed_contact(const vdbops::TriangleMesh& mesh, const Placement& p) {
   return area;
 }
 
-/// The first in-plane angle (half-degree steps) about @p up at which the points fit the printer.
+/// The first angle (half-degree steps) at which the points fit the printer with @p stay along
+/// printer axis @p ax and the other two turned in the plane of the other printer axes: about
+/// the vertical (ax = 2) the part lies across the bed's diagonal, about a bed axis it tilts.
 Placement turned_to_fit(const std::vector<vdbops::Vec3f>& pts, const Vec3& x0, const Vec3& y0,
-                        const Vec3& up, const PrinterBox& printer) {
+                        const Vec3& stay, int ax, const PrinterBox& printer) {
   Placement p;
   for (int step = 0; step < 360; ++step) {
     const double ang = step * M_PI / 360.0;
     const Vec3 x = x0 * std::cos(ang) + y0 * std::sin(ang);
-    p = finish(pts, {x, vdbops::cross(up, x), up}, printer);
+    std::array<Vec3, 3> rows;
+    rows[ax] = stay;
+    rows[(ax + 1) % 3] = x;
+    rows[(ax + 2) % 3] = vdbops::cross(stay, x);  // a cyclic order of the axes: a rotation
+    p = finish(pts, rows, printer);
     if (p.fits) return p;
   }
   return p;
@@ -135,7 +141,7 @@ Placement place_for_print(const vdbops::TriangleMesh& mesh,
     }
     // The smallest footprint does not fit the bed's shape: any angle that does (a long part
     // across the diagonal).
-    if (Placement p = turned_to_fit(pts, f.axis[1], f.axis[2], -down, printer); p.fits) {
+    if (Placement p = turned_to_fit(pts, f.axis[1], f.axis[2], -down, 2, printer); p.fits) {
       p.face_down = int(k);
       return p;
     }
@@ -166,13 +172,15 @@ Placement place_for_print(const vdbops::TriangleMesh& mesh,
         }
       }
   if (best_contact >= 0) return best;
-  // Turned about one of the box's axes standing up.
+  // Turned about one of the box's axes (as the search's fit test allows): standing up first,
+  // then lying along a bed axis.
   for (const auto& axes : frames)
-    for (int up = 0; up < 3; ++up)
-      if (Placement p =
-              turned_to_fit(pts, axes[(up + 1) % 3], axes[(up + 2) % 3], axes[up], printer);
-          p.fits)
-        return p;
+    for (int ax : {2, 0, 1})
+      for (int k = 0; k < 3; ++k)
+        if (Placement p =
+                turned_to_fit(pts, axes[(k + 1) % 3], axes[(k + 2) % 3], axes[k], ax, printer);
+            p.fits)
+          return p;
   return fallback;
 }
 

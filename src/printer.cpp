@@ -8,13 +8,6 @@
 #include "io/text_scanner.h"
 
 namespace chopper {
-namespace {
-
-constexpr std::array<std::array<int, 3>, 6> kPermutations{
-    {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}}};
-
-}  // namespace
-
 PrinterBox parse_printer(const std::string& text, const std::string& option) {
   PrinterBox p;
   size_t start = 0;

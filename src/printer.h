@@ -2,11 +2,16 @@
 /// @brief The print volume, units of input files, and the fit test of a box against the printer.
 #pragma once
 
+#include <array>
 #include <string>
 
 #include "vdb_ops/geometry.h"
 
 namespace chopper {
+
+/// The six orders in which a box's axes can go along the printer's (the identity first).
+inline constexpr std::array<std::array<int, 3>, 6> kPermutations{
+    {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}}};
 
 struct PrinterBox {
   vdbops::Vec3 size;  ///< mm

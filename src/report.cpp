@@ -62,12 +62,13 @@ std::string report_json(const RunReport& r) {
                    {"exterior_band_mm", r.exterior_band_mm},
                    {"interior_band_mm", r.interior_band_mm},
                    {"threads", r.threads}};
-  j["level_set"] = {{"method", r.sdf_method},
-                    {"voxel_size_mm", r.model_voxel_size},
-                    {"part_grids", r.part_grids ? "per part, from the triangles" : "clipped from this grid"},
-                    {"volume_mm3", r.model_volume_mm3},
-                    {"area_mm2", r.model_area_mm2},
-                    {"active_voxels", r.active_voxels}};
+  j["level_set"] = {
+      {"method", r.sdf_method},
+      {"voxel_size_mm", r.model_voxel_size},
+      {"part_grids", r.part_grids ? "per part, from the triangles" : "clipped from this grid"},
+      {"volume_mm3", r.model_volume_mm3},
+      {"area_mm2", r.model_area_mm2},
+      {"active_voxels", r.active_voxels}};
   nlohmann::json timings = nlohmann::json::object();
   double total = 0;
   for (const auto& [stage, secs] : r.timings) {
@@ -114,11 +115,12 @@ std::string report_json(const RunReport& r) {
   j["unlabelled_faces"] = r.unlabelled_faces;
   double hollowed = 0;
   for (const PartReport& p : r.parts) hollowed += p.hollowed_mm3;
-  j["hollow"] = r.hollow_wall_mm > 0
-                    ? nlohmann::json{{"wall_mm", r.hollow_wall_mm},
-                                     {"removed_mm3", hollowed},
-                                     {"removed_fraction", hollowed / (r.parts_volume_mm3 + hollowed)}}
-                    : nlohmann::json(nullptr);
+  j["hollow"] =
+      r.hollow_wall_mm > 0
+          ? nlohmann::json{{"wall_mm", r.hollow_wall_mm},
+                           {"removed_mm3", hollowed},
+                           {"removed_fraction", hollowed / (r.parts_volume_mm3 + hollowed)}}
+          : nlohmann::json(nullptr);
   auto terms = [](const TreeTerms& t) {
     return nlohmann::json{
         {"parts", t.parts},           {"f_part", t.part},           {"f_util", t.util},
@@ -216,6 +218,9 @@ std::string report_json(const RunReport& r) {
       {"beam_width", r.beam_width},
       {"theta_frame", r.theta_frame},
       {"steps", r.search_steps},
+      {"chosen", r.chosen},
+      {"beam_parts", r.beam_parts},
+      {"grid_parts", r.grid_parts},
       {"timed_out", r.search_timed_out},
       {"candidates", r.candidates},
       {"connector_evaluations", r.connector_evaluations},
@@ -227,10 +232,14 @@ std::string report_json(const RunReport& r) {
                                                                {"score", r.symmetry_score}}
                                               : nlohmann::json(nullptr)}};
   const auto& g = r.guidance;
-  j["guidance"] = {{"avoid_regions", g.avoid_regions},     {"prefer_regions", g.prefer_regions},
-                   {"paint_files", g.paint_files},         {"fixed_cuts", g.fixed_cuts},
-                   {"avoided_samples", g.avoided_samples}, {"preferred_samples", g.preferred_samples},
-                   {"max_parts", r.max_parts > 0 ? nlohmann::json(r.max_parts) : nlohmann::json(nullptr)}};
+  j["guidance"] = {
+      {"avoid_regions", g.avoid_regions},
+      {"prefer_regions", g.prefer_regions},
+      {"paint_files", g.paint_files},
+      {"fixed_cuts", g.fixed_cuts},
+      {"avoided_samples", g.avoided_samples},
+      {"preferred_samples", g.preferred_samples},
+      {"max_parts", r.max_parts > 0 ? nlohmann::json(r.max_parts) : nlohmann::json(nullptr)}};
   nlohmann::json plates = nlohmann::json::array();
   for (const auto& p : r.plates) {
     nlohmann::json items = nlohmann::json::array();
@@ -238,8 +247,9 @@ std::string report_json(const RunReport& r) {
       items.push_back({{"file", i.file}, {"x_mm", i.x}, {"y_mm", i.y}, {"turned", i.turned}});
     plates.push_back({{"file", p.file}, {"items", items}});
   }
-  j["plates"] = r.plates.empty() ? nlohmann::json(nullptr)
-                                 : nlohmann::json{{"spacing_mm", r.plate_spacing_mm}, {"plates", plates}};
+  j["plates"] = r.plates.empty()
+                    ? nlohmann::json(nullptr)
+                    : nlohmann::json{{"spacing_mm", r.plate_spacing_mm}, {"plates", plates}};
   j["tree"] = {{"cuts", cuts},
                {"assembly_order", "reverse of cuts: join the children of the last cut first"}};
   return j.dump(2);

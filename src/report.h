@@ -143,7 +143,9 @@ struct RunReport {
   int beam_width = 0;
   std::string theta_frame = "part";  ///< Θ in each part's frames, or the model's (SearchParams)
   int search_steps = 0;
-  bool search_timed_out = false;  ///< --time-limit stopped the search (the result is its best)
+  std::string chosen = "beam";         ///< the tree chosen: the beam's or a grid partition
+  int beam_parts = 0, grid_parts = 0;  ///< parts of the best of each at goal (0: none)
+  bool search_timed_out = false;       ///< --time-limit stopped the search (the result is its best)
   size_t candidates = 0, connector_evaluations = 0;
   std::vector<CutReport> cuts;  ///< BSP order; assembly order is the reverse
   TreeTerms objective;          ///< of the chosen tree

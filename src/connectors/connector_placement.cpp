@@ -132,21 +132,17 @@ std::vector<int> feasible_sites(const PlacementInput& in, const Cut& cut, const 
   return out;
 }
 
-/// Does the leaf, with these peg tips added, still fit the printer?
+/// Does the leaf, with these peg tips added, still fit the printer? Its search box (which ends
+/// at its cut faces) grows to take in the tips, which are the pegs' exact corners.
 bool fits_with(const PlacementInput& in, const Part& leaf, const std::vector<Vec3>& extra) {
-  std::vector<vdbops::Vec3f> pts;
-  pts.reserve(leaf.interior.size() + extra.size());
-  for (uint32_t i : leaf.interior) pts.push_back(in.samples.interior[i]);
-  for (const Vec3& p : extra) pts.emplace_back(p);
-  std::vector<uint32_t> all(pts.size());
-  for (size_t i = 0; i < all.size(); ++i) all[i] = uint32_t(i);
-  const double h = in.solid.voxel_size();
-  const Vec3 grow(h, h, h);
-  for (int attempt = 0; attempt < 2; ++attempt) {
-    OrientedBox b = attempt == 0 ? box_in_frame(pts, all, leaf.obb.frame) : minimum_obb(pts, all);
-    if (fits_printer(b.size() + grow * 2.0, in.printer, in.rotate)) return true;
-  }
-  return false;
+  OrientedBox b = leaf.obb;
+  for (const Vec3& p : extra)
+    for (int a = 0; a < 3; ++a) {
+      const double t = vdbops::dot(b.frame.axis[a], p);
+      b.lo[a] = std::min(b.lo[a], t);
+      b.hi[a] = std::max(b.hi[a], t);
+    }
+  return fits_printer(b.size(), in.printer, in.rotate);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "cut_evaluation.h"
+#include "grid_partition.h"
 #include "src/stop_request.h"
 
 namespace chopper {
@@ -135,6 +136,20 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
       ctx.params.progress(std::clamp(1.0 - remaining / (2 * theta0), 0.0, 0.99));
     }
   }
+  auto best_at_goal = [](const std::vector<BspTree>& trees) {
+    const BspTree* best = nullptr;
+    for (const BspTree& t : trees)
+      if (t.at_goal() && (!best || by_score(t, *best))) best = &t;
+    return best ? int(best->leaves.size()) : 0;
+  };
+  result.beam_parts = best_at_goal(current);
+  std::vector<BspTree> grids = grid_partitions(ctx, start);
+  for (BspTree& g : grids) g.grid = true;
+  grids.erase(std::remove_if(grids.begin(), grids.end(),
+                             [&](const BspTree& g) { return g.leaves.size() > max_parts; }),
+              grids.end());
+  result.grid_parts = best_at_goal(grids);
+  current.insert(current.end(), grids.begin(), grids.end());
   std::stable_sort(current.begin(), current.end(), by_score);
   // Prefer trees that reached the goal.
   std::stable_partition(current.begin(), current.end(),

@@ -20,8 +20,10 @@ struct SearchStats {
 struct SearchResult {
   bool timed_out = false;  ///< stopped at the deadline; `best` is at goal only if a tree was
   BspTree best;
-  std::vector<BspTree> beam;  ///< the final beam, best first (runner-ups after the first)
+  std::vector<BspTree> beam;  ///< the final beam and the grid partitions, best first
   SearchStats stats;
+  int beam_parts = 0;  ///< parts of the beam's best tree at goal (0: none reached it)
+  int grid_parts = 0;  ///< parts of the best grid partition at goal (0: none reached it)
 };
 
 /// The root tree: one part holding every sample.
@@ -32,9 +34,12 @@ BspTree root_tree(const SearchContext& ctx);
 BspTree with_fixed_cuts(const SearchContext& ctx, BspTree tree,
                         const std::vector<vdbops::Plane>& planes);
 
-/// Beam search from @p start (the root tree, or one with fixed cuts). Trees with more than
+/// Beam search from @p start (the root tree, or one with fixed cuts); the final beam competes
+/// with the grid partitions of @p start (grid_partition.h) for `best`. Trees with more than
 /// SearchParams::max_parts leaves are dropped; if none reaches the goal, `best` is not at goal.
 SearchResult beam_search(const SearchContext& ctx, const BspTree& start);
-inline SearchResult beam_search(const SearchContext& ctx) { return beam_search(ctx, root_tree(ctx)); }
+inline SearchResult beam_search(const SearchContext& ctx) {
+  return beam_search(ctx, root_tree(ctx));
+}
 
 }  // namespace chopper

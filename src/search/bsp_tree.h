@@ -21,9 +21,10 @@ struct Part {
   /// The interior samples within two search voxels of the model surface or a cut face: the
   /// only ones that can be extreme in any direction (the sample beyond is not in the part).
   std::vector<uint32_t> rim;
-  double volume = 0;              ///< mm³
-  OrientedBox obb;
-  double theta = 1;  ///< printer volumes to tile its box
+  double volume = 0;      ///< mm³
+  OrientedBox obb;        ///< the box of the frame with the smallest Θ
+  OrientedBox world_box;  ///< the box in the model's frame
+  double theta = 1;       ///< printer volumes to tile its box
   bool fits = false;
   double last_seam = 0;  ///< ε of the cut that made it (ε̂ of eq. 8)
 };
@@ -45,6 +46,7 @@ struct BspTree {
   int next_id = 1;
   ObjectiveTerms terms;
   double score = 0;
+  bool grid = false;  ///< made by grid_partitions (grid_partition.h), not by the beam
 
   bool at_goal() const {
     for (const auto& p : leaves)

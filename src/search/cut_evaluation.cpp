@@ -80,6 +80,119 @@ double model_frame_theta(const Vec3& model_box, bool fits, const SearchContext& 
   return fits ? 1.0 : std::max(2.0, theta_of_extent(model_box, ctx));
 }
 
+/// Where a part's box ends across its cut faces. Its samples' box, grown by a search voxel for
+/// the surface beyond the outermost sample, overshoots a cut face, which is exactly its plane:
+/// a slab between two cuts would have to be two voxels thinner than the printer to fit (on a
+/// 6 mm search grid, a sixth of the parts of a big bust). Only faces whose normal is one of the
+/// frame's axes bound the box; a small allowance keeps rounding in the files inside the printer.
+struct BoxLimits {
+  Vec3 lo{-1e300, -1e300, -1e300}, hi{1e300, 1e300, 1e300};
+
+  void add(const Frame& f, const vdbops::Vec3& outward, double reach) {
+    constexpr double kParallel = 1 - 1e-9, kAllowance = 0.01;  // mm
+    for (int a = 0; a < 3; ++a) {
+      const double c = vdbops::dot(outward, f.axis[a]);
+      if (c > kParallel) hi[a] = std::min(hi[a], reach + kAllowance);
+      if (c < -kParallel) lo[a] = std::max(lo[a], -reach - kAllowance);
+    }
+  }
+  void add(const Frame& f, const vdbops::HalfSpace& hs) {
+    add(f, hs.outward(), hs.side * hs.plane.offset);
+  }
+  /// The extent [lo_s, hi_s] along the frame's axes, limited.
+  Vec3 size(const Vec3& lo_s, const Vec3& hi_s) const {
+    Vec3 s;
+    for (int a = 0; a < 3; ++a) s[a] = std::min(hi_s[a], hi[a]) - std::max(lo_s[a], lo[a]);
+    return s;
+  }
+};
+
+BoxLimits limits_of(const Frame& f, const std::vector<vdbops::HalfSpace>& bounds) {
+  BoxLimits l;
+  for (const auto& hs : bounds) l.add(f, hs);
+  return l;
+}
+
+/// How far beyond its samples a part's surface may reach: a voxel beyond the outermost interior
+/// centre (the next centre is outside), a quarter voxel beyond a surface sample (it lies on the
+/// search grid's surface, near the fine one). Surface samples also see features thinner than a
+/// search voxel, which have no interior centre at all.
+constexpr double kInteriorReach = 1.0, kSurfaceReach = 0.25;  // search voxels
+
+/// Points along the edges where two of the part's cut faces meet inside the solid. Where two
+/// cuts make a sharp wedge no sample comes near its edge (the nearest centre inside can be a few
+/// voxels away), and the edge is the part's extreme across both faces.
+std::vector<vdbops::Vec3f> cut_edge_points(const SearchContext& ctx, const Part& part,
+                                           const OrientedBox& sample_box) {
+  const double h = ctx.grid.voxel_size();
+  const auto& B = part.bounds;
+  std::vector<Vec3> pts;
+  for (size_t i = 0; i < B.size(); ++i)
+    for (size_t j = i + 1; j < B.size(); ++j) {
+      const Vec3 ni = B[i].plane.normal, nj = B[j].plane.normal, u = vdbops::cross(ni, nj);
+      const double uu = vdbops::dot(u, u);
+      if (uu < 1e-6) continue;  // parallel faces never meet
+      // The point on both planes nearest the origin, then the line clipped by the other faces
+      // and by the samples' box (a generous bound on the part).
+      const Vec3 p0 =
+          (vdbops::cross(nj, u) * B[i].plane.offset + vdbops::cross(u, ni) * B[j].plane.offset) /
+          uu;
+      const Vec3 dir = u / std::sqrt(uu);
+      double t0 = -1e300, t1 = 1e300;
+      auto clip = [&](double a, double c) {  // keep a·t + c ≤ 0
+        if (std::abs(a) < 1e-12) {
+          if (c > 0) t1 = -1e300;
+        } else if (a > 0) {
+          t1 = std::min(t1, -c / a);
+        } else {
+          t0 = std::max(t0, -c / a);
+        }
+      };
+      for (size_t k = 0; k < B.size(); ++k)
+        if (k != i && k != j)
+          clip(B[k].side * vdbops::dot(B[k].plane.normal, dir), B[k].distance(p0));
+      for (int a = 0; a < 3; ++a) {
+        const Vec3& ax = sample_box.frame.axis[a];
+        const double da = vdbops::dot(ax, dir), pa = vdbops::dot(ax, p0);
+        clip(da, pa - sample_box.hi[a] - 2 * h);
+        clip(-da, sample_box.lo[a] - 2 * h - pa);
+      }
+      if (!(t0 <= t1)) continue;
+      const int steps = int(std::ceil((t1 - t0) / (0.5 * h)));
+      for (int s = 0; s <= steps; ++s)
+        pts.push_back(p0 + dir * (t0 + (t1 - t0) * s / std::max(1, steps)));
+    }
+  const std::vector<double> phi = ctx.grid.sample(pts);
+  std::vector<vdbops::Vec3f> inside;
+  for (size_t k = 0; k < pts.size(); ++k)
+    if (phi[k] < 0.5 * h) inside.emplace_back(pts[k]);
+  return inside;
+}
+
+/// The part's box in frame @p f: its rim and surface samples and its cut edges' points, with
+/// their reach, limited by its cut faces.
+OrientedBox part_box(const SearchContext& ctx, const Part& part,
+                     const std::vector<vdbops::Vec3f>& edge_points, const Frame& f) {
+  const double h = ctx.grid.voxel_size();
+  std::vector<uint32_t> all_edge(edge_points.size());
+  std::iota(all_edge.begin(), all_edge.end(), 0u);
+  const OrientedBox in = box_in_frame(ctx.samples.interior, part.rim, f);
+  const OrientedBox on = box_in_frame(ctx.samples.surface.points, part.surface, f);
+  const OrientedBox edge = box_in_frame(edge_points, all_edge, f);
+  const BoxLimits l = limits_of(f, part.bounds);
+  OrientedBox b;
+  b.frame = f;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = std::min({in.lo[a] - kInteriorReach * h, on.lo[a] - kSurfaceReach * h,
+                                edge.lo[a] - kSurfaceReach * h}),
+                 hi = std::max({in.hi[a] + kInteriorReach * h, on.hi[a] + kSurfaceReach * h,
+                                edge.hi[a] + kSurfaceReach * h});
+    b.lo[a] = std::max(lo, l.lo[a]);
+    b.hi[a] = std::min(hi, l.hi[a]);
+  }
+  return b;
+}
+
 /// RMS over sample points of the difference between two planes' signed distances (the sign of
 /// the second plane chosen to match).
 double plane_rms(const vdbops::Plane& a, const vdbops::Plane& b, const std::vector<Vec3>& pts) {
@@ -117,40 +230,43 @@ std::shared_ptr<Part> make_part(const SearchContext& ctx, int id,
   p->interior = std::move(interior);
   p->surface = std::move(surface);
   p->volume = double(p->interior.size()) * ctx.samples.voxel_volume;
-  // Boxes from interior voxel centres grown by one search voxel each side: the surface lies
-  // up to a voxel beyond the outermost interior centre, and the fine surface may reach further
-  // than the search grid's.
+  // Boxes from the samples that can be extreme (part_box).
   const double h = ctx.grid.voxel_size();
-  const Vec3 grow(h, h, h);
   for (uint32_t i : p->interior) {
     bool r = ctx.samples.interior_phi[i] > -2 * h;
     for (const auto& hs : p->bounds) r = r || hs.distance(ctx.samples.interior[i].d()) > -2 * h;
     if (r) p->rim.push_back(i);
   }
-  OrientedBox best = minimum_obb(ctx.samples.interior, p->interior, p->rim);
-  best.hi += grow;
-  best.lo -= grow;
-  double best_theta = theta_of_extent(best.size(), ctx);
+  const OrientedBox obb = minimum_obb(ctx.samples.interior, p->interior, p->rim);
+  const std::vector<vdbops::Vec3f> edges = cut_edge_points(ctx, *p, obb);
+  // The frame whose box fits (any frame that does: the grid partition's world box, say), else
+  // the one of the fewest printer boxes, then the smallest.
+  struct Choice {
+    OrientedBox box;
+    double theta;
+    bool fits;
+    double volume() const { return box.size().x * box.size().y * box.size().z; }
+  };
+  auto choice = [&](const OrientedBox& b) {
+    return Choice{b, theta_of_extent(b.size(), ctx),
+                  fits_printer(b.size(), ctx.params.printer, ctx.params.rotate)};
+  };
+  Choice best = choice(part_box(ctx, *p, edges, obb.frame));
   std::vector<Frame> frames{Frame{}};
   frames.insert(frames.end(), extra_frames.begin(), extra_frames.end());
   for (const Frame& f : frames) {
-    OrientedBox b = box_in_frame(ctx.samples.interior, p->rim, f);
-    b.hi += grow;
-    b.lo -= grow;
-    const double t = theta_of_extent(b.size(), ctx);
-    const Vec3 sb = b.size(), sbest = best.size();
-    if (t < best_theta || (t == best_theta && sb.x * sb.y * sb.z < sbest.x * sbest.y * sbest.z)) {
-      best = b;
-      best_theta = t;
-    }
+    const Choice c = choice(part_box(ctx, *p, edges, f));
+    if (&f == &frames[0]) p->world_box = c.box;
+    if (c.fits != best.fits
+            ? c.fits
+            : c.theta < best.theta || (c.theta == best.theta && c.volume() < best.volume()))
+      best = c;
   }
-  p->obb = best;
-  p->theta = best_theta;
-  p->fits = fits_printer(best.size(), ctx.params.printer, ctx.params.rotate);
-  if (ctx.params.theta_in_model_frame) {
-    OrientedBox model_box = box_in_frame(ctx.samples.interior, p->rim, Frame{});
-    p->theta = model_frame_theta(model_box.size() + 2 * grow, p->fits, ctx);
-  }
+  p->obb = best.box;
+  p->theta = best.theta;
+  p->fits = best.fits;
+  if (ctx.params.theta_in_model_frame)
+    p->theta = model_frame_theta(p->world_box.size(), p->fits, ctx);
   return p;
 }
 
@@ -170,10 +286,14 @@ std::vector<CutCandidate> part_cuts(const SearchContext& ctx, const Part& part) 
   std::vector<vdbops::Vec3f> positions(part.interior.size());
   for (size_t s = 0; s < positions.size(); ++s) positions[s] = V[part.interior[s]];
   // Projections on the part's own box frame do not depend on the normal: once per part.
-  std::vector<double> part_proj(rim.size() * 3);
+  std::vector<double> part_proj(rim.size() * 3), surface_proj(part.surface.size() * 3);
   tbb::parallel_for(size_t(0), rim.size(), [&](size_t r) {
     const Vec3 p = V[rim[r]].d();
     for (int a = 0; a < 3; ++a) part_proj[3 * r + a] = vdbops::dot(part.obb.frame.axis[a], p);
+  });
+  tbb::parallel_for(size_t(0), part.surface.size(), [&](size_t r) {
+    const Vec3 p = S.points[part.surface[r]].d();
+    for (int a = 0; a < 3; ++a) surface_proj[3 * r + a] = vdbops::dot(part.obb.frame.axis[a], p);
   });
 
   tbb::parallel_for(size_t(0), normals.size(), [&](size_t ni) {
@@ -219,26 +339,29 @@ std::vector<CutCandidate> part_cuts(const SearchContext& ctx, const Part& part) 
         for (uint32_t i : part.interior)
           load[bin_of(vdbops::dot(n, V[i].d()))] += structural_load(ctx, i, n);
     }
-    for (size_t r = 0; r < rim.size(); ++r) {
-      const Vec3 p = V[rim[r]].d();
+    // Each bin's box in the three frames, the samples grown by their reach (part_box).
+    auto add_to_box = [&](const Vec3& p, const double* own_frame, double reach) {
       const double tn = vdbops::dot(n, p);
-      const int b = bin_of(tn);
       // World frame: the coordinates; part frame: precomputed; normal frame: t and two dots.
       const double proj[9] = {p.x,
                               p.y,
                               p.z,
-                              part_proj[3 * r],
-                              part_proj[3 * r + 1],
-                              part_proj[3 * r + 2],
+                              own_frame[0],
+                              own_frame[1],
+                              own_frame[2],
                               tn,
                               vdbops::dot(frames[2].axis[1], p),
                               vdbops::dot(frames[2].axis[2], p)};
-      auto& m = mm[b];
+      auto& m = mm[bin_of(tn)];
       for (int k = 0; k < 9; ++k) {
-        m[2 * k] = std::min(m[2 * k], proj[k]);
-        m[2 * k + 1] = std::max(m[2 * k + 1], proj[k]);
+        m[2 * k] = std::min(m[2 * k], proj[k] - reach);
+        m[2 * k + 1] = std::max(m[2 * k + 1], proj[k] + reach);
       }
-    }
+    };
+    for (size_t r = 0; r < rim.size(); ++r)
+      add_to_box(V[rim[r]].d(), &part_proj[3 * r], kInteriorReach * h);
+    for (size_t r = 0; r < part.surface.size(); ++r)
+      add_to_box(S.points[part.surface[r]].d(), &surface_proj[3 * r], kSurfaceReach * h);
     // Prefix (below) and suffix (above) accumulations.
     std::vector<double> vol_below(nb + 1, 0);
     for (int b = 0; b < nb; ++b) vol_below[b + 1] = vol_below[b] + count[b];
@@ -253,13 +376,22 @@ std::vector<CutCandidate> part_cuts(const SearchContext& ctx, const Part& part) 
     for (int b = nb - 1; b >= 0; --b)
       for (int k = 0; k < 18; ++k)
         suf[b][k] = k % 2 ? std::max(suf[b + 1][k], mm[b][k]) : std::min(suf[b + 1][k], mm[b][k]);
-    auto side_theta = [&](const std::array<double, 18>& m) {
+    // The part's cut faces bound its sides' boxes in each frame; so does the new cut.
+    BoxLimits inherited[3];
+    for (int f = 0; f < 3; ++f) inherited[f] = limits_of(frames[f], part.bounds);
+    auto side_theta = [&](const std::array<double, 18>& m, double d, int side) {
       double best = 1e300;
       bool fits = false;
       Vec3 sizes[3];
       for (int f = 0; f < 3; ++f) {
-        for (int a = 0; a < 3; ++a)
-          sizes[f][a] = m[2 * (3 * f + a) + 1] - m[2 * (3 * f + a)] + 2 * h;
+        BoxLimits limits = inherited[f];
+        limits.add(frames[f], n * double(side), side * d);
+        Vec3 lo, hi;
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = m[2 * (3 * f + a)];
+          hi[a] = m[2 * (3 * f + a) + 1];
+        }
+        sizes[f] = limits.size(lo, hi);
         const double t = theta_of_extent(sizes[f], ctx);
         best = std::min(best, t);
         // (A box that fits, turned or not, tiles in at most 2: the costly turned test only then.)
@@ -328,9 +460,9 @@ std::vector<CutCandidate> part_cuts(const SearchContext& ctx, const Part& part) 
       c.normal_index = int(ni);
       c.offset_index = k;
       c.plane = {n, d};
-      c.below = {side_theta(pre[b]), vol_below[b] * ctx.samples.voxel_volume, seam[k]};
-      c.above = {side_theta(suf[b]), (vol_below[nb] - vol_below[b]) * ctx.samples.voxel_volume,
-                 seam[k]};
+      c.below = {side_theta(pre[b], d, 1), vol_below[b] * ctx.samples.voxel_volume, seam[k]};
+      c.above = {side_theta(suf[b], d, -1),
+                 (vol_below[nb] - vol_below[b]) * ctx.samples.voxel_volume, seam[k]};
       c.seam = seam[k];
       // Eq. 5: the load averaged over the cross-section, from the two voxel slabs at the plane.
       if (!load.empty() && count[b - 1] + count[b] > 0)

@@ -34,7 +34,7 @@ struct SearchParams {
   /// every balanced cut rounds both halves up, so the beam shaves printer-thick slivers (a
   /// 1,000 mm bust for a 250 mm printer: over 300 parts). One frame for every part keeps the
   /// cuts on a common grid of printer boxes whose offsets the search still chooses. The
-  /// pipeline uses it above kRoundedThetaLimit printer boxes.
+  /// pipeline uses it above kModelFrameThetaLimit printer boxes.
   bool theta_in_model_frame = false;
   int max_steps = 400;            ///< safety stop for degenerate inputs
   int max_parts = 0;              ///< trees with more leaves are dropped (0 = no limit)
@@ -43,7 +43,7 @@ struct SearchParams {
 };
 
 /// Models whose box takes more printer boxes than this count Θ in the model's frame.
-constexpr double kRoundedThetaLimit = 32;
+constexpr double kModelFrameThetaLimit = 32;
 
 struct SearchContext {
   const vdbops::SdfGrid& grid;  ///< search grid, interior filled

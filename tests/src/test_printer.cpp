@@ -68,3 +68,20 @@ TEST_CASE("print estimate: a 20 mm cube by hand", "[core]") {
   // A thin part is all shell.
   CHECK(estimate_print(100, 1000, 1, 1).deposited_cm3 == Approx(0.1));
 }
+
+#include "src/print_placement.h"
+#include "vdb_ops/triangle_mesh.h"
+
+TEST_CASE("placement: a part the fit test fits tilted is placed tilted", "[core]") {
+  // 244 × 244 × 50 on a 250 × 210 × 210 printer: no axis order fits, nor any turn about the
+  // vertical, but with 244 along x the 244 × 50 side fits the 210 × 210 y-z square at 45°.
+  const PrinterBox p = parse_printer("250x210x210");
+  const vdbops::Vec3 extent(244, 244, 50);
+  REQUIRE(fits_printer(extent, p, true));
+  const vdbops::TriangleMesh box = vdbops::box_mesh({0, 0, 0}, extent);
+  const Placement placed = place_for_print(box, {}, {}, p, true);
+  CHECK(placed.fits);
+  CHECK(placed.print_size.x <= 250);
+  CHECK(placed.print_size.y <= 210);
+  CHECK(placed.print_size.z <= 210);
+}

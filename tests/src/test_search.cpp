@@ -2,13 +2,14 @@
 
 #include <numeric>
 
+#include "search_fixture.h"
 #include "src/search/beam_search.h"
 #include "src/search/candidate_normals.h"
 #include "src/search/connector_feasibility.h"
 #include "src/search/cut_evaluation.h"
+#include "src/search/grid_partition.h"
 #include "src/search/obb.h"
 #include "src/search/symmetry.h"
-#include "search_fixture.h"
 #include "test_common.h"
 #include "vdb_ops/mesh_to_sdf.h"
 #include "vdb_ops/sdf_sampling.h"
@@ -16,7 +17,6 @@
 using namespace chopper;
 using test::Fixture;
 using vdbops::Vec3;
-
 
 TEST_CASE("search: 129 candidate normals, one of each opposite pair", "[search]") {
   const auto n = octahedron_normals(3);
@@ -91,8 +91,9 @@ TEST_CASE("search: a box twice the printer is cut once, in the middle", "[search
   const SearchResult r = beam_search(*f.ctx);
   REQUIRE(r.best.at_goal());
   for (const auto& c : r.best.cuts)
-    UNSCOPED_INFO("cut n=(" << c.plane.normal.x << "," << c.plane.normal.y << "," << c.plane.normal.z
-                            << ") d=" << c.plane.offset << " conn " << c.connector);
+    UNSCOPED_INFO("cut n=(" << c.plane.normal.x << "," << c.plane.normal.y << ","
+                            << c.plane.normal.z << ") d=" << c.plane.offset << " conn "
+                            << c.connector);
   for (const auto& p : r.best.leaves)
     UNSCOPED_INFO("part " << p->id << " theta " << p->theta << " size " << p->obb.size().x << " "
                           << p->obb.size().y << " " << p->obb.size().z);
@@ -107,6 +108,54 @@ TEST_CASE("search: a box twice the printer is cut once, in the middle", "[search
   double v = 0;
   for (const auto& p : r.best.leaves) v += p->volume;
   CHECK(v == Approx(double(f.samples.interior.size()) * f.samples.voxel_volume));
+}
+
+TEST_CASE("search: a part's box ends at its axis cut faces and takes in its wedges' edges",
+          "[search]") {
+  const double h = 3;
+  Fixture f(test::box_mesh({0, 0, 0}, {180, 60, 60}), h, "100x100x100");
+  const BspTree root = root_tree(*f.ctx);
+  const vdbops::Plane across{Vec3(1, 0, 0), 90.0};
+  const BspTree halves =
+      apply_cut(*f.ctx, root, *root.leaves[0], plane_candidate(*f.ctx, *root.leaves[0], across));
+  const Part& left = *halves.leaves[0];  // n·x − d ≤ 0
+  // Across the cut face: the plane itself (and its rounding allowance), not a voxel beyond the
+  // last sample; across the model's surface a voxel of reach at most.
+  CHECK(left.world_box.hi.x >= 90);
+  CHECK(left.world_box.hi.x <= 90.02);
+  CHECK(left.world_box.lo.x <= 0);
+  CHECK(left.world_box.lo.x >= -h);
+  CHECK(left.fits);  // 90 × 60 × 60 and its reach: fits the 100 mm printer
+  // A slanted cut of the left half leaves a wedge x ≤ 90, x + z ≥ 120 whose edge (x = 90,
+  // z = 30) is the part's lowest point; no sample need lie within a voxel of it.
+  const vdbops::Plane slant{vdbops::normalized(Vec3(1, 0, 1)), 120 / std::sqrt(2.0)};
+  const BspTree wedge = apply_cut(*f.ctx, halves, left, plane_candidate(*f.ctx, left, slant));
+  const Part& top = *wedge.leaves.back();  // n·x − d > 0
+  CHECK(top.world_box.lo.z <= 30);
+  CHECK(top.world_box.lo.z >= 30 - h);
+  CHECK(top.world_box.hi.x <= 90.02);
+}
+
+TEST_CASE("search: grid partitions cut a bar into printer-long pieces", "[search]") {
+  Fixture f(test::box_mesh({0, 0, 0}, {350, 60, 60}), 2.0, "100x100x100");
+  CHECK(f.ctx->theta0 == 4);
+  const std::vector<BspTree> grids = grid_partitions(*f.ctx, root_tree(*f.ctx));
+  REQUIRE_FALSE(grids.empty());
+  for (const BspTree& g : grids) {
+    REQUIRE(g.at_goal());
+    CHECK(g.leaves.size() == 4);
+    double v = 0;
+    for (const auto& p : g.leaves) {
+      CHECK(p->world_box.size().x <= 100);
+      v += p->volume;
+    }
+    CHECK(v == Approx(double(f.samples.interior.size()) * f.samples.voxel_volume));
+  }
+  // They compete with the beam: the chosen tree is never worse than the best grid partition.
+  const SearchResult r = beam_search(*f.ctx);
+  REQUIRE(r.best.at_goal());
+  CHECK(r.grid_parts == 4);
+  for (const BspTree& g : grids) CHECK(r.best.score <= g.score);
 }
 
 TEST_CASE("search: fragility forbids a cut just under a flat top", "[search]") {
@@ -176,7 +225,8 @@ TEST_CASE("search: a symmetric dumbbell yields its mirror plane", "[search]") {
   // The best of several mirror planes (x = 60, y = 0, z = 0 all are): any is exact.
   const Vec3 n = sym->plane.normal;
   const bool x_plane = std::abs(n.x) > 0.999 && std::abs(std::abs(sym->plane.offset) - 60) < 1.5;
-  const bool y_or_z = (std::abs(n.y) > 0.999 || std::abs(n.z) > 0.999) && std::abs(sym->plane.offset) < 1.5;
+  const bool y_or_z =
+      (std::abs(n.y) > 0.999 || std::abs(n.z) > 0.999) && std::abs(sym->plane.offset) < 1.5;
   CHECK((x_plane || y_or_z));
   CHECK(sym->score > 0.9);
   // f_symmetry: mirrored cuts score 0, a lone off-centre cut does not.

@@ -44,6 +44,8 @@ def run(exe, path, size_mm, printer, tmp):
     rep = json.load(open(os.path.join(out, "report.json")))
     row["parts"] = len(rep["parts"])
     row["cells"] = rep["search"]["occupied_grid_cells"]
+    row["won"] = "%s (%d/%d)" % (rep["search"]["chosen"], rep["search"]["beam_parts"],
+                                 rep["search"]["grid_parts"])
     row["closed"] = all(p["closed_manifold"] for p in rep["parts"])
     row["stages"] = {s: rep["timings_s"].get(s, 0.0) for s in STAGES}
     row["voxel"] = rep["settings"]["voxel_size_mm"]
@@ -54,18 +56,18 @@ def run(exe, path, size_mm, printer, tmp):
 
 def table(title, rows):
     print(f"\n### {title}\n")
-    print("| model | triangles | mm | voxel (model) | parts | cells | closed | " +
+    print("| model | triangles | mm | voxel (model) | parts | chosen (beam/grid) | cells | closed | " +
           " | ".join(STAGES) + " | wall s | s/part | peak GB |")
-    print("| --- | ---: | ---: | ---: | ---: | ---: | :---: | " + " | ".join("---:" for _ in STAGES) +
+    print("| --- | ---: | ---: | ---: | ---: | --- | ---: | :---: | " + " | ".join("---:" for _ in STAGES) +
           " | ---: | ---: | ---: |")
     for r in rows:
         if not r["ok"]:
-            print(f"| {r['model']} | {r['triangles']} | {r['size']:.0f} | | | | FAILED: {r['error']} |" +
+            print(f"| {r['model']} | {r['triangles']} | {r['size']:.0f} | | | | | FAILED: {r['error']} |" +
                   " |" * len(STAGES) + f" {r['wall']:.1f} | | {r['rss_gb']:.2f} |")
             continue
         st = " | ".join(f"{r['stages'][s]:.1f}" for s in STAGES)
         print(f"| {r['model']} | {r['triangles']} | {r['size']:.0f} | {r['voxel']:.2f} "
-              f"({r['model_voxel']:.2f}) | {r['parts']} | {r['cells']} | "
+              f"({r['model_voxel']:.2f}) | {r['parts']} | {r['won']} | {r['cells']} | "
               f"{'yes' if r['closed'] else 'NO'} | {st} | {r['wall']:.1f} | "
               f"{r['wall'] / r['parts']:.2f} | {r['rss_gb']:.2f} |")
     sys.stdout.flush()

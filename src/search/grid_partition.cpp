@@ -1,0 +1,110 @@
+#include "grid_partition.h"
+
+#include <algorithm>
+#include <numeric>
+
+#include "connector_feasibility.h"
+#include "cut_evaluation.h"
+
+namespace chopper {
+
+namespace {
+
+/// Cuts stop this far short of a printer side, for the rounding of the files (mm).
+constexpr double kShort = 0.05;
+/// How far short of a printer side a cut may slide for better connectors (× the side).
+constexpr double kSlide = 0.25;
+
+/// @p tree cut until every part fits, with printer sides @p pitch along the world axes; each
+/// cut as far from the part's end as it can be, or, @p for_connectors, slid for connectors.
+BspTree grid_partition(const SearchContext& ctx, BspTree tree, const vdbops::Vec3& pitch,
+                       bool for_connectors) {
+  for (int step = 0; step < ctx.params.max_steps; ++step) {
+    auto open = std::find_if(tree.leaves.begin(), tree.leaves.end(),
+                             [](const auto& p) { return !p->fits; });
+    if (open == tree.leaves.end()) break;
+    const Part& part = **open;
+    const vdbops::Vec3 size = part.world_box.size();
+    // Across the axis of the most printer sides first: slabs, then columns, then cells.
+    std::array<int, 3> axes{0, 1, 2};
+    std::stable_sort(axes.begin(), axes.end(),
+                     [&](int a, int b) { return size[a] / pitch[a] > size[b] / pitch[b]; });
+    bool cut = false;
+    for (int a : axes) {
+      if (size[a] <= pitch[a]) break;
+      // A printer side from the part's end (or a little short: both sides must keep solid, and
+      // a box can reach past every interior sample), or up to a quarter side short where that
+      // cut takes connectors better (eq. 4, then the seam: a thin board cut across has no room
+      // for one).
+      const double spacing = std::max(ctx.params.plane_spacing, ctx.grid.voxel_size());
+      const double first = part.world_box.lo[a] + pitch[a] - kShort;
+      vdbops::Plane best;
+      double best_key = 1e300;
+      for (int back = 0; back * spacing <= kSlide * pitch[a]; ++back) {
+        vdbops::Plane plane;
+        plane.normal = vdbops::Vec3(a == 0, a == 1, a == 2);
+        plane.offset = first - back * spacing;
+        size_t below = 0;
+        for (uint32_t i : part.interior)
+          below += plane.signed_distance(ctx.samples.interior[i].d()) <= 0;
+        if (below == 0 || below == part.interior.size()) continue;
+        if (!for_connectors) {
+          best = plane;
+          best_key = 0;
+          break;
+        }
+        const double key = connector_feasibility(ctx, part, plane).value +
+                           ctx.params.weights.seam * plane_candidate(ctx, part, plane).seam;
+        if (key < best_key) {
+          best_key = key;
+          best = plane;
+        }
+        if (key == 0) break;  // nothing better further in
+      }
+      if (best_key < 1e300) {
+        tree = apply_cut(ctx, tree, part, plane_candidate(ctx, part, best));
+        cut = true;
+        break;
+      }
+    }
+    if (!cut) break;  // left short of the goal
+  }
+  return tree;
+}
+
+}  // namespace
+
+std::vector<BspTree> grid_partitions(const SearchContext& ctx, const BspTree& start) {
+  // The orientations of the fewest printer boxes over the model's box (all six tie for a cube).
+  vdbops::Vec3 model_size(0, 0, 0);
+  {
+    vdbops::Vec3 lo(1e300, 1e300, 1e300), hi = -lo;
+    for (const auto& p : start.leaves) {
+      lo = vdbops::cwise_min(lo, p->world_box.lo);
+      hi = vdbops::cwise_max(hi, p->world_box.hi);
+    }
+    model_size = hi - lo;
+  }
+  const size_t orders = ctx.params.rotate ? kPermutations.size() : 1;
+  std::vector<double> count(orders);
+  for (size_t k = 0; k < orders; ++k) {
+    count[k] = 1;
+    for (int a = 0; a < 3; ++a)
+      count[k] *= std::max(
+          1.0, std::ceil(model_size[a] / ctx.params.printer.size[kPermutations[k][a]] - 1e-9));
+  }
+  const double fewest = *std::min_element(count.begin(), count.end());
+  std::vector<BspTree> out;
+  std::vector<vdbops::Vec3> tried;  // orders that give the same pitches (a cube) once
+  for (size_t k = 0; k < orders; ++k) {
+    vdbops::Vec3 pitch;
+    for (int a = 0; a < 3; ++a) pitch[a] = ctx.params.printer.size[kPermutations[k][a]];
+    if (count[k] != fewest || std::find(tried.begin(), tried.end(), pitch) != tried.end()) continue;
+    tried.push_back(pitch);
+    for (bool for_connectors : {false, true})
+      out.push_back(grid_partition(ctx, start, pitch, for_connectors));
+  }
+  return out;
+}
+
+}  // namespace chopper

@@ -1,0 +1,20 @@
+/// @file grid_partition.h
+/// @brief The partition a user would cut by hand, done well: slabs one printer side thick cut
+/// from each part's own end along the world axes, until every part fits. The beam search's
+/// greedy steps can lose to it on models of dozens of printer boxes (a wedge here, two blobs
+/// to separate there, each a part more), so its trees join the final beam and the objective
+/// chooses.
+#pragma once
+
+#include <vector>
+
+#include "bsp_tree.h"
+#include "search_context.h"
+
+namespace chopper {
+
+/// The grid partitions of @p start (one per printer orientation that tiles the model's box in
+/// the fewest printer boxes), each at goal unless some part could not be cut.
+std::vector<BspTree> grid_partitions(const SearchContext& ctx, const BspTree& start);
+
+}  // namespace chopper
