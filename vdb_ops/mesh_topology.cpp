@@ -17,7 +17,6 @@ struct PositionHash {
   }
 };
 
-/// Index of the first vertex with the same position, for every vertex.
 struct UnionFind {
   std::vector<uint32_t> parent;
   explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }

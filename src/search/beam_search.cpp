@@ -79,10 +79,7 @@ BspTree with_fixed_cuts(const SearchContext& ctx, BspTree tree,
   for (const vdbops::Plane& plane : planes) {
     const std::vector<std::shared_ptr<const Part>> leaves = tree.leaves;
     for (const auto& leaf : leaves) {
-      size_t above = 0;
-      for (uint32_t i : leaf->interior)
-        above += plane.signed_distance(ctx.samples.interior[i].d()) > 0;
-      if (above == 0 || above == leaf->interior.size()) continue;
+      if (!plane_splits(ctx, *leaf, plane)) continue;
       tree = apply_cut(ctx, tree, *leaf, plane_candidate(ctx, *leaf, plane));
     }
   }
@@ -144,7 +141,6 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
   };
   result.beam_parts = best_at_goal(current);
   std::vector<BspTree> grids = grid_partitions(ctx, start);
-  for (BspTree& g : grids) g.grid = true;
   grids.erase(std::remove_if(grids.begin(), grids.end(),
                              [&](const BspTree& g) { return g.leaves.size() > max_parts; }),
               grids.end());

@@ -286,15 +286,17 @@ std::vector<CutCandidate> part_cuts(const SearchContext& ctx, const Part& part) 
   std::vector<vdbops::Vec3f> positions(part.interior.size());
   for (size_t s = 0; s < positions.size(); ++s) positions[s] = V[part.interior[s]];
   // Projections on the part's own box frame do not depend on the normal: once per part.
-  std::vector<double> part_proj(rim.size() * 3), surface_proj(part.surface.size() * 3);
-  tbb::parallel_for(size_t(0), rim.size(), [&](size_t r) {
-    const Vec3 p = V[rim[r]].d();
-    for (int a = 0; a < 3; ++a) part_proj[3 * r + a] = vdbops::dot(part.obb.frame.axis[a], p);
-  });
-  tbb::parallel_for(size_t(0), part.surface.size(), [&](size_t r) {
-    const Vec3 p = S.points[part.surface[r]].d();
-    for (int a = 0; a < 3; ++a) surface_proj[3 * r + a] = vdbops::dot(part.obb.frame.axis[a], p);
-  });
+  auto on_part_frame = [&](const std::vector<vdbops::Vec3f>& pts,
+                           const std::vector<uint32_t>& subset) {
+    std::vector<double> proj(subset.size() * 3);
+    tbb::parallel_for(size_t(0), subset.size(), [&](size_t r) {
+      const Vec3 p = pts[subset[r]].d();
+      for (int a = 0; a < 3; ++a) proj[3 * r + a] = vdbops::dot(part.obb.frame.axis[a], p);
+    });
+    return proj;
+  };
+  const std::vector<double> part_proj = on_part_frame(V, rim),
+                            surface_proj = on_part_frame(S.points, part.surface);
 
   tbb::parallel_for(size_t(0), normals.size(), [&](size_t ni) {
     const Vec3 n = normals[ni];
@@ -577,6 +579,12 @@ std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& t
   std::vector<CutCandidate> out;
   for (size_t i : chosen) out.push_back(cands[i]);
   return out;
+}
+
+bool plane_splits(const SearchContext& ctx, const Part& part, const vdbops::Plane& plane) {
+  size_t above = 0;
+  for (uint32_t i : part.interior) above += plane.signed_distance(ctx.samples.interior[i].d()) > 0;
+  return above > 0 && above < part.interior.size();
 }
 
 CutCandidate plane_candidate(const SearchContext& ctx, const Part& part,

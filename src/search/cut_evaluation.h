@@ -19,8 +19,8 @@ struct CutCandidate {
   double seam = 0;           ///< ε of the new cut
   double structure = 0;      ///< mean structural load on the new cut (0 without FEM)
   bool fragile = false;
-  ObjectiveTerms terms;      ///< of the extended tree (connector filled in lazily)
-  double lower_bound = 0;    ///< score without the connector term
+  ObjectiveTerms terms;    ///< of the extended tree (connector filled in lazily)
+  double lower_bound = 0;  ///< score without the connector term
   double score = 0;
   bool evaluated = false;
 };
@@ -43,6 +43,9 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
 std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& tree,
                                       const Part& part, std::vector<CutCandidate> candidates,
                                       size_t* connector_evaluations = nullptr);
+
+/// Does @p plane leave interior samples of @p part on both sides?
+bool plane_splits(const SearchContext& ctx, const Part& part, const vdbops::Plane& plane);
 
 /// A cut on a given plane (a user's fixed cut): its seam and structural terms, never fragile.
 CutCandidate plane_candidate(const SearchContext& ctx, const Part& part,

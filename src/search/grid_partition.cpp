@@ -1,7 +1,6 @@
 #include "grid_partition.h"
 
 #include <algorithm>
-#include <numeric>
 
 #include "connector_feasibility.h"
 #include "cut_evaluation.h"
@@ -38,31 +37,29 @@ BspTree grid_partition(const SearchContext& ctx, BspTree tree, const vdbops::Vec
       // for one).
       const double spacing = std::max(ctx.params.plane_spacing, ctx.grid.voxel_size());
       const double first = part.world_box.lo[a] + pitch[a] - kShort;
-      vdbops::Plane best;
+      CutCandidate best;
       double best_key = 1e300;
       for (int back = 0; back * spacing <= kSlide * pitch[a]; ++back) {
         vdbops::Plane plane;
         plane.normal = vdbops::Vec3(a == 0, a == 1, a == 2);
         plane.offset = first - back * spacing;
-        size_t below = 0;
-        for (uint32_t i : part.interior)
-          below += plane.signed_distance(ctx.samples.interior[i].d()) <= 0;
-        if (below == 0 || below == part.interior.size()) continue;
+        if (!plane_splits(ctx, part, plane)) continue;
+        CutCandidate c = plane_candidate(ctx, part, plane);
         if (!for_connectors) {
-          best = plane;
+          best = c;
           best_key = 0;
           break;
         }
-        const double key = connector_feasibility(ctx, part, plane).value +
-                           ctx.params.weights.seam * plane_candidate(ctx, part, plane).seam;
+        const double key =
+            connector_feasibility(ctx, part, plane).value + ctx.params.weights.seam * c.seam;
         if (key < best_key) {
           best_key = key;
-          best = plane;
+          best = c;
         }
         if (key == 0) break;  // nothing better further in
       }
       if (best_key < 1e300) {
-        tree = apply_cut(ctx, tree, part, plane_candidate(ctx, part, best));
+        tree = apply_cut(ctx, tree, part, best);
         cut = true;
         break;
       }
@@ -86,23 +83,22 @@ std::vector<BspTree> grid_partitions(const SearchContext& ctx, const BspTree& st
     model_size = hi - lo;
   }
   const size_t orders = ctx.params.rotate ? kPermutations.size() : 1;
-  std::vector<double> count(orders);
-  for (size_t k = 0; k < orders; ++k) {
-    count[k] = 1;
-    for (int a = 0; a < 3; ++a)
-      count[k] *= std::max(
-          1.0, std::ceil(model_size[a] / ctx.params.printer.size[kPermutations[k][a]] - 1e-9));
-  }
-  const double fewest = *std::min_element(count.begin(), count.end());
+  // The printer with its axis perm[a] along world axis a, as a box in the model's frame.
+  std::vector<PrinterBox> pitches(orders);
+  for (size_t k = 0; k < orders; ++k)
+    for (int a = 0; a < 3; ++a) pitches[k].size[a] = ctx.params.printer.size[kPermutations[k][a]];
+  const double fewest = tiling_count(model_size, ctx.params.printer, ctx.params.rotate);
   std::vector<BspTree> out;
   std::vector<vdbops::Vec3> tried;  // orders that give the same pitches (a cube) once
-  for (size_t k = 0; k < orders; ++k) {
-    vdbops::Vec3 pitch;
-    for (int a = 0; a < 3; ++a) pitch[a] = ctx.params.printer.size[kPermutations[k][a]];
-    if (count[k] != fewest || std::find(tried.begin(), tried.end(), pitch) != tried.end()) continue;
-    tried.push_back(pitch);
-    for (bool for_connectors : {false, true})
-      out.push_back(grid_partition(ctx, start, pitch, for_connectors));
+  for (const PrinterBox& pitch : pitches) {
+    if (tiling_count(model_size, pitch, false) != fewest ||
+        std::find(tried.begin(), tried.end(), pitch.size) != tried.end())
+      continue;
+    tried.push_back(pitch.size);
+    for (bool for_connectors : {false, true}) {
+      out.push_back(grid_partition(ctx, start, pitch.size, for_connectors));
+      out.back().grid = true;
+    }
   }
   return out;
 }
