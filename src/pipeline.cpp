@@ -372,9 +372,13 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   report.connector_radius_mm = spec.radius;
   report.connector_clearance_mm = spec.clearance;
   report.connector_depth_ratio = spec.depth_ratio;
-  // The search tests room for the connector's whole footprint (pocket, clearance and walls).
-  sp.connector_radius = spec.footprint(spec.radius);
-  sp.connector_depth = spec.reach(spec.radius);
+  // The search tests room for the connector's whole footprint (pocket, clearance and walls),
+  // for the sizes the placement tries on a thin section.
+  sp.connector_sizes.clear();
+  for (double r = spec.radius;; r = std::max(spec.min_radius, kConnectorShrink * r)) {
+    sp.connector_sizes.push_back({spec.footprint(r), spec.reach(r)});
+    if (r <= spec.min_radius) break;
+  }
   sp.fragility_tau = 1.5 * 2 * spec.pocket_radius(spec.radius, ConnectorType::prism);
   sp.progress = [&](double f) { progress.update(f); };
   report.beam_width = sp.beam_width;
@@ -539,9 +543,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       const Cut& c = found.best.cuts[k];
       std::vector<uint32_t> on_cut;
       for (const auto& leaf : found.best.leaves) {
-        if (std::none_of(leaf->bounds.begin(), leaf->bounds.end(),
-                         [&](const vdbops::HalfSpace& b) { return b.plane == c.plane; }))
-          continue;
+        if (found.best.cut_above(leaf->id, c.plane) != int(k)) continue;
         for (uint32_t i : leaf->interior)
           if (std::abs(c.plane.signed_distance(samples.interior[i].d())) < hs) on_cut.push_back(i);
       }
@@ -707,8 +709,9 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       pr.print_size = f.place.print_size;
       pr.rotation = f.place.rows;
       pr.translation = f.place.translation;
-      pr.face_down_cut =
-          f.place.face_down < 0 ? -1 : found.best.cut_index(leaf.bounds[f.place.face_down].plane);
+      pr.face_down_cut = f.place.face_down < 0
+                             ? -1
+                             : found.best.cut_above(leaf.id, leaf.bounds[f.place.face_down].plane);
       pr.fits = f.place.fits;
       pr.triangles = f.mesh.triangles.size();
       pr.area_mm2 = vdbops::surface_area(f.mesh);

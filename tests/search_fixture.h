@@ -26,8 +26,7 @@ struct Fixture {
     samples = vdbops::sample_solid(grid);
     SearchParams sp;
     sp.printer = parse_printer(printer);
-    sp.connector_radius = 3;
-    sp.connector_depth = 6;
+    sp.connector_sizes = {{3, 6}};
     sp.fragility_tau = 9;
     ctx.reset(new SearchContext{grid, samples,
                                 std::vector<float>(samples.surface.points.size(), 1.f), 1.0, 1.0,

@@ -40,6 +40,9 @@ struct ConnectorSpec {
   double reach(double r) const { return depth(r) + clearance + wall; }
 };
 
+/// Each smaller connector tried on a section too thin for the last: this × its radius.
+constexpr double kConnectorShrink = 0.75;
+
 /// Default connector radius for a printer: a peg about 1/20 of the smallest printer side across,
 /// 2–6 mm radius.
 double default_connector_radius(double min_printer_side);

@@ -39,14 +39,16 @@ struct Section {
   Vec3 at(int i, int j) const { return origin + u * (i * pixel) + v * (j * pixel); }
 };
 
-Section sample_section(const PlacementInput& in, const Cut& cut, double pixel) {
+Section sample_section(const PlacementInput& in, int cut_index, double pixel) {
   Section s;
   s.pixel = pixel;
   const auto& leaves = in.tree.leaves;
-  std::vector<int> neg, pos;
+  const Cut& cut = in.tree.cuts[cut_index];
+  std::vector<int> neg, pos;  // the leaves under this cut (not another one on its plane)
   for (int k = 0; k < int(leaves.size()); ++k)
-    for (const auto& hs : leaves[k]->bounds)
-      if (hs.plane == cut.plane) (hs.side > 0 ? neg : pos).push_back(k);
+    if (in.tree.cut_above(leaves[k]->id, cut.plane) == cut_index)
+      for (const auto& hs : leaves[k]->bounds)
+        if (hs.plane == cut.plane) (hs.side > 0 ? neg : pos).push_back(k);
   const Frame f = frame_on_normal(cut.plane.normal);
   s.u = f.axis[1];
   s.v = f.axis[2];
@@ -157,7 +159,7 @@ ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spe
   const double pixel = std::min(in.solid.voxel_size(), std::max(0.5, 0.5 * spec.radius));
   for (int ci = 0; ci < int(in.tree.cuts.size()); ++ci) {
     const Cut& cut = in.tree.cuts[ci];
-    const Section s = sample_section(in, cut, pixel);
+    const Section s = sample_section(in, ci, pixel);
     for (const auto& comp : grid_components(s.nu, s.nv, s.owner)) {
       InterfaceComponent ic;
       ic.cut = ci;
@@ -173,7 +175,7 @@ ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spe
       while (true) {
         sites = feasible_sites(in, cut, s, comp, spec, r);
         if (!sites.empty() || r <= spec.min_radius) break;
-        r = std::max(spec.min_radius, 0.75 * r);
+        r = std::max(spec.min_radius, kConnectorShrink * r);
       }
       comp_site_ids.emplace_back();
       if (sites.empty()) {

@@ -46,7 +46,7 @@ std::vector<PartLabel> place_labels(const vdbops::SdfGrid& solid,
     if (!number.count(leaf.id)) return;
     std::vector<PartLabel>& labels = per_leaf[li];
     for (const auto& hs : leaf.bounds) {
-      const int cut = tree.cut_index(hs.plane);
+      const int cut = tree.cut_above(leaf.id, hs.plane);
       const Vec3 out = hs.outward();
       const Frame f = frame_on_normal(out);
       const Vec3 right = f.axis[1], up = vdbops::cross(out, right);

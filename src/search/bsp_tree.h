@@ -53,10 +53,24 @@ struct BspTree {
       if (!p->fits) return false;
     return true;
   }
-  /// Index of the cut on @p plane, −1 if none.
-  int cut_index(const vdbops::Plane& plane) const {
-    for (size_t k = 0; k < cuts.size(); ++k)
-      if (cuts[k].plane == plane) return int(k);
+  /// The cuts above part @p part_id, nearest first (indices into cuts). Several cuts can lie
+  /// on one plane (a grid partition cuts every column at the same height): a part's face on
+  /// that plane belongs to the one above it.
+  std::vector<int> cuts_above(int part_id) const {
+    std::vector<int> out;
+    for (int id = part_id;;) {
+      int made = -1;
+      for (size_t k = 0; k < cuts.size() && made < 0; ++k)
+        if (cuts[k].negative_child == id || cuts[k].positive_child == id) made = int(k);
+      if (made < 0) return out;
+      out.push_back(made);
+      id = cuts[made].parent;
+    }
+  }
+  /// The cut above part @p part_id on @p plane, −1 if none.
+  int cut_above(int part_id, const vdbops::Plane& plane) const {
+    for (int k : cuts_above(part_id))
+      if (cuts[k].plane == plane) return k;
     return -1;
   }
 };

@@ -35,44 +35,62 @@ ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part&
     for (const auto& hs : part.bounds) d = std::max(d, hs.distance(p));
     return d;
   };
-  const double r = ctx.params.connector_radius, depth = ctx.params.connector_depth;
-  std::vector<char> inside(size_t(nu) * nv, 0), feasible(size_t(nu) * nv, 0);
-  // Distances sampled in two batches: the section, then the axis points of the deep pixels.
+  std::vector<char> inside(size_t(nu) * nv, 0);
   std::vector<Vec3> pts(inside.size());
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) pts[size_t(j) * nu + i] = at(i, j);
   const std::vector<double> phi = ctx.grid.sample(pts);
-  std::vector<size_t> deep;
-  std::vector<Vec3> axis;
-  const double offsets[4] = {0.5 * depth, depth, -0.5 * depth, -depth};
+  std::vector<double> bounds(pts.size());
   for (size_t c = 0; c < pts.size(); ++c) {
-    const double b = bound(pts[c]);
-    if (phi[c] >= 0 || b >= 0) continue;
-    inside[c] = 1;
-    if (phi[c] > -r || b > -r) continue;
-    // Distances are 1-Lipschitz: this deep, every axis point within the depth is deep enough.
-    if (phi[c] < -(r + depth) && b < -(r + depth)) {
-      feasible[c] = 1;
-      continue;
-    }
-    deep.push_back(c);
-    for (double k : offsets) axis.push_back(pts[c] + plane.normal * k);
+    bounds[c] = bound(pts[c]);
+    inside[c] = phi[c] < 0 && bounds[c] < 0;
   }
-  const std::vector<double> phi_axis = ctx.grid.sample(axis);
-  for (size_t d = 0; d < deep.size(); ++d) {
-    bool ok = true;
-    for (int k = 0; k < 4 && ok; ++k)
-      ok = phi_axis[4 * d + k] <= -r && bound(axis[4 * d + k]) <= -r;
-    feasible[deep[d]] = ok;
-  }
-  // 4-connected components, each with its feasible sites (grid mm, for the hull). The hull of
-  // a raster's points is the hull of each row's two extremes: at most 2 points a row.
   std::vector<int> cls(inside.size());
   for (size_t c = 0; c < inside.size(); ++c) cls[c] = inside[c] ? 0 : -1;
+  const std::vector<std::vector<int>> comps = grid_components(nu, nv, cls);
+  out.components = int(comps.size());
+  // Each component gets the largest connector with room somewhere, as the placement does:
+  // a thin board still takes a small peg, so only a section too thin for the smallest one
+  // is infeasible.
+  std::vector<char> feasible(inside.size(), 0);
+  std::vector<int> size_of(comps.size(), -1);  // index into the sizes, −1: no site yet
+  const auto& sizes = ctx.params.connector_sizes;
+  for (int k = 0; k < int(sizes.size()); ++k) {
+    const double r = sizes[k].footprint, depth = sizes[k].reach;
+    const double offsets[4] = {0.5 * depth, depth, -0.5 * depth, -depth};
+    // Distances sampled in one batch: the axis points of the pixels not deep enough to be sure.
+    std::vector<size_t> deep;
+    std::vector<Vec3> axis;
+    for (size_t g = 0; g < comps.size(); ++g) {
+      if (size_of[g] >= 0) continue;
+      for (int c : comps[g]) {
+        if (phi[c] > -r || bounds[c] > -r) continue;
+        // Distances are 1-Lipschitz: this deep, every axis point within the depth is deep enough.
+        if (phi[c] < -(r + depth) && bounds[c] < -(r + depth)) {
+          feasible[c] = 1;
+          continue;
+        }
+        deep.push_back(size_t(c));
+        for (double o : offsets) axis.push_back(pts[c] + plane.normal * o);
+      }
+    }
+    const std::vector<double> phi_axis = ctx.grid.sample(axis);
+    for (size_t d = 0; d < deep.size(); ++d) {
+      bool ok = true;
+      for (int o = 0; o < 4 && ok; ++o)
+        ok = phi_axis[4 * d + o] <= -r && bound(axis[4 * d + o]) <= -r;
+      feasible[deep[d]] = ok;
+    }
+    for (size_t g = 0; g < comps.size(); ++g)
+      if (size_of[g] < 0 &&
+          std::any_of(comps[g].begin(), comps[g].end(), [&](int c) { return feasible[c]; }))
+        size_of[g] = k;
+  }
+  // Each component's feasible sites (grid mm, for the hull). The hull of a raster's points is
+  // the hull of each row's two extremes: at most 2 points a row.
   std::vector<std::vector<std::array<double, 2>>> comp_sites;
   std::vector<int> row_lo(nv, nu), row_hi(nv, -1);
-  for (const std::vector<int>& comp : grid_components(nu, nv, cls)) {
-    ++out.components;
+  for (const std::vector<int>& comp : comps) {
     comp_sites.emplace_back();
     std::vector<int> rows;
     for (int c : comp) {
@@ -121,6 +139,7 @@ ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part&
     }
     double hull_area = 0, perimeter = 0;
     convex_hull_2d(comp_sites[g], hull_area, perimeter);
+    const double r = sizes[size_of[g]].footprint;
     const double a = hull_area + perimeter * r + M_PI * r * r;
     worst = std::max(worst, out.component_areas[g] / a);
   }

@@ -2,7 +2,8 @@
 /// @brief f_connector of one cut (eq. 4): the cross-section of a part on a plane, sampled on the
 /// distance field, split into 4-connected components; a site is feasible where the connector's
 /// bounding spheres fit inside the solid on both sides and clear the part's other cuts; each
-/// component scores A_G / a_G with a_G the area of its feasible sites' hull grown by the radius.
+/// component takes the largest of the connector sizes with a feasible site and scores A_G / a_G,
+/// a_G the area of its feasible sites' hull grown by that size's radius.
 #pragma once
 
 #include <vector>

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <unordered_map>
 
 #include <tbb/parallel_for.h>
@@ -61,14 +62,21 @@ ObjectiveTerms cheap_terms(const SearchContext& ctx, const TreeBase& base, const
 }
 
 /// f_symmetry of the tree's cuts plus one more cross-section (0 without a mirror plane).
-double symmetry_term(const SearchContext& ctx, const BspTree& tree,
-                     const std::vector<Vec3>& new_spread) {
-  if (!ctx.symmetry) return 0;
-  std::vector<CutPoints> cuts;
-  for (const auto& c : tree.cuts) cuts.push_back({c.spread});
-  cuts.push_back({new_spread});
-  return objective_symmetry(cuts, *ctx.symmetry, ctx.d0);
-}
+class SymmetryTerm {
+ public:
+  SymmetryTerm(const SearchContext& ctx, const BspTree& tree) {
+    if (!ctx.symmetry) return;
+    std::vector<CutPoints> cuts;
+    for (const auto& c : tree.cuts) cuts.push_back({c.spread});
+    match_.emplace(cuts, *ctx.symmetry, ctx.d0);
+  }
+  double operator()(const std::vector<Vec3>& new_spread) const {
+    return match_ ? match_->with(new_spread) : 0;
+  }
+
+ private:
+  std::optional<MirrorMatch> match_;
+};
 
 double theta_of_extent(const Vec3& size, const SearchContext& ctx) {
   return tiling_count(size, ctx.params.printer, ctx.params.rotate);
@@ -158,10 +166,18 @@ std::vector<vdbops::Vec3f> cut_edge_points(const SearchContext& ctx, const Part&
         clip(-da, sample_box.lo[a] - 2 * h - pa);
       }
       if (!(t0 <= t1)) continue;
-      const int steps = int(std::ceil((t1 - t0) / (0.5 * h)));
-      for (int s = 0; s <= steps; ++s)
-        pts.push_back(p0 + dir * (t0 + (t1 - t0) * s / std::max(1, steps)));
+      // Every half voxel from the line's own origin p0, not from the clipped ends: a part's
+      // children sample the same points on the edges they inherit, so their boxes never
+      // reach past their parent's there (a grid partition's piece cut one printer side long
+      // would not fit by a fraction of a millimetre, and be cut again into a sliver).
+      const double step = 0.5 * h;
+      for (double k = std::ceil(t0 / step); k * step <= t1; k += 1)
+        pts.push_back(p0 + dir * (k * step));
+      pts.push_back(p0 + dir * t0);
+      pts.push_back(p0 + dir * t1);
     }
+  // Points within half a search voxel of the search grid's surface: the fine surface can lie
+  // beyond the coarse one.
   const std::vector<double> phi = ctx.grid.sample(pts);
   std::vector<vdbops::Vec3f> inside;
   for (size_t k = 0; k < pts.size(); ++k)
@@ -552,6 +568,7 @@ std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& t
   // until every unevaluated one either has a lower bound no better than the b-th diverse full
   // score or is blocked: then nothing unevaluated can enter the top b (same as evaluating all).
   const size_t batch = 8;
+  const SymmetryTerm symmetry(ctx, tree);
   std::vector<size_t> chosen;
   size_t first_open = 0;  // candidates before it are all evaluated
   while (true) {
@@ -568,7 +585,7 @@ std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& t
       CutCandidate& c = cands[todo[k]];
       const ConnectorFeasibility f = connector_feasibility(ctx, part, c.plane);
       c.terms.connector = std::max(c.terms.connector, f.value);
-      c.terms.symmetry = symmetry_term(ctx, tree, f.spread);
+      c.terms.symmetry = symmetry(f.spread);
       c.score = c.terms.total(ctx.params.weights);
       c.evaluated = true;
     });
@@ -643,7 +660,7 @@ BspTree apply_cut(const SearchContext& ctx, const BspTree& tree, const Part& par
   cut.area = f.area;
   cut.components = f.components;
   cut.spread = f.spread;
-  t.terms.symmetry = symmetry_term(ctx, tree, f.spread);
+  t.terms.symmetry = SymmetryTerm(ctx, tree)(f.spread);
   t.cuts.push_back(cut);
   // Terms of the new tree from its actual parts (their boxes are refined beyond the estimate).
   std::vector<PartSummary> parts;

@@ -15,6 +15,12 @@
 
 namespace chopper {
 
+/// The room one connector needs: its bounding radius in the cut plane and its reach into
+/// either side (pocket, clearance and walls included).
+struct ConnectorRoom {
+  double footprint = 0, reach = 0;  ///< mm
+};
+
 struct SearchParams {
   PrinterBox printer;
   bool rotate = true;
@@ -22,11 +28,12 @@ struct SearchParams {
   int beam_width = 4;
   double diversity = 0.1;  ///< × printer diagonal: RMS plane distance for "different"
   Weights weights;
-  double connector_radius = 5.0;  ///< mm, the connector's bounding radius (+ clearance)
-  double connector_depth = 10.0;  ///< mm each side of the cut
-  double connector_tc = 10.0;     ///< T_c of eq. 4
-  double fragility_tn = 0.95;     ///< T_n of Section 3.2.3
-  double fragility_tau = 15.0;    ///< mm, τ (1.5 × connector diameter)
+  /// The connectors a cross-section may take, largest first: a component too thin for one
+  /// takes the next (as the placement does); infeasible only when even the last has no room.
+  std::vector<ConnectorRoom> connector_sizes{{5.0, 10.0}};
+  double connector_tc = 10.0;   ///< T_c of eq. 4
+  double fragility_tn = 0.95;   ///< T_n of Section 3.2.3
+  double fragility_tau = 15.0;  ///< mm, τ (1.5 × connector diameter)
   /// Θ counted as the paper does (the best of each part's own frames: its minimum OBB, the
   /// world's, its parent's, its cut's), or in the model's frame only: rounded up per axis
   /// there, 1 for a part that fits in any frame. With each part free to turn its own printer

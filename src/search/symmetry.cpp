@@ -59,7 +59,8 @@ std::optional<SymmetryPlane> detect_symmetry(const vdbops::SdfGrid& grid,
     bool improved = true;
     while (improved) {
       improved = false;
-      const Vec3 e1 = vdbops::normalized(vdbops::cross(n, std::abs(n.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0)));
+      const Vec3 e1 =
+          vdbops::normalized(vdbops::cross(n, std::abs(n.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0)));
       const Vec3 e2 = vdbops::cross(n, e1);
       const Vec3 tries[4] = {vdbops::normalized(n + e1 * a), vdbops::normalized(n - e1 * a),
                              vdbops::normalized(n + e2 * a), vdbops::normalized(n - e2 * a)};
@@ -77,18 +78,40 @@ std::optional<SymmetryPlane> detect_symmetry(const vdbops::SdfGrid& grid,
   return SymmetryPlane{{n, vdbops::dot(n, centre)}, s};
 }
 
-double objective_symmetry(const std::vector<CutPoints>& cuts, const vdbops::Plane& mirror,
-                          double d0) {
-  std::vector<Vec3> all;
-  for (const auto& c : cuts) all.insert(all.end(), c.points.begin(), c.points.end());
-  if (all.empty()) return 0;
-  double sum = 0;
-  for (const Vec3& p : all) {
+MirrorMatch::MirrorMatch(const std::vector<CutPoints>& cuts, const vdbops::Plane& mirror, double d0)
+    : mirror_(mirror), d0_(d0) {
+  for (const auto& c : cuts) points_.insert(points_.end(), c.points.begin(), c.points.end());
+  for (const Vec3& q : points_) reflected_.push_back(reflect(q, mirror));
+  for (const Vec3& p : points_) {
     double best = 1e300;
-    for (const Vec3& q : all) best = std::min(best, vdbops::norm(p - reflect(q, mirror)));
+    for (const Vec3& r : reflected_) best = std::min(best, vdbops::norm(p - r));
+    nearest_.push_back(best);
+  }
+}
+
+double MirrorMatch::with(const std::vector<Vec3>& extra) const {
+  const size_t n = points_.size() + extra.size();
+  if (n == 0) return 0;
+  std::vector<Vec3> extra_reflected;
+  for (const Vec3& q : extra) extra_reflected.push_back(reflect(q, mirror_));
+  double sum = 0;
+  for (size_t i = 0; i < points_.size(); ++i) {
+    double best = nearest_[i];
+    for (const Vec3& r : extra_reflected) best = std::min(best, vdbops::norm(points_[i] - r));
     sum += best * best;
   }
-  return std::sqrt(sum / double(all.size())) / d0;
+  for (const Vec3& p : extra) {
+    double best = 1e300;
+    for (const Vec3& r : reflected_) best = std::min(best, vdbops::norm(p - r));
+    for (const Vec3& r : extra_reflected) best = std::min(best, vdbops::norm(p - r));
+    sum += best * best;
+  }
+  return std::sqrt(sum / double(n)) / d0_;
+}
+
+double objective_symmetry(const std::vector<CutPoints>& cuts, const vdbops::Plane& mirror,
+                          double d0) {
+  return MirrorMatch(cuts, mirror, d0).with({});
 }
 
 }  // namespace chopper

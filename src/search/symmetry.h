@@ -31,6 +31,24 @@ struct CutPoints {
 };
 
 /// Eq. 9: RMS over the cuts' points p of min_q |p − reflect(q)|, divided by @p d0.
-double objective_symmetry(const std::vector<CutPoints>& cuts, const vdbops::Plane& mirror, double d0);
+double objective_symmetry(const std::vector<CutPoints>& cuts, const vdbops::Plane& mirror,
+                          double d0);
+
+/// Eq. 9 for a tree's cuts plus one more, as the search scores its candidates: the tree's
+/// points are matched to each other once (pairs of them, quadratic in the cuts: with 100 cuts
+/// matching them anew for every candidate took nine tenths of a sculpture's run), each
+/// candidate then matches only its own points.
+class MirrorMatch {
+ public:
+  MirrorMatch(const std::vector<CutPoints>& cuts, const vdbops::Plane& mirror, double d0);
+  /// objective_symmetry of the cuts and one more with points @p extra.
+  double with(const std::vector<vdbops::Vec3>& extra) const;
+
+ private:
+  std::vector<vdbops::Vec3> points_, reflected_;
+  std::vector<double> nearest_;  ///< per point: distance to the nearest reflected point
+  vdbops::Plane mirror_;
+  double d0_;
+};
 
 }  // namespace chopper

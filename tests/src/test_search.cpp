@@ -197,6 +197,27 @@ TEST_CASE("search: connector feasibility of a cross-section", "[search]") {
   CHECK(rod.value == kInfeasible);
 }
 
+TEST_CASE("search: a section too thin for the connector takes a smaller one", "[search]") {
+  // A 10 mm rod between two blocks: no room for a connector of 6 mm footprint in it, room for
+  // one of 3 mm. Feasible when the smaller size is on the list, as the placement would use it.
+  vdbops::TriangleMesh m = test::box_mesh({0, 0, 0}, {40, 40, 40});
+  vdbops::append(m, test::box_mesh({40, 15, 15}, {80, 25, 25}));
+  vdbops::append(m, test::box_mesh({80, 0, 0}, {120, 40, 40}));
+  Fixture f(m, 1.0, "200x200x200");
+  const BspTree root = root_tree(*f.ctx);
+  const Part& part = *root.leaves[0];
+  const vdbops::Plane through_rod{{1, 0, 0}, 60}, through_block{{1, 0, 0}, 20};
+  f.ctx->params.connector_sizes = {{6, 12}};
+  CHECK(connector_feasibility(*f.ctx, part, through_rod).value == kInfeasible);
+  const double block_alone = connector_feasibility(*f.ctx, part, through_block).value;
+  f.ctx->params.connector_sizes = {{6, 12}, {3, 6}};
+  const auto rod = connector_feasibility(*f.ctx, part, through_rod);
+  CHECK(rod.components == 1);
+  CHECK(rod.value < kInfeasible);
+  // A section with room for the large one is scored with it, as before.
+  CHECK(connector_feasibility(*f.ctx, part, through_block).value == block_alone);
+}
+
 TEST_CASE("search: deterministic and never worse than greedy", "[search]") {
   vdbops::TriangleMesh m = test::box_mesh({0, 0, 0}, {220, 50, 50});
   vdbops::append(m, test::box_mesh({0, 0, 50}, {50, 50, 160}));

@@ -9,8 +9,8 @@ targets    igea_subdiv_1075k at 1,000 mm and bunny_rangescans_merged at 600 mm, 
            than occupied printer cells)
 triangles  the generated sculpture (chopper-make-samples --sculpture) meshed at 4 / 2 / 1 / 0.5 mm
            (17k -> 1.07M triangles), always 750 mm tall on a 150 mm printer: cost against input size
-size       the 67k-triangle sculpture at 2x, 4x, 6x, 8x a 150 mm printer: cost against part count
-           (the cost per part should stay near flat)
+size       the 67k-triangle sculpture at 2x, 4x, 6x, 8x, 10x a 150 mm printer (3 -> 100+ parts):
+           cost against part count (the cost per part should stay near flat)
 scaling    triangles and size (the plot needs both)
 
 Prints markdown tables (stage seconds from report.json, wall time and peak RSS from GNU time) and,
@@ -96,7 +96,7 @@ set xlabel 'input triangles'; set logscale x; set ylabel 'seconds'; set y2label 
 set ytics nomirror; set y2tics; set key top left
 plot '{a}' using 1:2 with linespoints lw 2 title 'wall time', '{a}' using 1:3 axes x1y2 with linespoints lw 2 title 'peak RSS'
 unset logscale x
-set title 'Sculpture 67k triangles at 2x-8x the printer: part count'
+set title 'Sculpture 67k triangles at 2x-10x the printer: part count'
 set xlabel 'parts'; set ylabel 'seconds'; set y2label 'seconds per part'
 plot '{b}' using 1:2 with linespoints lw 2 title 'wall time', '{b}' using 1:3 axes x1y2 with linespoints lw 2 title 'seconds per part'
 unset multiplot
@@ -138,7 +138,7 @@ def main():
                 table("Input size: sculpture 750 mm on a 150 mm printer", tri_rows)
             if args.only in (None, "size", "scaling"):
                 size_rows = [run(args.exe, meshes[2], 150 * k, "150x150x150", tmp)
-                             for k in [2, 4, 6, 8]]
+                             for k in [2, 4, 6, 8, 10]]
                 table("Model size / printer size: the 67k-triangle sculpture, 150 mm printer",
                       size_rows)
     if any(r["ok"] for r in tri_rows) and any(r["ok"] for r in size_rows):
