@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <set>
 
 #include "search_fixture.h"
 #include "src/connectors/annealing.h"
@@ -240,4 +241,31 @@ TEST_CASE("connectors: a section too thin for any connector is reported", "[conn
   CHECK(plan.connectors.empty());
   REQUIRE(!plan.components.empty());
   CHECK(plan.components[0].problem.find("too thin") != std::string::npos);
+}
+
+TEST_CASE("connectors: two cuts on one plane each join only their own parts", "[connectors]") {
+  // A slab cut at x = 90, then both halves at y = 90: two cuts on the same plane, each with one
+  // interface of its own. Taking every part on the plane for each cut would give both cuts both
+  // interfaces, and the placement would drop the copies as interfering.
+  test::Fixture f(test::box_mesh({0, 0, 0}, {180, 180, 40}), 2.0, "100x100x100");
+  const BspTree tree = with_fixed_cuts(
+      *f.ctx, root_tree(*f.ctx), {vdbops::Plane{{1, 0, 0}, 90}, vdbops::Plane{{0, 1, 0}, 90}});
+  REQUIRE(tree.cuts.size() == 3);
+  REQUIRE(tree.leaves.size() == 4);
+  ConnectorSpec spec;
+  spec.radius = 4;
+  const ConnectorPlan plan =
+      plan_connectors({f.grid, f.samples, tree, f.ctx->params.printer, true}, spec, AnnealParams{});
+  std::vector<int> per_cut(tree.cuts.size(), 0);
+  std::set<std::pair<int, int>> pairs;
+  for (const InterfaceComponent& ic : plan.components) {
+    ++per_cut[size_t(ic.cut)];
+    CHECK(pairs.insert({std::min(ic.parts[0], ic.parts[1]), std::max(ic.parts[0], ic.parts[1])})
+              .second);
+    CHECK(ic.problem.empty());
+    CHECK(ic.connectors > 0);
+  }
+  CHECK(per_cut == std::vector<int>{2, 1, 1});  // x = 90 is split in two by the y cuts
+  CHECK(tree.cut_above(tree.leaves[0]->id, tree.cuts[1].plane) !=
+        tree.cut_above(tree.leaves[3]->id, tree.cuts[1].plane));
 }
