@@ -375,7 +375,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   // The search tests room for the connector's whole footprint (pocket, clearance and walls),
   // for the sizes the placement tries on a thin section.
   sp.connector_sizes.clear();
-  for (double r = spec.radius;; r = std::max(spec.min_radius, kConnectorShrink * r)) {
+  for (double r = spec.radius;; r = spec.smaller(r)) {
     sp.connector_sizes.push_back({spec.footprint(r), spec.reach(r)});
     if (r <= spec.min_radius) break;
   }

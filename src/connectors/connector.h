@@ -3,6 +3,7 @@
 /// placement (annealing over cross-section sites), geometry (level-set CSG) and the report.
 #pragma once
 
+#include <algorithm>
 #include <string>
 
 #include "vdb_ops/geometry.h"
@@ -38,10 +39,10 @@ struct ConnectorSpec {
   double footprint(double r) const { return pocket_radius(r, ConnectorType::prism) + wall; }
   /// How far the connector reaches from its cut, pocket bottom and wall included.
   double reach(double r) const { return depth(r) + clearance + wall; }
+  /// The next size tried on a section with no room for radius @p r: 0.75 × r, not below
+  /// min_radius. The placement and the search's feasibility step down alike.
+  double smaller(double r) const { return std::max(min_radius, 0.75 * r); }
 };
-
-/// Each smaller connector tried on a section too thin for the last: this × its radius.
-constexpr double kConnectorShrink = 0.75;
 
 /// Default connector radius for a printer: a peg about 1/20 of the smallest printer side across,
 /// 2–6 mm radius.

@@ -175,7 +175,7 @@ ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spe
       while (true) {
         sites = feasible_sites(in, cut, s, comp, spec, r);
         if (!sites.empty() || r <= spec.min_radius) break;
-        r = std::max(spec.min_radius, kConnectorShrink * r);
+        r = spec.smaller(r);
       }
       comp_site_ids.emplace_back();
       if (sites.empty()) {

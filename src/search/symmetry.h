@@ -35,9 +35,9 @@ double objective_symmetry(const std::vector<CutPoints>& cuts, const vdbops::Plan
                           double d0);
 
 /// Eq. 9 for a tree's cuts plus one more, as the search scores its candidates: the tree's
-/// points are matched to each other once (pairs of them, quadratic in the cuts: with 100 cuts
-/// matching them anew for every candidate took nine tenths of a sculpture's run), each
-/// candidate then matches only its own points.
+/// points are matched to each other once (pairs of them, quadratic in the cuts: on a 900 mm
+/// sculpture, ~30 cuts, matching them anew for every candidate took nine tenths of the run),
+/// each candidate then matches only its own points.
 class MirrorMatch {
  public:
   MirrorMatch(const std::vector<CutPoints>& cuts, const vdbops::Plane& mirror, double d0);
