@@ -398,6 +398,8 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       search_grid = vdbops::resample_filled(sdf, hs);
       samples = vdbops::sample_solid(search_grid);
     }
+    // The search samples this grid millions of times: a flat copy (≤ 64 MB) samples faster.
+    search_grid = vdbops::with_dense_copy(search_grid, size_t(16) << 20);
     // Seam penalty from ambient occlusion: seams should run where the surface is occluded.
     const std::vector<float> ao =
         vdbops::ambient_occlusion(search_grid, samples.surface, 16, 0.1 * model.box.diagonal());
@@ -517,7 +519,12 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   report.beam_parts = found.beam_parts;
   report.grid_parts = found.grid_parts;
   report.candidates = found.stats.candidates;
+  report.parts_enumerated = found.stats.parts_enumerated;
   report.connector_evaluations = found.stats.connector_evaluations;
+  report.search_phase_seconds = {{"candidates", found.stats.candidate_seconds},
+                                 {"selection", found.stats.selection_seconds},
+                                 {"extension", found.stats.extension_seconds},
+                                 {"grid", found.stats.grid_seconds}};
   report.objective = tree_terms(found.best, ctx);
   for (size_t k = 1; k < found.beam.size(); ++k)
     report.runner_ups.push_back(tree_terms(found.beam[k], ctx));

@@ -211,6 +211,8 @@ std::string report_json(const RunReport& r) {
                      {"pins", pins}};
   nlohmann::json runner = nlohmann::json::array();
   for (const auto& t : r.runner_ups) runner.push_back(terms(t));
+  nlohmann::json phases = nlohmann::json::object();
+  for (const auto& [name, seconds] : r.search_phase_seconds) phases[name] = seconds;
   j["search"] = {
       {"search_voxel_size_mm", r.search_voxel_size},
       {"theta0", r.theta0},
@@ -223,7 +225,9 @@ std::string report_json(const RunReport& r) {
       {"grid_parts", r.grid_parts},
       {"timed_out", r.search_timed_out},
       {"candidates", r.candidates},
+      {"parts_enumerated", r.parts_enumerated},
       {"connector_evaluations", r.connector_evaluations},
+      {"phase_seconds", phases},
       {"objective", terms(r.objective)},
       {"runner_ups", runner},
       {"parts_volume_mm3", r.parts_volume_mm3},

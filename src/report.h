@@ -147,6 +147,9 @@ struct RunReport {
   int beam_parts = 0, grid_parts = 0;  ///< parts of the best of each at goal (0: none)
   bool search_timed_out = false;       ///< --time-limit stopped the search (the result is its best)
   size_t candidates = 0, connector_evaluations = 0;
+  int parts_enumerated = 0;  ///< parts whose candidate cuts were enumerated
+  /// Search phases in wall seconds: candidates, selection, extension, grid (SearchStats).
+  std::vector<std::pair<std::string, double>> search_phase_seconds;
   std::vector<CutReport> cuts;  ///< BSP order; assembly order is the reverse
   TreeTerms objective;          ///< of the chosen tree
   std::vector<TreeTerms> runner_ups;

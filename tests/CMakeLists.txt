@@ -15,6 +15,7 @@ add_executable(chopper_tests
   vdb_ops/test_hollow.cpp
   vdb_ops/test_part_level_set.cpp
   vdb_ops/test_clip_by_planes.cpp
+  vdb_ops/test_dense_copy.cpp
   src/test_readers.cpp
   src/test_printer.cpp
   src/test_search.cpp

@@ -2,7 +2,6 @@
 
 #include <mutex>
 
-#include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/LevelSetMeasure.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -78,7 +77,8 @@ size_t SdfGrid::active_voxels() const {
   return impl_ ? impl_->grid->activeVoxelCount() : 0;
 }
 size_t SdfGrid::memory_bytes() const {
-  return impl_ ? impl_->grid->memUsage() : 0;
+  if (!impl_) return 0;
+  return impl_->grid->memUsage() + (impl_->dense ? impl_->dense->values.size() * sizeof(float) : 0);
 }
 
 Box3 SdfGrid::active_bounds() const {
@@ -100,6 +100,9 @@ double SdfGrid::area() const {
 
 double SdfGrid::sample(const Vec3& world) const {
   if (!impl_) return 0.0;
+  double v;
+  if (impl_->dense && PointSampler::dense_sample(*impl_->dense, world, v)) return v;
+  // One query: no accessor (registering one with the tree costs more than the query).
   openvdb::tools::GridSampler<openvdb::FloatGrid, openvdb::tools::BoxSampler> sampler(*impl_->grid);
   return sampler.wsSample(openvdb::Vec3d(world.x, world.y, world.z));
 }
@@ -108,14 +111,42 @@ std::vector<double> SdfGrid::sample(const std::vector<Vec3>& world) const {
   std::vector<double> out(world.size(), 0.0);
   if (!impl_) return out;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, world.size(), 1024), [&](const auto& r) {
-    // The sampler keeps a reference to the accessor: it must outlive the sampler.
-    const openvdb::FloatGrid::ConstAccessor acc = impl_->grid->getConstAccessor();
-    openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler>
-        sampler(acc, impl_->grid->transform());
-    for (size_t i = r.begin(); i < r.end(); ++i)
-      out[i] = sampler.wsSample(openvdb::Vec3d(world[i].x, world[i].y, world[i].z));
+    const PointSampler phi(*impl_);
+    for (size_t i = r.begin(); i < r.end(); ++i) out[i] = phi(world[i]);
   });
   return out;
+}
+
+SdfGrid with_dense_copy(const SdfGrid& sdf, size_t max_voxels) {
+  if (sdf.empty()) return sdf;
+  const openvdb::FloatGrid& grid = vdb_grid(sdf);
+  const auto map = grid.transform().constMap<openvdb::math::UniformScaleTranslateMap>();
+  if (!map) return sdf;
+  // Beyond the band and the inside tiles every value is the background: the box holds the rest,
+  // and one voxel more, so a query whose 8 voxels leave it sees only background beyond.
+  openvdb::CoordBBox box = grid.evalActiveVoxelBoundingBox();
+  for (auto it = grid.tree().cbeginValueOff(); it; ++it)
+    if (*it != grid.background()) box.expand(it.getBoundingBox());
+  box.expand(1);
+  const openvdb::Coord dim = box.dim();
+  if (double(dim.x()) * dim.y() * dim.z() > double(max_voxels)) return sdf;
+  auto dense = std::make_shared<DenseValues>();
+  dense->origin = box.min();
+  dense->nx = dim.x();
+  dense->ny = dim.y();
+  dense->nz = dim.z();
+  dense->translation = map->getTranslation();
+  dense->inv_scale = map->getInvScale();
+  dense->values.resize(size_t(dim.x()) * dim.y() * dim.z());
+  tbb::parallel_for(0, dim.x(), [&](int i) {
+    auto acc = grid.getConstAccessor();
+    float* row = dense->values.data() + size_t(i) * dim.y() * dim.z();
+    for (int j = 0; j < dim.y(); ++j)
+      for (int k = 0; k < dim.z(); ++k) *row++ = acc.getValue(box.min().offsetBy(i, j, k));
+  });
+  auto impl = std::make_shared<SdfGrid::Impl>(sdf.impl());
+  impl->dense = std::move(dense);
+  return SdfGrid(std::move(impl));
 }
 
 size_t estimate_active_voxels(double area_mm2, double voxel_mm, double band_voxels_total) {

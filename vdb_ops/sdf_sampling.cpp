@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/MeshToVolume.h>
 #include <openvdb/tools/VolumeToMesh.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -11,25 +10,6 @@
 #include "detail/openvdb_grid.h"
 
 namespace vdbops {
-namespace {
-
-using Sampler =
-    openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler>;
-
-/// An accessor and a sampler that refers to it (GridSampler keeps a reference): a copy builds its
-/// own pair, so it never points into the object it was copied from.
-struct ThreadSampler {
-  const openvdb::FloatGrid* grid;
-  openvdb::FloatGrid::ConstAccessor acc;
-  Sampler sampler;
-  explicit ThreadSampler(const openvdb::FloatGrid& g)
-      : grid(&g), acc(g.getConstAccessor()), sampler(acc, g.transform()) {}
-  ThreadSampler(const ThreadSampler& o) : ThreadSampler(*o.grid) {}
-  ThreadSampler& operator=(const ThreadSampler&) = delete;
-  double operator()(const Vec3& p) const { return sampler.wsSample(openvdb::Vec3d(p.x, p.y, p.z)); }
-};
-
-}  // namespace
 
 SolidSamples sample_solid(const SdfGrid& sdf) {
   SolidSamples out;
@@ -98,7 +78,7 @@ SdfGrid resample_filled(const SdfGrid& sdf, double h) {
 }
 
 double inside_run(const SdfGrid& sdf, const Vec3& p, const Vec3& dir, double max_dist) {
-  const ThreadSampler phi(vdb_grid(sdf));
+  const PointSampler phi(sdf.impl());
   const double step_min = 0.5 * sdf.voxel_size();
   double t = 0;
   while (t < max_dist) {
@@ -113,8 +93,7 @@ std::vector<float> ambient_occlusion(const SdfGrid& sdf, const SurfaceSamples& s
                                      double max_dist) {
   std::vector<float> ao(s.points.size(), 0.f);
   if (sdf.empty()) return ao;
-  const auto& grid = vdb_grid(sdf);
-  tbb::enumerable_thread_specific<ThreadSampler> samplers([&] { return ThreadSampler(grid); });
+  tbb::enumerable_thread_specific<PointSampler> samplers([&] { return PointSampler(sdf.impl()); });
   const double h = sdf.voxel_size();
   // Fixed spiral of directions on the hemisphere around +z (cosine-weighted), rotated per sample.
   std::vector<Vec3> dirs;
@@ -124,7 +103,7 @@ std::vector<float> ambient_occlusion(const SdfGrid& sdf, const SurfaceSamples& s
     dirs.emplace_back(r * std::cos(phi_angle), r * std::sin(phi_angle), std::sqrt(1 - u));
   }
   tbb::parallel_for(size_t(0), s.points.size(), [&](size_t i) {
-    const ThreadSampler& phi = samplers.local();
+    const PointSampler& phi = samplers.local();
     const Vec3 n = s.normals[i].d();
     const Vec3 a = std::abs(n.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
     const Vec3 u = normalized(cross(n, a)), v = cross(n, u);

@@ -1,8 +1,10 @@
 #include "beam_search.h"
 
 #include <algorithm>
+#include <chrono>
 #include <map>
 #include <numeric>
+#include <set>
 
 #include "cut_evaluation.h"
 #include "grid_partition.h"
@@ -39,32 +41,50 @@ const std::shared_ptr<const Part>& largest_part(const BspTree& t) {
   return *best;
 }
 
-/// The candidates of the parts cut in the last step and this one: trees of a beam share most of
-/// their parts, and a part's candidates (all but the tree's terms) are the same in each.
+/// The candidates of parts, and their connector feasibilities, for as long as a tree of the
+/// beam holds the part: the trees share most of their parts, a part can wait several steps
+/// before it is the largest, and all of this depends on the part alone.
 class CandidateCache {
  public:
-  const std::vector<CutCandidate>& of(const SearchContext& ctx,
-                                      const std::shared_ptr<const Part>& part) {
-    auto it = now_.find(part.get());
-    if (it == now_.end()) {
-      auto old = last_.find(part.get());
-      it = now_.emplace(part.get(), old != last_.end() ? std::move(old->second)
-                                                       : Entry{part, part_cuts(ctx, *part)})
-               .first;
-    }
-    return it->second.candidates;
-  }
-  void next_step() {
-    last_ = std::move(now_);
-    now_.clear();
-  }
-
- private:
   struct Entry {
     std::shared_ptr<const Part> part;  // keeps the key's address from being reused
     std::vector<CutCandidate> candidates;
+    FeasibilityMemo feasibility;
   };
-  std::map<const Part*, Entry> now_, last_;
+  Entry& of(const SearchContext& ctx, const std::shared_ptr<const Part>& part, int& misses) {
+    auto it = entries_.find(part.get());
+    if (it == entries_.end()) {
+      ++misses;
+      Entry e{part, part_cuts(ctx, *part), {}};
+      e.feasibility.resize(e.candidates.size());
+      it = entries_.emplace(part.get(), std::move(e)).first;
+    }
+    return it->second;
+  }
+  /// Drops the parts no tree of @p beam holds any more.
+  void keep_only(const std::vector<BspTree>& beam) {
+    std::set<const Part*> held;
+    for (const BspTree& t : beam)
+      for (const auto& p : t.leaves) held.insert(p.get());
+    for (auto it = entries_.begin(); it != entries_.end();)
+      it = held.count(it->first) ? std::next(it) : entries_.erase(it);
+  }
+
+ private:
+  std::map<const Part*, Entry> entries_;
+};
+
+/// Adds the seconds since its construction to @p total when it goes out of scope.
+class PhaseTimer {
+ public:
+  explicit PhaseTimer(double& total) : total_(total), t0_(std::chrono::steady_clock::now()) {}
+  ~PhaseTimer() {
+    total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  }
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point t0_;
 };
 
 bool by_score(const BspTree& a, const BspTree& b) {
@@ -102,7 +122,6 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
       break;
     }
     ++result.stats.steps;
-    cache.next_step();
     std::vector<BspTree> next, extensions;
     for (const BspTree& t : current) {
       if (t.at_goal()) {
@@ -110,12 +129,22 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
         continue;
       }
       const Part& part = *largest_part(t);
-      std::vector<CutCandidate> cands =
-          with_tree_terms(ctx, t, part, cache.of(ctx, largest_part(t)));
+      std::vector<CutCandidate> cands;
+      CandidateCache::Entry* entry;
+      {
+        PhaseTimer timer(result.stats.candidate_seconds);
+        entry = &cache.of(ctx, largest_part(t), result.stats.parts_enumerated);
+        cands = with_tree_terms(ctx, t, part, entry->candidates);
+      }
       result.stats.candidates += cands.size();
-      for (const CutCandidate& c :
-           select_cuts(ctx, t, part, std::move(cands), &result.stats.connector_evaluations))
-        extensions.push_back(apply_cut(ctx, t, part, c));
+      std::vector<CutCandidate> chosen;
+      {
+        PhaseTimer timer(result.stats.selection_seconds);
+        chosen = select_cuts(ctx, t, part, std::move(cands), &result.stats.connector_evaluations,
+                             &entry->feasibility);
+      }
+      PhaseTimer timer(result.stats.extension_seconds);
+      for (const CutCandidate& c : chosen) extensions.push_back(apply_cut(ctx, t, part, c));
     }
     std::stable_sort(extensions.begin(), extensions.end(), by_score);
     for (auto& e : extensions) {
@@ -126,6 +155,7 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
     if (next.empty()) break;  // no part could be cut at all
     std::stable_sort(next.begin(), next.end(), by_score);
     current = std::move(next);
+    cache.keep_only(current);
     if (ctx.params.progress) {
       // Progress: the best tree's remaining Θ against the start.
       double remaining = 0;
@@ -140,7 +170,11 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
     return best ? int(best->leaves.size()) : 0;
   };
   result.beam_parts = best_at_goal(current);
-  std::vector<BspTree> grids = grid_partitions(ctx, start);
+  std::vector<BspTree> grids;
+  {
+    PhaseTimer timer(result.stats.grid_seconds);
+    grids = grid_partitions(ctx, start);
+  }
   grids.erase(std::remove_if(grids.begin(), grids.end(),
                              [&](const BspTree& g) { return g.leaves.size() > max_parts; }),
               grids.end());

@@ -13,8 +13,14 @@ namespace chopper {
 
 struct SearchStats {
   int steps = 0;
+  int parts_enumerated = 0;          ///< parts whose candidates were enumerated (part_cuts)
   size_t candidates = 0;             ///< cut candidates with cheap terms
-  size_t connector_evaluations = 0;  ///< candidates whose connector term was needed
+  size_t connector_evaluations = 0;  ///< connector feasibilities computed
+  // Wall seconds of the search's phases (where a slow search spends its time).
+  double candidate_seconds = 0;  ///< part_cuts: every normal and offset of the parts cut
+  double selection_seconds = 0;  ///< select_cuts: lazy connector terms, diversity
+  double extension_seconds = 0;  ///< apply_cut: the new trees' parts
+  double grid_seconds = 0;       ///< grid_partitions
 };
 
 struct SearchResult {

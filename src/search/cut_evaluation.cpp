@@ -1,6 +1,7 @@
 #include "cut_evaluation.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numeric>
 #include <optional>
@@ -491,6 +492,7 @@ std::vector<CutCandidate> part_cuts(const SearchContext& ctx, const Part& part) 
   });
   std::vector<CutCandidate> all;
   for (auto& v : per_normal) all.insert(all.end(), v.begin(), v.end());
+  for (size_t k = 0; k < all.size(); ++k) all[k].index = k;
   return all;
 }
 
@@ -511,7 +513,7 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
 
 std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& tree,
                                       const Part& part, std::vector<CutCandidate> cands,
-                                      size_t* connector_evaluations) {
+                                      size_t* connector_evaluations, FeasibilityMemo* memo) {
   const auto order_lb = [](const CutCandidate& a, const CutCandidate& b) {
     if (a.lower_bound != b.lower_bound) return a.lower_bound < b.lower_bound;
     if (a.normal_index != b.normal_index) return a.normal_index < b.normal_index;
@@ -581,16 +583,23 @@ std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& t
       if (!blocked(i, chosen)) todo.push_back(i);
     }
     if (todo.empty()) break;
+    std::atomic<size_t> computed{0};
     tbb::parallel_for(size_t(0), todo.size(), [&](size_t k) {
       CutCandidate& c = cands[todo[k]];
-      const ConnectorFeasibility f = connector_feasibility(ctx, part, c.plane);
-      c.terms.connector = std::max(c.terms.connector, f.value);
-      c.terms.symmetry = symmetry(f.spread);
+      if (memo) c.feasibility = memo->at(c.index);
+      if (!c.feasibility) {
+        c.feasibility =
+            std::make_shared<ConnectorFeasibility>(connector_feasibility(ctx, part, c.plane));
+        if (memo) (*memo)[c.index] = c.feasibility;  // each task its own slot
+        ++computed;
+      }
+      c.terms.connector = std::max(c.terms.connector, c.feasibility->value);
+      c.terms.symmetry = symmetry(c.feasibility->spread);
       c.score = c.terms.total(ctx.params.weights);
       c.evaluated = true;
     });
     for (size_t i : todo) evaluated.push_back(i);
-    if (connector_evaluations) *connector_evaluations += todo.size();
+    if (connector_evaluations) *connector_evaluations += computed;
     chosen = diverse_top();
   }
   std::vector<CutCandidate> out;
@@ -655,7 +664,8 @@ BspTree apply_cut(const SearchContext& ctx, const BspTree& tree, const Part& par
   cut.plane = c.plane;
   cut.seam = c.seam;
   cut.structure = c.structure;
-  const ConnectorFeasibility f = connector_feasibility(ctx, part, c.plane);
+  const ConnectorFeasibility f =
+      c.feasibility ? *c.feasibility : connector_feasibility(ctx, part, c.plane);
   cut.connector = f.value;
   cut.area = f.area;
   cut.components = f.components;

@@ -5,14 +5,17 @@
 /// ascending order of the cheap lower bound, which gives the same selection as evaluating all.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "bsp_tree.h"
+#include "connector_feasibility.h"
 #include "search_context.h"
 
 namespace chopper {
 
 struct CutCandidate {
+  size_t index = 0;  ///< position in its part's part_cuts list
   int normal_index = 0, offset_index = 0;
   vdbops::Plane plane;
   PartSummary below, above;  ///< below: n·x − d ≤ 0
@@ -23,7 +26,12 @@ struct CutCandidate {
   double lower_bound = 0;  ///< score without the connector term
   double score = 0;
   bool evaluated = false;
+  std::shared_ptr<const ConnectorFeasibility> feasibility;  ///< once evaluated
 };
+
+/// The connector feasibility of a part's candidates, by CutCandidate::index. It depends on the
+/// part and the plane alone, so the trees of a beam that cut the same part share it.
+using FeasibilityMemo = std::vector<std::shared_ptr<const ConnectorFeasibility>>;
 
 /// Every plane through @p part from the candidate normals (plus the part's OBB axes): what
 /// depends on the part alone (volumes, boxes, seam, fragility), no terms yet.
@@ -39,10 +47,13 @@ std::vector<CutCandidate> enumerate_cuts(const SearchContext& ctx, const BspTree
                                          const Part& part);
 
 /// The b best mutually different candidates (RMS plane distance over the part above the
-/// diversity threshold), connector term evaluated lazily. Deterministic.
+/// diversity threshold), connector term evaluated lazily. Deterministic. @p memo (sized to the
+/// part's candidate list) supplies feasibilities found before and keeps the new ones;
+/// @p connector_evaluations counts the new ones.
 std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& tree,
                                       const Part& part, std::vector<CutCandidate> candidates,
-                                      size_t* connector_evaluations = nullptr);
+                                      size_t* connector_evaluations = nullptr,
+                                      FeasibilityMemo* memo = nullptr);
 
 /// Does @p plane leave interior samples of @p part on both sides?
 bool plane_splits(const SearchContext& ctx, const Part& part, const vdbops::Plane& plane);
@@ -51,7 +62,8 @@ bool plane_splits(const SearchContext& ctx, const Part& part, const vdbops::Plan
 CutCandidate plane_candidate(const SearchContext& ctx, const Part& part,
                              const vdbops::Plane& plane);
 
-/// The tree with @p part replaced by its two halves along the candidate's plane.
+/// The tree with @p part replaced by its two halves along the candidate's plane (its
+/// feasibility reused when select_cuts found it).
 BspTree apply_cut(const SearchContext& ctx, const BspTree& tree, const Part& part,
                   const CutCandidate& cut);
 
