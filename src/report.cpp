@@ -76,6 +76,11 @@ std::string report_json(const RunReport& r) {
     total += secs;
   }
   timings["total"] = total;
+  if (!r.search_phase_seconds.empty()) {
+    nlohmann::json phases = nlohmann::json::object();
+    for (const auto& [name, seconds] : r.search_phase_seconds) phases[name] = seconds;
+    timings["search phases"] = phases;
+  }
   j["timings_s"] = timings;
   nlohmann::json parts = nlohmann::json::array();
   for (const auto& p : r.parts) {
@@ -211,8 +216,6 @@ std::string report_json(const RunReport& r) {
                      {"pins", pins}};
   nlohmann::json runner = nlohmann::json::array();
   for (const auto& t : r.runner_ups) runner.push_back(terms(t));
-  nlohmann::json phases = nlohmann::json::object();
-  for (const auto& [name, seconds] : r.search_phase_seconds) phases[name] = seconds;
   j["search"] = {
       {"search_voxel_size_mm", r.search_voxel_size},
       {"theta0", r.theta0},
@@ -227,7 +230,6 @@ std::string report_json(const RunReport& r) {
       {"candidates", r.candidates},
       {"parts_enumerated", r.parts_enumerated},
       {"connector_evaluations", r.connector_evaluations},
-      {"phase_seconds", phases},
       {"objective", terms(r.objective)},
       {"runner_ups", runner},
       {"parts_volume_mm3", r.parts_volume_mm3},
