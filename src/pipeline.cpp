@@ -521,6 +521,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   report.candidates = found.stats.candidates;
   report.parts_enumerated = found.stats.parts_enumerated;
   report.connector_evaluations = found.stats.connector_evaluations;
+  report.trees_bounded = found.stats.trees_bounded;
   report.search_phase_seconds = {{"candidates", found.stats.candidate_seconds},
                                  {"selection", found.stats.selection_seconds},
                                  {"extension", found.stats.extension_seconds},

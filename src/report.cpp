@@ -230,6 +230,7 @@ std::string report_json(const RunReport& r) {
       {"candidates", r.candidates},
       {"parts_enumerated", r.parts_enumerated},
       {"connector_evaluations", r.connector_evaluations},
+      {"trees_bounded", r.trees_bounded},
       {"objective", terms(r.objective)},
       {"runner_ups", runner},
       {"parts_volume_mm3", r.parts_volume_mm3},

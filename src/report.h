@@ -148,6 +148,7 @@ struct RunReport {
   bool search_timed_out = false;       ///< --time-limit stopped the search (the result is its best)
   size_t candidates = 0, connector_evaluations = 0;
   int parts_enumerated = 0;  ///< parts whose candidate cuts were enumerated
+  int trees_bounded = 0;     ///< beam trees not grown: they could not beat the best grid partition
   /// Search phases in wall seconds: candidates, selection, extension, grid (SearchStats).
   std::vector<std::pair<std::string, double>> search_phase_seconds;
   std::vector<CutReport> cuts;  ///< BSP order; assembly order is the reverse

@@ -6,6 +6,8 @@
 #include <numeric>
 #include <set>
 
+#include <tbb/parallel_for.h>
+
 #include "cut_evaluation.h"
 #include "grid_partition.h"
 #include "src/stop_request.h"
@@ -92,6 +94,23 @@ bool by_score(const BspTree& a, const BspTree& b) {
   return a.cuts.size() < b.cuts.size();
 }
 
+/// A lower bound on the score of every tree at goal that @p t can grow into, for weights that
+/// are all non-negative (+∞ otherwise: nothing is bounded). Cutting never removes a cut's
+/// terms and each leaf at goal has Θ = 1: f_part ≥ (leaves + 1) / Θ0 for a tree not at goal;
+/// f_connector and f_fragility are maxima and f_structure a sum over its cuts; f_seam is at
+/// least its cuts' sum over Θ0; f_util and f_symmetry are ≥ 0.
+double final_score_bound(const SearchContext& ctx, const BspTree& t) {
+  const Weights& w = ctx.params.weights;
+  if (std::min({w.part, w.util, w.connector, w.fragility, w.seam, w.symmetry, w.structure}) < 0)
+    return -1e300;
+  double seams = 0;
+  for (const Cut& c : t.cuts) seams += c.seam;
+  const double theta0 = std::max(1.0, ctx.theta0);
+  return w.part * double(t.leaves.size() + (t.at_goal() ? 0 : 1)) / theta0 +
+         w.connector * t.terms.connector + w.fragility * t.terms.fragility +
+         w.seam * seams / theta0 + w.structure * t.terms.structure;
+}
+
 }  // namespace
 
 BspTree with_fixed_cuts(const SearchContext& ctx, BspTree tree,
@@ -112,6 +131,23 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
   const size_t max_parts = ctx.params.max_parts > 0 ? size_t(ctx.params.max_parts) : SIZE_MAX;
   const size_t b = size_t(std::max(1, ctx.params.beam_width));
   const double theta0 = std::max(1.0, ctx.theta0);
+  // The grid partitions first: a tree of the beam that cannot end better than the best of them
+  // is not grown further (it could never be chosen). On models where the grid wins (a shoe
+  // rack of boards, a big bust) that spares the beam's most expensive steps.
+  std::vector<BspTree> grids;
+  {
+    PhaseTimer timer(result.stats.grid_seconds);
+    grids = grid_partitions(ctx, start);
+  }
+  grids.erase(std::remove_if(grids.begin(), grids.end(),
+                             [&](const BspTree& g) { return g.leaves.size() > max_parts; }),
+              grids.end());
+  double grid_best = 1e300;
+  for (const BspTree& g : grids)
+    if (g.at_goal()) grid_best = std::min(grid_best, g.score);
+  auto hopeless = [&](const BspTree& t) {
+    return ctx.params.bound_by_grid && !t.at_goal() && final_score_bound(ctx, t) > grid_best;
+  };
   CandidateCache cache;
   while (result.stats.steps < ctx.params.max_steps) {
     bool all_goal = true;
@@ -122,7 +158,15 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
       break;
     }
     ++result.stats.steps;
-    std::vector<BspTree> next, extensions;
+    std::vector<BspTree> next;
+    const int bounded_before = result.stats.trees_bounded;
+    // One job per chosen cut; the trees are extended after every tree's selection, all at once.
+    struct Extension {
+      const BspTree* tree;
+      std::shared_ptr<const Part> part;
+      CutCandidate cut;
+    };
+    std::vector<Extension> jobs;
     for (const BspTree& t : current) {
       if (t.at_goal()) {
         next.push_back(t);
@@ -143,16 +187,31 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
         chosen = select_cuts(ctx, t, part, std::move(cands), &result.stats.connector_evaluations,
                              &entry->feasibility);
       }
+      for (CutCandidate& c : chosen) jobs.push_back({&t, largest_part(t), std::move(c)});
+    }
+    std::vector<BspTree> extensions(jobs.size());
+    {
       PhaseTimer timer(result.stats.extension_seconds);
-      for (const CutCandidate& c : chosen) extensions.push_back(apply_cut(ctx, t, part, c));
+      tbb::parallel_for(size_t(0), jobs.size(), [&](size_t k) {
+        extensions[k] = apply_cut(ctx, *jobs[k].tree, *jobs[k].part, jobs[k].cut);
+      });
     }
     std::stable_sort(extensions.begin(), extensions.end(), by_score);
     for (auto& e : extensions) {
       if (next.size() >= b) break;
       if (e.leaves.size() > max_parts) continue;
+      if (hopeless(e)) {
+        ++result.stats.trees_bounded;
+        continue;
+      }
       next.push_back(std::move(e));
     }
-    if (next.empty()) break;  // no part could be cut at all
+    if (next.empty()) {
+      // No part could be cut at all, or every extension was bounded: then a grid partition
+      // beats whatever the beam holds, and the beam ends empty.
+      if (bounded_before < result.stats.trees_bounded) current.clear();
+      break;
+    }
     std::stable_sort(next.begin(), next.end(), by_score);
     current = std::move(next);
     cache.keep_only(current);
@@ -170,14 +229,6 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
     return best ? int(best->leaves.size()) : 0;
   };
   result.beam_parts = best_at_goal(current);
-  std::vector<BspTree> grids;
-  {
-    PhaseTimer timer(result.stats.grid_seconds);
-    grids = grid_partitions(ctx, start);
-  }
-  grids.erase(std::remove_if(grids.begin(), grids.end(),
-                             [&](const BspTree& g) { return g.leaves.size() > max_parts; }),
-              grids.end());
   result.grid_parts = best_at_goal(grids);
   current.insert(current.end(), grids.begin(), grids.end());
   std::stable_sort(current.begin(), current.end(), by_score);

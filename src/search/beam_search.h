@@ -16,6 +16,7 @@ struct SearchStats {
   int parts_enumerated = 0;          ///< parts whose candidates were enumerated (part_cuts)
   size_t candidates = 0;             ///< cut candidates with cheap terms
   size_t connector_evaluations = 0;  ///< connector feasibilities computed
+  int trees_bounded = 0;  ///< extensions dropped: no tree they grow into beats the best grid
   // Wall seconds of the search's phases (where a slow search spends its time).
   double candidate_seconds = 0;  ///< part_cuts: every normal and offset of the parts cut
   double selection_seconds = 0;  ///< select_cuts: lazy connector terms, diversity
@@ -41,7 +42,9 @@ BspTree with_fixed_cuts(const SearchContext& ctx, BspTree tree,
                         const std::vector<vdbops::Plane>& planes);
 
 /// Beam search from @p start (the root tree, or one with fixed cuts); the final beam competes
-/// with the grid partitions of @p start (grid_partition.h) for `best`. Trees with more than
+/// with the grid partitions of @p start (grid_partition.h) for `best`. A tree that cannot end
+/// better than the best grid partition (final_score_bound) is not extended, so the beam can end
+/// with no tree at goal when a grid partition wins. Trees with more than
 /// SearchParams::max_parts leaves are dropped; if none reaches the goal, `best` is not at goal.
 SearchResult beam_search(const SearchContext& ctx, const BspTree& start);
 inline SearchResult beam_search(const SearchContext& ctx) {

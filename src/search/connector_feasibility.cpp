@@ -9,24 +9,34 @@ namespace chopper {
 
 using vdbops::Vec3;
 
-ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part& part,
-                                           const vdbops::Plane& plane) {
-  ConnectorFeasibility out;
+SectionExtent section_extent(const SearchContext& ctx, const Part& part,
+                             const vdbops::Plane& plane) {
   const auto& s = ctx.samples.surface;
   const double h = ctx.grid.voxel_size();
   const Frame f = frame_on_normal(plane.normal);
-  const Vec3 u = f.axis[1], v = f.axis[2];
-  // Extent of the cross-section from the surface samples next to the plane.
-  double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
+  SectionExtent e;
   for (uint32_t i : part.surface) {
     const Vec3 p = s.points[i].d();
-    if (std::abs(plane.signed_distance(p)) > h) continue;
-    u0 = std::min(u0, vdbops::dot(u, p));
-    u1 = std::max(u1, vdbops::dot(u, p));
-    v0 = std::min(v0, vdbops::dot(v, p));
-    v1 = std::max(v1, vdbops::dot(v, p));
+    if (std::abs(plane.signed_distance(p)) <= h)
+      e.add(vdbops::dot(f.axis[1], p), vdbops::dot(f.axis[2], p));
   }
-  if (u0 > u1) return out;
+  return e;
+}
+
+ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part& part,
+                                           const vdbops::Plane& plane) {
+  return connector_feasibility(ctx, part, plane, section_extent(ctx, part, plane));
+}
+
+ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part& part,
+                                           const vdbops::Plane& plane,
+                                           const SectionExtent& extent) {
+  ConnectorFeasibility out;
+  const double h = ctx.grid.voxel_size();
+  const Frame f = frame_on_normal(plane.normal);
+  const Vec3 u = f.axis[1], v = f.axis[2];
+  if (extent.empty()) return out;
+  const double u0 = extent.u0, u1 = extent.u1, v0 = extent.v0, v1 = extent.v1;
   const int nu = int((u1 - u0) / h) + 3, nv = int((v1 - v0) / h) + 3;
   const Vec3 origin = plane.normal * plane.offset + u * (u0 - h) + v * (v0 - h);
   auto at = [&](int i, int j) { return origin + u * (i * h) + v * (j * h); };

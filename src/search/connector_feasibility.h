@@ -6,6 +6,7 @@
 /// a_G the area of its feasible sites' hull grown by that size's radius.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "bsp_tree.h"
@@ -21,6 +22,25 @@ struct ConnectorFeasibility {
   std::vector<vdbops::Vec3> spread;     ///< a few cross-section points (centroid ± extent)
 };
 
+/// Where a part's cross-section on a plane can be: the extent, along the plane frame's axes 1
+/// and 2 (frame_on_normal), of the part's surface samples within a search voxel of the plane.
+struct SectionExtent {
+  double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
+  void add(double u, double v) {
+    u0 = std::min(u0, u);
+    u1 = std::max(u1, u);
+    v0 = std::min(v0, v);
+    v1 = std::max(v1, v);
+  }
+  bool empty() const { return u0 > u1; }
+};
+
+SectionExtent section_extent(const SearchContext& ctx, const Part& part,
+                             const vdbops::Plane& plane);
+
+/// With the section's extent known (the candidate pass finds it for every offset at once).
+ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part& part,
+                                           const vdbops::Plane& plane, const SectionExtent& extent);
 ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part& part,
                                            const vdbops::Plane& plane);
 

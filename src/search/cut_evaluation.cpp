@@ -430,7 +430,9 @@ std::vector<CutCandidate> part_cuts(const SearchContext& ctx, const Part& part) 
       b = std::min(k_count - 1, int(std::floor((hi - tmin) / spacing)) - 1);
     };
     // Seam (eq. 7): surface samples within a voxel of the plane, penalty × area × sinθ / band.
+    // Each section's extent (section_extent) from the same samples, within a voxel inclusive.
     std::vector<double> seam(k_count, 0);
+    std::vector<SectionExtent> sections(k_count);
     std::vector<int> fragile(k_count + 1, 0);
     for (uint32_t i : part.surface) {
       const Vec3 p = S.points[i].d(), ns = S.normals[i].d();
@@ -441,6 +443,12 @@ std::vector<CutCandidate> part_cuts(const SearchContext& ctx, const Part& part) 
         const double w = seam_weight(ctx, i, n);
         for (int k = a; k <= b; ++k)
           if (std::abs(offsets[k] - t) < h) seam[k] += w;
+      }
+      // One offset more each side: offsets are summed, offset_range assumes exact multiples.
+      if (std::max(a - 1, 0) <= std::min(b + 1, k_count - 1)) {
+        const double pu = vdbops::dot(frames[2].axis[1], p), pv = vdbops::dot(frames[2].axis[2], p);
+        for (int k = std::max(a - 1, 0); k <= std::min(b + 1, k_count - 1); ++k)
+          if (std::abs(t - offsets[k]) <= h) sections[k].add(pu, pv);
       }
       // Fragility (eq. 6): a surface nearly parallel to the plane, with solid from it to the
       // plane, closer than τ: the cut would leave a thin fin. Forbids an interval of offsets.
@@ -487,6 +495,7 @@ std::vector<CutCandidate> part_cuts(const SearchContext& ctx, const Part& part) 
       if (!load.empty() && count[b - 1] + count[b] > 0)
         c.structure = (load[b - 1] + load[b]) / (count[b - 1] + count[b]);
       c.fragile = running > 0;
+      c.section = sections[k];
       out.push_back(c);
     }
   });
@@ -536,15 +545,22 @@ std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& t
     if (it != rms_cache.end()) return it->second;
     return rms_cache[key] = plane_rms(cands[i].plane, cands[j].plane, pts);
   };
-  std::vector<size_t> evaluated;  // indices into cands, in evaluation order
+  // Evaluated candidates by score; each batch is sorted and merged in (re-sorting them all per
+  // batch made selection quadratic: 10 % of the shoe rack's run).
+  const auto by_score = [&](size_t x, size_t y) {
+    if (cands[x].score != cands[y].score) return cands[x].score < cands[y].score;
+    return order_lb(cands[x], cands[y]);
+  };
+  std::vector<size_t> ranked, merged;
+  auto add_evaluated = [&](std::vector<size_t> batch) {
+    std::sort(batch.begin(), batch.end(), by_score);
+    merged.resize(ranked.size() + batch.size());
+    std::merge(ranked.begin(), ranked.end(), batch.begin(), batch.end(), merged.begin(), by_score);
+    ranked.swap(merged);
+  };
   auto diverse_top = [&]() {
-    std::vector<size_t> idx(evaluated);
-    std::sort(idx.begin(), idx.end(), [&](size_t x, size_t y) {
-      if (cands[x].score != cands[y].score) return cands[x].score < cands[y].score;
-      return order_lb(cands[x], cands[y]);
-    });
     std::vector<size_t> chosen;
-    for (size_t i : idx) {
+    for (size_t i : ranked) {
       bool different = true;
       for (size_t j : chosen)
         if (rms(i, j) < threshold) {
@@ -588,8 +604,9 @@ std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& t
       CutCandidate& c = cands[todo[k]];
       if (memo) c.feasibility = memo->at(c.index);
       if (!c.feasibility) {
-        c.feasibility =
-            std::make_shared<ConnectorFeasibility>(connector_feasibility(ctx, part, c.plane));
+        c.feasibility = std::make_shared<ConnectorFeasibility>(
+            c.section ? connector_feasibility(ctx, part, c.plane, *c.section)
+                      : connector_feasibility(ctx, part, c.plane));
         if (memo) (*memo)[c.index] = c.feasibility;  // each task its own slot
         ++computed;
       }
@@ -598,7 +615,7 @@ std::vector<CutCandidate> select_cuts(const SearchContext& ctx, const BspTree& t
       c.score = c.terms.total(ctx.params.weights);
       c.evaluated = true;
     });
-    for (size_t i : todo) evaluated.push_back(i);
+    add_evaluated(todo);
     if (connector_evaluations) *connector_evaluations += computed;
     chosen = diverse_top();
   }

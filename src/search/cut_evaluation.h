@@ -6,6 +6,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "bsp_tree.h"
@@ -22,8 +23,9 @@ struct CutCandidate {
   double seam = 0;           ///< ε of the new cut
   double structure = 0;      ///< mean structural load on the new cut (0 without FEM)
   bool fragile = false;
-  ObjectiveTerms terms;    ///< of the extended tree (connector filled in lazily)
-  double lower_bound = 0;  ///< score without the connector term
+  std::optional<SectionExtent> section;  ///< found by part_cuts (plane_candidate leaves it)
+  ObjectiveTerms terms;                  ///< of the extended tree (connector filled in lazily)
+  double lower_bound = 0;                ///< score without the connector term
   double score = 0;
   bool evaluated = false;
   std::shared_ptr<const ConnectorFeasibility> feasibility;  ///< once evaluated

@@ -45,6 +45,7 @@ struct SearchParams {
   bool theta_in_model_frame = false;
   int max_steps = 400;            ///< safety stop for degenerate inputs
   int max_parts = 0;              ///< trees with more leaves are dropped (0 = no limit)
+  bool bound_by_grid = true;      ///< stop growing trees that cannot beat the best grid tree
   bool stop_at_deadline = false;  ///< stop when past_deadline() (stop_request.h): --time-limit
   std::function<void(double)> progress;
 };

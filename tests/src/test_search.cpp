@@ -158,6 +158,25 @@ TEST_CASE("search: grid partitions cut a bar into printer-long pieces", "[search
   for (const BspTree& g : grids) CHECK(r.best.score <= g.score);
 }
 
+TEST_CASE("search: trees that cannot beat the best grid partition are not grown", "[search]") {
+  // Two thin boards side by side, each as long as three printers: any tiling in three layers
+  // works, the beam wanders through diagonal cuts. Bounding the beam by the best grid tree's
+  // score gives the same best tree as growing every tree to the goal, with fewer steps.
+  vdbops::TriangleMesh m = test::box_mesh({0, 0, 0}, {290, 90, 8});
+  vdbops::append(m, test::box_mesh({0, 0, 40}, {290, 90, 48}));
+  Fixture f(m, 2.0, "100x100x100");
+  const SearchResult bounded = beam_search(*f.ctx);
+  f.ctx->params.bound_by_grid = false;
+  const SearchResult full = beam_search(*f.ctx);
+  REQUIRE(full.best.at_goal());
+  CHECK(bounded.stats.trees_bounded > 0);
+  CHECK(full.stats.trees_bounded == 0);
+  CHECK(bounded.stats.steps < full.stats.steps);
+  CHECK(bounded.best.score == full.best.score);
+  CHECK(bounded.best.leaves.size() == full.best.leaves.size());
+  CHECK(bounded.best.grid == full.best.grid);
+}
+
 TEST_CASE("search: fragility forbids a cut just under a flat top", "[search]") {
   Fixture f(test::box_mesh({0, 0, 0}, {60, 60, 60}), 1.0, "200x200x200");
   const BspTree root = root_tree(*f.ctx);
@@ -216,6 +235,28 @@ TEST_CASE("search: a section too thin for the connector takes a smaller one", "[
   CHECK(rod.value < kInfeasible);
   // A section with room for the large one is scored with it, as before.
   CHECK(connector_feasibility(*f.ctx, part, through_block).value == block_alone);
+}
+
+TEST_CASE("search: the candidate pass finds each section's extent exactly", "[search]") {
+  // The extent connector_feasibility starts from, found for every offset of a normal in one
+  // pass: the same numbers as scanning the part's surface samples for each plane.
+  vdbops::TriangleMesh m = test::box_mesh({0, 0, 0}, {120, 40, 40});
+  vdbops::append(m, test::box_mesh({40, 10, 40}, {70, 30, 90}));
+  Fixture f(m, 2.0, "100x100x100");
+  const BspTree root = root_tree(*f.ctx);
+  const Part& part = *root.leaves[0];
+  const std::vector<CutCandidate> cands = part_cuts(*f.ctx, part);
+  REQUIRE(cands.size() > 500);
+  size_t mismatched = 0, empty = 0;
+  for (const CutCandidate& c : cands) {
+    REQUIRE(c.section);
+    const SectionExtent e = section_extent(*f.ctx, part, c.plane);
+    mismatched += e.u0 != c.section->u0 || e.u1 != c.section->u1 || e.v0 != c.section->v0 ||
+                  e.v1 != c.section->v1;
+    empty += e.empty();
+  }
+  CHECK(mismatched == 0);
+  CHECK(empty == 0);  // every candidate splits the part, so its section meets the surface
 }
 
 TEST_CASE("search: deterministic and never worse than greedy", "[search]") {
