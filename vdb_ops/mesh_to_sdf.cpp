@@ -290,25 +290,57 @@ class WindingSigner {
   size_t queries_ = 0;
 };
 
-/// True distances (ex voxels outside, in voxels inside) around the zero crossing of
-/// @p signs, keeping its signs. levelSetRebuild re-derives inside by a flood fill of its own
-/// remesh: one gap in that remesh and the whole inside comes back outside (the merged bunny
-/// scans did: a one-voxel shell). Copied signs keep a flaw where it is.
-FloatGrid::Ptr redistance_keeping_signs(const FloatGrid& signs, float ex, float in) {
-  std::vector<openvdb::Vec3s> points;
-  std::vector<openvdb::Vec4I> quads;
-  openvdb::tools::volumeToMesh(signs, points, quads, 0.0);
-  // meshToVolume takes index-space points; volumeToMesh gives world-space ones.
-  tbb::parallel_for(size_t(0), points.size(), [&](size_t i) {
-    points[i] = openvdb::Vec3s(signs.transform().worldToIndex(points[i]));
+using Sampler = openvdb::tools::GridSampler<FloatGrid::ConstAccessor, openvdb::tools::BoxSampler>;
+
+/// How far from the mesh (voxels) the zero crossing of the signs is a cap, and how far off a
+/// triangle its sides are probed.
+constexpr double kCapVoxels = 0.75;
+
+/// Which of the mesh's triangles (index space) the zero crossing of @p signs runs along:
+/// signs differ a little way off either side of some point of the triangle (probed every
+/// voxel over it). The others (a scan's sheets inside the solid it wraps, flaps outside) would
+/// bring distances to ~0 inside the solid or out of it.
+std::vector<char> crossing_triangles(const FloatGrid& signs, const IndexSpaceMesh& mesh) {
+  std::vector<char> on(mesh.triangles.size(), 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, on.size(), 256), [&](const auto& range) {
+    const FloatGrid::ConstAccessor acc = signs.getConstAccessor();  // the sampler keeps a reference
+    const Sampler sample(acc, signs.transform());
+    for (size_t i = range.begin(); i < range.end(); ++i) {
+      const auto& t = mesh.triangles[i];
+      const openvdb::Vec3d a = mesh.points[t[0]], b = mesh.points[t[1]], c = mesh.points[t[2]];
+      openvdb::Vec3d n = (b - a).cross(c - a);
+      const double len = n.length();
+      if (!(len > 1e-12)) {
+        on[i] = 1;  // no sides to probe: kept
+        continue;
+      }
+      n *= kCapVoxels / len;
+      const int m = 1 + int(std::max({(b - a).length(), (c - b).length(), (a - c).length()}));
+      for (int j = 0; j <= m && !on[i]; ++j)
+        for (int k = 0; j + k <= m; ++k) {
+          const openvdb::Vec3d q = a + (b - a) * (double(j) / m) + (c - a) * (double(k) / m);
+          if ((sample.isSample(q + n) < 0) != (sample.isSample(q - n) < 0)) {
+            on[i] = 1;
+            break;
+          }
+        }
+    }
   });
-  const openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec4I> adapter(points,
-                                                                                           quads);
+  return on;
+}
+
+/// Distances to @p polygons (index space) within the bands, signed by @p signs.
+FloatGrid::Ptr signed_distances(const FloatGrid& signs, const std::vector<openvdb::Vec3s>& points,
+                                const std::vector<openvdb::Vec4I>& polygons, float ex, float in) {
+  const openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec4I> adapter(
+      points, polygons);
   FloatGrid::Ptr grid = openvdb::tools::meshToVolume<FloatGrid>(
       adapter, signs.transform(), std::max(ex, in), 0.0f, openvdb::tools::UNSIGNED_DISTANCE_FIELD);
   const float h = float(signs.voxelSize()[0]), out_w = ex * h, in_w = in * h;
   // Every value takes its sign from @p signs; a scanline flood fill (signedFloodFill) would
-  // trust each node's corner voxel to speak for the empty space beside it.
+  // trust each node's corner voxel to speak for the empty space beside it. Inside stays
+  // negative where a triangle passes through a voxel centre (distance 0).
+  const float least = 1e-3f * h;
   std::vector<LeafT*> leaves;
   grid->tree().getNodes(leaves);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 16), [&](const auto& range) {
@@ -316,7 +348,7 @@ FloatGrid::Ptr redistance_keeping_signs(const FloatGrid& signs, float ex, float 
     for (size_t i = range.begin(); i < range.end(); ++i)
       for (auto it = leaves[i]->beginValueAll(); it; ++it) {
         const bool inside = acc.getValue(it.getCoord()) < 0;
-        const float d = inside ? -*it : *it;
+        const float d = inside ? -std::max(*it, least) : *it;
         const bool beyond = !it.isValueOn() || d > out_w || d < -in_w;
         it.setValue(beyond ? (inside ? -in_w : out_w) : d);
         if (beyond) it.setValueOff();
@@ -329,6 +361,87 @@ FloatGrid::Ptr redistance_keeping_signs(const FloatGrid& signs, float ex, float 
   grid->setGridClass(openvdb::GRID_LEVEL_SET);
   openvdb::tools::pruneLevelSet(grid->tree());
   return grid;
+}
+
+/// Does @p grid hold active values on both sides of every sign change of @p signs between
+/// face neighbours? volumeToMesh meshes only those: one without would be a hole in a part.
+bool crossings_active(const FloatGrid& signs, const FloatGrid& grid) {
+  std::vector<const LeafT*> leaves;
+  signs.tree().getNodes(leaves);
+  std::atomic<bool> ok{true};
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 16), [&](const auto& range) {
+    auto s = signs.getConstAccessor();
+    auto g = grid.getConstAccessor();
+    for (size_t i = range.begin(); i < range.end() && ok; ++i)
+      for (auto it = leaves[i]->cbeginValueAll(); it; ++it) {
+        const Coord c = it.getCoord();
+        const bool in = *it < 0;
+        for (int axis = 0; axis < 3; ++axis) {
+          Coord n = c;
+          n[axis] += 1;
+          if ((s.getValue(n) < 0) != in && !(g.isValueOn(c) && g.isValueOn(n))) ok = false;
+        }
+      }
+  });
+  return ok;
+}
+
+/// True distances (ex voxels outside, in voxels inside) around the zero crossing of
+/// @p signs, keeping its signs. levelSetRebuild re-derives inside by a flood fill of its own
+/// remesh: one gap in that remesh and the whole inside comes back outside (the merged bunny
+/// scans did: a one-voxel shell). Copied signs keep a flaw where it is.
+///
+/// The distances are to the mesh's own triangles along the crossing (@p mesh, index space)
+/// and to its caps: the pieces of the crossing's remesh farther than kCapVoxels from the mesh
+/// by @p near_mesh (a narrow band whose magnitude is the distance to the mesh). Remeshing all
+/// of the crossing gave ~20× the mesh's primitives to redistance (a 28k-triangle scan: 627k
+/// quads, 6 of its 20 s); that remains the fallback where leaving triangles out would leave a
+/// crossing without distances (a wall thinner than the probes).
+FloatGrid::Ptr redistance_keeping_signs(const FloatGrid& signs, const FloatGrid& near_mesh,
+                                        const IndexSpaceMesh& mesh, float ex, float in) {
+  std::vector<openvdb::Vec3s> points;
+  std::vector<openvdb::Vec4I> quads;
+  openvdb::tools::volumeToMesh(signs, points, quads, 0.0);
+  const double h = signs.voxelSize()[0];
+  std::vector<char> off_mesh(points.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 4096), [&](const auto& range) {
+    const FloatGrid::ConstAccessor acc = near_mesh.getConstAccessor();  // kept by reference
+    const Sampler sample(acc, near_mesh.transform());
+    for (size_t i = range.begin(); i < range.end(); ++i) {
+      off_mesh[i] = std::abs(sample.wsSample(points[i])) > kCapVoxels * h;
+      // volumeToMesh gives world-space points; meshToVolume takes index-space ones.
+      points[i] = openvdb::Vec3s(signs.transform().worldToIndex(points[i]));
+    }
+  });
+  const std::vector<char> on_crossing = crossing_triangles(signs, mesh);
+  std::vector<openvdb::Vec3s> all_points = mesh.points;
+  std::vector<openvdb::Vec4I> caps;
+  std::vector<uint32_t> index(points.size(), openvdb::util::INVALID_IDX);
+  for (const auto& q : quads) {
+    if (!(off_mesh[q[0]] || off_mesh[q[1]] || off_mesh[q[2]] || off_mesh[q[3]])) continue;
+    openvdb::Vec4I p;
+    for (int c = 0; c < 4; ++c) {
+      if (index[q[c]] == openvdb::util::INVALID_IDX) {
+        index[q[c]] = uint32_t(all_points.size());
+        all_points.push_back(points[q[c]]);
+      }
+      p[c] = index[q[c]];
+    }
+    caps.push_back(p);
+  }
+  auto with_triangles = [&](bool all) {
+    std::vector<openvdb::Vec4I> polygons = caps;
+    for (size_t i = 0; i < mesh.triangles.size(); ++i)
+      if (all || on_crossing[i]) {
+        const auto& t = mesh.triangles[i];
+        polygons.emplace_back(t[0], t[1], t[2], openvdb::util::INVALID_IDX);
+      }
+    return polygons;
+  };
+  const bool all_on = std::all_of(on_crossing.begin(), on_crossing.end(), [](char c) { return c; });
+  FloatGrid::Ptr grid = signed_distances(signs, all_points, with_triangles(all_on), ex, in);
+  if (all_on || crossings_active(signs, *grid)) return grid;
+  return signed_distances(signs, points, quads, ex, in);
 }
 
 }  // namespace
@@ -381,7 +494,7 @@ SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params,
     unsigned_band->setGridClass(openvdb::GRID_LEVEL_SET);
     const auto t1 = std::chrono::steady_clock::now();
     local.sign_seconds = std::chrono::duration<double>(t1 - t0).count();
-    grid = redistance_keeping_signs(*unsigned_band, ex, in);
+    grid = redistance_keeping_signs(*unsigned_band, *enclosed, im, ex, in);
     FloatGrid::Ptr enclosed_full = openvdb::tools::meshToVolume<FloatGrid>(adapter, *xform, ex, in);
     openvdb::tools::csgUnion(*grid, *enclosed_full);
     local.rebuild_seconds =

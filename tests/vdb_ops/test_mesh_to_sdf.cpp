@@ -149,6 +149,29 @@ TEST_CASE("mesh_to_sdf: overlapping open range scans keep the solid they wrap", 
   require_closed_output(sdf, "range_scans");
 }
 
+TEST_CASE("mesh_to_sdf: a sheet inside an open solid leaves its distances deep", "[vdb_ops]") {
+  // A sphere with a hole in it and a loose square sheet through its middle (a scan's stray
+  // patch): the sheet is no part of the surface, so the distances beside it are to the sphere
+  // (deeper than the band), not to the sheet.
+  const double r = 20, h = 0.5;
+  TriangleMesh m = test::punch_hole(test::icosphere(r, 4), {0, 0, r}, 6);
+  const size_t v = m.vertices.size();
+  for (const Vec3& c : {Vec3{-8, -8, 0}, Vec3{8, -8, 0}, Vec3{8, 8, 0}, Vec3{-8, 8, 0}})
+    m.vertices.push_back(c);
+  m.triangles.push_back({uint32_t(v), uint32_t(v + 1), uint32_t(v + 2)});
+  m.triangles.push_back({uint32_t(v), uint32_t(v + 2), uint32_t(v + 3)});
+  REQUIRE_FALSE(analyze_topology(m).closed());
+  MeshToSdfParams p;
+  p.voxel_size = h;
+  p.winding_number_sign = true;
+  p.interior_band_mm = 6;
+  const SdfGrid sdf = mesh_to_sdf(m, p);
+  CHECK(sdf.sample({0, 0, 0.3}) < -5.5);
+  CHECK(sdf.sample({2, -3, -0.3}) < -5.5);
+  CHECK(sdf.volume() == Approx(4.0 / 3.0 * kPi * r * r * r).epsilon(0.03));
+  require_closed_output(sdf, "sphere_with_sheet");
+}
+
 TEST_CASE("mesh_to_sdf: interior band reaches the requested depth", "[vdb_ops]") {
   MeshToSdfParams p;
   p.voxel_size = 0.5;
