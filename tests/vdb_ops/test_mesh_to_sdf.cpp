@@ -16,6 +16,15 @@ SdfGrid to_sdf(const TriangleMesh& m, double h, bool winding) {
   return mesh_to_sdf(m, p);
 }
 
+/// Signed by the winding number, with an interior band of @p band mm.
+SdfGrid winding_sdf(const TriangleMesh& m, double h, double band) {
+  MeshToSdfParams p;
+  p.voxel_size = h;
+  p.winding_number_sign = true;
+  p.interior_band_mm = band;
+  return mesh_to_sdf(m, p);
+}
+
 void require_closed_output(const SdfGrid& sdf, const std::string& name) {
   const TriangleMesh out = sdf_to_mesh(sdf);
   test::maybe_export(name, out);
@@ -136,11 +145,7 @@ TEST_CASE("mesh_to_sdf: overlapping open range scans keep the solid they wrap", 
     append(scans, patch);
   }
   REQUIRE_FALSE(analyze_topology(scans).closed());
-  MeshToSdfParams p;
-  p.voxel_size = h;
-  p.winding_number_sign = true;
-  p.interior_band_mm = 6;
-  const SdfGrid sdf = mesh_to_sdf(scans, p);
+  const SdfGrid sdf = winding_sdf(scans, h, 6);
   const double ball = 4.0 / 3.0 * kPi * std::pow(r + 0.15, 3);
   CHECK(sdf.volume() == Approx(ball).epsilon(0.03));
   CHECK(sdf.sample({0, 0, 0}) < 0);
@@ -161,11 +166,7 @@ TEST_CASE("mesh_to_sdf: a sheet inside an open solid leaves its distances deep",
   m.triangles.push_back({uint32_t(v), uint32_t(v + 1), uint32_t(v + 2)});
   m.triangles.push_back({uint32_t(v), uint32_t(v + 2), uint32_t(v + 3)});
   REQUIRE_FALSE(analyze_topology(m).closed());
-  MeshToSdfParams p;
-  p.voxel_size = h;
-  p.winding_number_sign = true;
-  p.interior_band_mm = 6;
-  const SdfGrid sdf = mesh_to_sdf(m, p);
+  const SdfGrid sdf = winding_sdf(m, h, 6);
   CHECK(sdf.sample({0, 0, 0.3}) < -5.5);
   CHECK(sdf.sample({2, -3, -0.3}) < -5.5);
   CHECK(sdf.volume() == Approx(4.0 / 3.0 * kPi * r * r * r).epsilon(0.03));
