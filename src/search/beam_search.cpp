@@ -95,10 +95,10 @@ bool by_score(const BspTree& a, const BspTree& b) {
 }
 
 /// A lower bound on the score of every tree at goal that @p t can grow into, for weights that
-/// are all non-negative (+∞ otherwise: nothing is bounded). Cutting never removes a cut's
-/// terms and each leaf at goal has Θ = 1: f_part ≥ (leaves + 1) / Θ0 for a tree not at goal;
-/// f_connector and f_fragility are maxima and f_structure a sum over its cuts; f_seam is at
-/// least its cuts' sum over Θ0; f_util and f_symmetry are ≥ 0.
+/// are all non-negative (−∞ otherwise: nothing is bounded). It never falls as a tree grows. Cutting
+/// never removes a cut's terms and each leaf at goal has Θ = 1: f_part ≥ (leaves + 1) / Θ0 for a
+/// tree not at goal; f_connector and f_fragility are maxima and f_structure a sum over its cuts;
+/// f_seam is at least its cuts' sum over Θ0; f_util and f_symmetry are ≥ 0.
 double final_score_bound(const SearchContext& ctx, const BspTree& t) {
   const Weights& w = ctx.params.weights;
   if (std::min({w.part, w.util, w.connector, w.fragility, w.seam, w.symmetry, w.structure}) < 0)
@@ -132,8 +132,9 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
   const size_t b = size_t(std::max(1, ctx.params.beam_width));
   const double theta0 = std::max(1.0, ctx.theta0);
   // The grid partitions first: a tree of the beam that cannot end better than the best of them
-  // is not grown further (it could never be chosen). On models where the grid wins (a shoe
-  // rack of boards, a big bust) that spares the beam's most expensive steps.
+  // is not grown further (neither it nor any tree it grows into could be chosen), and its slot
+  // in the beam goes to the next extension. On models where the grid wins (a shoe rack of
+  // boards, a big bust) that spares the beam's most expensive steps.
   std::vector<BspTree> grids;
   {
     PhaseTimer timer(result.stats.grid_seconds);

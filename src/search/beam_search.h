@@ -43,9 +43,10 @@ BspTree with_fixed_cuts(const SearchContext& ctx, BspTree tree,
 
 /// Beam search from @p start (the root tree, or one with fixed cuts); the final beam competes
 /// with the grid partitions of @p start (grid_partition.h) for `best`. A tree that cannot end
-/// better than the best grid partition (final_score_bound) is not extended, so the beam can end
-/// with no tree at goal when a grid partition wins. Trees with more than
-/// SearchParams::max_parts leaves are dropped; if none reaches the goal, `best` is not at goal.
+/// better than the best grid partition (final_score_bound) is not extended (its slot goes to the
+/// next extension), so the beam can end with no tree at goal when a grid partition wins. Trees with
+/// more than SearchParams::max_parts leaves are dropped; if none reaches the goal, `best` is not at
+/// goal.
 SearchResult beam_search(const SearchContext& ctx, const BspTree& start);
 inline SearchResult beam_search(const SearchContext& ctx) {
   return beam_search(ctx, root_tree(ctx));

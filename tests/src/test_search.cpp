@@ -161,7 +161,7 @@ TEST_CASE("search: grid partitions cut a bar into printer-long pieces", "[search
 TEST_CASE("search: trees that cannot beat the best grid partition are not grown", "[search]") {
   // Two thin boards side by side, each as long as three printers: any tiling in three layers
   // works, the beam wanders through diagonal cuts. Bounding the beam by the best grid tree's
-  // score gives the same best tree as growing every tree to the goal, with fewer steps.
+  // score gives here the same best tree as growing every tree to the goal, in fewer steps.
   vdbops::TriangleMesh m = test::box_mesh({0, 0, 0}, {290, 90, 8});
   vdbops::append(m, test::box_mesh({0, 0, 40}, {290, 90, 48}));
   Fixture f(m, 2.0, "100x100x100");
