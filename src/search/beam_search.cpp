@@ -173,12 +173,13 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
         next.push_back(t);
         continue;
       }
-      const Part& part = *largest_part(t);
+      const std::shared_ptr<const Part> largest = largest_part(t);
+      const Part& part = *largest;
       std::vector<CutCandidate> cands;
       CandidateCache::Entry* entry;
       {
         PhaseTimer timer(result.stats.candidate_seconds);
-        entry = &cache.of(ctx, largest_part(t), result.stats.parts_enumerated);
+        entry = &cache.of(ctx, largest, result.stats.parts_enumerated);
         cands = with_tree_terms(ctx, t, part, entry->candidates);
       }
       result.stats.candidates += cands.size();
@@ -188,7 +189,7 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
         chosen = select_cuts(ctx, t, part, std::move(cands), &result.stats.connector_evaluations,
                              &entry->feasibility);
       }
-      for (CutCandidate& c : chosen) jobs.push_back({&t, largest_part(t), std::move(c)});
+      for (CutCandidate& c : chosen) jobs.push_back({&t, largest, std::move(c)});
     }
     std::vector<BspTree> extensions(jobs.size());
     {
