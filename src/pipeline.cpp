@@ -386,7 +386,6 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
 
   vdbops::SdfGrid search_grid;
   vdbops::SolidSamples samples;
-  std::vector<float> penalty;
   {
     StageTimer t(report, progress, "search grid");
     search_grid = vdbops::resample_filled(sdf, hs);
@@ -398,13 +397,27 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       search_grid = vdbops::resample_filled(sdf, hs);
       samples = vdbops::sample_solid(search_grid);
     }
+    if (samples.interior.empty())
+      throw InputError(opt.input + ": the model is thinner than the search voxel " +
+                       std::to_string(hs) + " mm; nothing to cut");
     // The search samples this grid millions of times: a flat copy (≤ 64 MB) samples faster.
     search_grid = vdbops::with_dense_copy(search_grid, size_t(16) << 20);
+  }
+  SearchContext ctx{search_grid, samples, {}, 1.0, 1.0, sp, std::nullopt, {}, 0.0, 0.0};
+  const BspTree root = root_tree(ctx);
+  // A model that fits the printer whole is not cut (unless the user fixes cuts): it has no
+  // seam to weigh and no cut to mirror, so neither occlusion nor a mirror plane is looked for.
+  const bool uncut = root.leaves[0]->fits && opt.cuts.empty();
+  {
+    StageTimer t(report, progress, "seam penalty");
     // Seam penalty from ambient occlusion: seams should run where the surface is occluded.
-    const std::vector<float> ao =
-        vdbops::ambient_occlusion(search_grid, samples.surface, 16, 0.1 * model.box.diagonal());
-    penalty.resize(ao.size());
-    for (size_t i = 0; i < ao.size(); ++i) penalty[i] = 1.0f - ao[i];
+    std::vector<float>& penalty = ctx.seam_penalty;
+    penalty.assign(samples.surface.points.size(), 1.0f);
+    if (!uncut) {
+      const std::vector<float> ao =
+          vdbops::ambient_occlusion(search_grid, samples.surface, 16, 0.1 * model.box.diagonal());
+      for (size_t i = 0; i < ao.size(); ++i) penalty[i] = 1.0f - ao[i];
+    }
     const GuidanceCounts g = apply_guidance(guidance, samples.surface, 1.5 * hs, penalty);
     report.guidance = {opt.avoid.size(), opt.prefer.size(), opt.paint.size(),
                        opt.cuts.size(),  g.avoided,         g.preferred};
@@ -414,11 +427,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     if (!opt.prefer.empty() && g.preferred == 0)
       progress.warn("--prefer regions touch no surface of the model");
   }
-  if (samples.interior.empty())
-    throw InputError(opt.input + ": the model is thinner than the search voxel " +
-                     std::to_string(hs) + " mm; nothing to cut");
-  SearchContext ctx{search_grid, samples, penalty, 1.0, 1.0, sp, std::nullopt, {}, 0.0, 0.0};
-  {
+  if (!uncut) {
     StageTimer t(report, progress, "symmetry");
     if (const auto sym = detect_symmetry(search_grid, samples)) {
       ctx.symmetry = sym->plane;
@@ -456,7 +465,6 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   ctx.params.weights.structure =
       opt.structure_weight >= 0 ? opt.structure_weight : (ctx.stress.empty() ? 0.0 : 0.25);
   report.structure.weight = ctx.params.weights.structure;
-  const BspTree root = root_tree(ctx);
   ctx.theta0 = root.leaves[0]->theta;
   ctx.d0 = root.leaves[0]->obb.size().x == 0 ? model.box.diagonal()
                                              : vdbops::norm(root.leaves[0]->obb.size());

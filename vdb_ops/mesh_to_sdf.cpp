@@ -486,7 +486,9 @@ SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params,
     // Whatever the surface encloses (flood fill from outside, as for closed meshes) is inside
     // too: that keeps cells walled off by single-sided internal faces, which cancel in w, and
     // spares the winding-number queries there. Where the surface leaks it encloses nothing.
-    FloatGrid::Ptr enclosed = openvdb::tools::meshToVolume<FloatGrid>(adapter, *xform, 2.0f, 2.0f);
+    // Built once in the final bands: it also gives the redistancing its distance to the mesh
+    // and is united with the result.
+    FloatGrid::Ptr enclosed = openvdb::tools::meshToVolume<FloatGrid>(adapter, *xform, ex, in);
     openvdb::CoordBBox mesh_box;
     for (const auto& p : im.points) mesh_box.expand(Coord::round(p));
     local.winding_queries =
@@ -495,8 +497,7 @@ SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params,
     const auto t1 = std::chrono::steady_clock::now();
     local.sign_seconds = std::chrono::duration<double>(t1 - t0).count();
     grid = redistance_keeping_signs(*unsigned_band, *enclosed, im, ex, in);
-    FloatGrid::Ptr enclosed_full = openvdb::tools::meshToVolume<FloatGrid>(adapter, *xform, ex, in);
-    openvdb::tools::csgUnion(*grid, *enclosed_full);
+    openvdb::tools::csgUnion(*grid, *enclosed);
     local.rebuild_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   }
