@@ -801,6 +801,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     write_assembly_guide(report, assembled, opt.up.value_or(vdbops::Vec3(0, 0, 1)), out);
   }
   progress.finish();
+  report.warnings = progress.warnings();
   write_report(out.path("report.json"), report);
   out.commit();
   return report;

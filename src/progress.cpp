@@ -52,10 +52,16 @@ void Progress::draw(double fraction) {
 }
 
 void Progress::warn(const std::string& message) {
-  if (quiet_) return;
   std::lock_guard<std::mutex> lock(mutex_);
+  warnings_.push_back(message);
+  if (quiet_) return;
   std::fprintf(stderr, "%swarning: %s\n", tty_ && !stage_.empty() ? "\n" : "", message.c_str());
   if (tty_ && !stage_.empty()) draw(0);
+}
+
+std::vector<std::string> Progress::warnings() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return warnings_;
 }
 
 void Progress::finish() {

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <mutex>
 #include <string>
+#include <vector>
 
 namespace chopper {
 
@@ -17,8 +18,11 @@ class Progress {
   void stage(const std::string& name);
   /// Fraction of the current stage done (0..1); thread-safe, rate-limited.
   void update(double fraction);
-  /// A warning line (unless quiet), printed on its own line even mid-bar.
+  /// A warning line (unless quiet), printed on its own line even mid-bar; kept, quiet or not,
+  /// for the report.
   void warn(const std::string& message);
+  /// Every warning so far, in order.
+  std::vector<std::string> warnings() const;
   /// Finish the current stage (prints its time).
   void finish();
   ~Progress();
@@ -29,7 +33,8 @@ class Progress {
   bool tty_;
   std::string stage_;
   std::chrono::steady_clock::time_point start_, last_draw_;
-  std::mutex mutex_;
+  std::vector<std::string> warnings_;
+  mutable std::mutex mutex_;
 };
 
 }  // namespace chopper

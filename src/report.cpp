@@ -118,6 +118,7 @@ std::string report_json(const RunReport& r) {
                  {"filament_m", t.filament_m}, {"hours", t.hours},      {"material", r.material},
                  {"plates", r.plates.size()}};
   j["unlabelled_faces"] = r.unlabelled_faces;
+  j["warnings"] = r.warnings;
   double hollowed = 0;
   for (const PartReport& p : r.parts) hollowed += p.hollowed_mm3;
   j["hollow"] =

@@ -168,6 +168,7 @@ struct RunReport {
   double pegs_volume_mm3 = 0, pockets_volume_mm3 = 0;  ///< exact, of the connector solids
   std::vector<PinReport> pins;
   std::vector<std::string> unlabelled_faces;  ///< faces with no room for a label, and why
+  std::vector<std::string> warnings;          ///< every warning the run printed (or would have)
   StructureReport structure;
   GuidanceReport guidance;
   int max_parts = 0;

@@ -58,6 +58,10 @@ TEST_CASE("cli: a model that fits comes out as one closed part with a report", "
   CHECK(topo.signed_volume == Approx(4.0 / 3.0 * M_PI * 8000).epsilon(0.02));
   CHECK(report["parts"][0]["volume_mm3"].get<double>() == Approx(topo.signed_volume).epsilon(1e-3));
   CHECK(report["timings_s"]["total"].get<double>() > 0);
+  // Nothing is cut: no mirror plane is looked for.
+  CHECK_FALSE(report["timings_s"].contains("symmetry"));
+  CHECK(report["search"]["symmetry_plane"].is_null());
+  CHECK(report["warnings"].empty());
   CHECK(r.output.empty());  // --quiet
 }
 
@@ -387,8 +391,8 @@ TEST_CASE("cli: the same run with 1 and 2 threads gives the same report and file
   chopper::write_stl(dir / "m.stl", m);
   for (int j : {1, 2}) {
     const auto r =
-        test::run_chopper((dir / "m.stl") + " --printer 90x90x90 -q --pack -j " + std::to_string(j) +
-                          " -o " + (dir / ("o" + std::to_string(j))));
+        test::run_chopper((dir / "m.stl") + " --printer 90x90x90 -q --pack -j " +
+                          std::to_string(j) + " -o " + (dir / ("o" + std::to_string(j))));
     REQUIRE(r.exit_code == 0);
   }
   // The whole report, timings and the thread count itself aside.

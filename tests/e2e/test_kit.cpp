@@ -168,6 +168,14 @@ TEST_CASE("kit: --avoid and --paint move the seam out of a region, --prefer into
   REQUIRE(avoid.run.exit_code == 0);
   CHECK(avoid.report["guidance"]["avoided_samples"].get<int>() > 0);
   for (const auto& cut : avoid.report["tree"]["cuts"]) CHECK(plane_distance(cut, spot) > 10);
+  CHECK(avoid.report["warnings"].empty());
+
+  // A region off the model: the run goes on and says so, in the report even when quiet.
+  const Chopped nowhere = chop(dir, "nowhere", "--avoid sphere:500,500,500,5");
+  REQUIRE(nowhere.run.exit_code == 0);
+  CHECK(nowhere.run.output.empty());
+  REQUIRE(nowhere.report["warnings"].size() == 1);
+  CHECK(nowhere.report["warnings"][0] == "--avoid regions touch no surface of the model");
 
   // The same region painted red on a PLY patch of the front face.
   std::ofstream(dir / "paint.ply") << "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n"
