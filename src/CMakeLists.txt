@@ -25,6 +25,7 @@ add_library(chopper_core STATIC
   search/objectives.cpp
   search/connector_feasibility.cpp
   search/cut_evaluation.cpp
+  search/fragility_rays.cpp
   search/beam_search.cpp
   search/grid_partition.cpp
   search/symmetry.cpp

@@ -24,6 +24,7 @@
 #include "print_placement.h"
 #include "resolution.h"
 #include "search/beam_search.h"
+#include "search/cut_evaluation.h"
 #include "search/symmetry.h"
 #include "stop_request.h"
 #include "stress_image.h"
@@ -403,7 +404,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     // The search samples this grid millions of times: a flat copy (≤ 64 MB) samples faster.
     search_grid = vdbops::with_dense_copy(search_grid, size_t(16) << 20);
   }
-  SearchContext ctx{search_grid, samples, {}, 1.0, 1.0, sp, std::nullopt, {}, 0.0, 0.0};
+  SearchContext ctx{search_grid, samples, {}, 1.0, 1.0, sp, std::nullopt, {}, 0.0, 0.0, nullptr};
   const BspTree root = root_tree(ctx);
   // A model that fits the printer whole is not cut (unless the user fixes cuts): it has no
   // seam to weigh and no cut to mirror, so neither occlusion nor a mirror plane is looked for.
@@ -498,6 +499,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     // From here the run finishes what it found: the search itself stops at the deadline.
     suspend_deadline();
     ctx.params.stop_at_deadline = opt.time_limit_s > 0;
+    if (!uncut) ctx.fragility_rays = cast_fragility_rays(ctx);
     found = beam_search(ctx, start);
   }
   if (found.timed_out) {

@@ -6,6 +6,7 @@
 
 #include "src/printer.h"
 #include "src/search/beam_search.h"
+#include "src/search/cut_evaluation.h"
 #include "src/search/search_context.h"
 #include "vdb_ops/mesh_to_sdf.h"
 #include "vdb_ops/sdf_sampling.h"
@@ -28,12 +29,21 @@ struct Fixture {
     sp.printer = parse_printer(printer);
     sp.connector_sizes = {{3, 6}};
     sp.fragility_tau = 9;
-    ctx.reset(new SearchContext{grid, samples,
-                                std::vector<float>(samples.surface.points.size(), 1.f), 1.0, 1.0,
-                                sp, std::nullopt, {}, 0.0, 0.0});
+    ctx.reset(new SearchContext{grid,
+                                samples,
+                                std::vector<float>(samples.surface.points.size(), 1.f),
+                                1.0,
+                                1.0,
+                                sp,
+                                std::nullopt,
+                                {},
+                                0.0,
+                                0.0,
+                                nullptr});
     const BspTree root = root_tree(*ctx);
     ctx->theta0 = root.leaves[0]->theta;
     ctx->d0 = vdbops::norm(root.leaves[0]->obb.size());
+    ctx->fragility_rays = cast_fragility_rays(*ctx);
   }
 };
 

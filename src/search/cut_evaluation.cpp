@@ -230,7 +230,17 @@ double seam_weight(const SearchContext& ctx, uint32_t i, const Vec3& n) {
          (2 * ctx.grid.voxel_size()) / ctx.d0;
 }
 
+const std::vector<Vec3>& candidate_normals() {
+  static const std::vector<Vec3> normals = octahedron_normals(3);
+  return normals;
+}
+
 }  // namespace
+
+std::shared_ptr<const FragilityRays> cast_fragility_rays(const SearchContext& ctx) {
+  return std::make_shared<const FragilityRays>(ctx.grid, ctx.samples.surface, candidate_normals(),
+                                               ctx.params.fragility_tn, ctx.params.fragility_tau);
+}
 
 double structural_load(const SearchContext& ctx, uint32_t sample, const Vec3& n) {
   const fem::PlaneLoad l = fem::plane_load(ctx.stress[sample], Eigen::Vector3d(n.x, n.y, n.z));
@@ -288,8 +298,8 @@ std::shared_ptr<Part> make_part(const SearchContext& ctx, int id,
 }
 
 std::vector<CutCandidate> part_cuts(const SearchContext& ctx, const Part& part) {
-  static const std::vector<Vec3> base_normals = octahedron_normals(3);
-  std::vector<Vec3> normals = base_normals;
+  const size_t base_normals = candidate_normals().size();
+  std::vector<Vec3> normals = candidate_normals();
   for (const Vec3& a : part.obb.frame.axis) normals.push_back(a);
   const auto& S = ctx.samples.surface;
   const auto& V = ctx.samples.interior;
@@ -455,9 +465,11 @@ std::vector<CutCandidate> part_cuts(const SearchContext& ctx, const Part& part) 
       const double c = vdbops::dot(ns, n);
       if (std::abs(c) > ctx.params.fragility_tn) {
         const double s = c > 0 ? 1.0 : -1.0;
-        const Vec3 dir = n * -s;
-        const double run = 0.5 * h + vdbops::inside_run(ctx.grid, p + dir * (0.5 * h), dir,
-                                                        ctx.params.fragility_tau);
+        const std::optional<double> cast = ctx.fragility_rays && ni < base_normals
+                                               ? ctx.fragility_rays->run(i, int(ni))
+                                               : std::nullopt;
+        const double run =
+            cast ? *cast : fragility_run(ctx.grid, p, n * -s, ctx.params.fragility_tau);
         const double reach = std::min(run, ctx.params.fragility_tau);
         if (s > 0)
           offset_range(t - reach, t - 0.5 * h, a, b);

@@ -35,6 +35,10 @@ struct CutCandidate {
 /// part and the plane alone, so the trees of a beam that cut the same part share it.
 using FeasibilityMemo = std::vector<std::shared_ptr<const ConnectorFeasibility>>;
 
+/// The fragility rays of every surface sample along the candidate normals, for
+/// SearchContext::fragility_rays.
+std::shared_ptr<const FragilityRays> cast_fragility_rays(const SearchContext& ctx);
+
 /// Every plane through @p part from the candidate normals (plus the part's OBB axes): what
 /// depends on the part alone (volumes, boxes, seam, fragility), no terms yet.
 std::vector<CutCandidate> part_cuts(const SearchContext& ctx, const Part& part);

@@ -4,10 +4,12 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "fem/voxel_fem.h"
+#include "fragility_rays.h"
 #include "objectives.h"
 #include "src/printer.h"
 #include "vdb_ops/sdf_grid.h"
@@ -65,6 +67,9 @@ struct SearchContext {
   /// tension and shear into a unitless load: 1 / (strength × the model's 95th-percentile load).
   std::vector<fem::Stress> stress;
   double alpha_tension = 0, alpha_shear = 0;
+  /// The fragility rays along the candidate normals (cast_fragility_rays); without them each
+  /// candidate pass casts its own, with the same result.
+  std::shared_ptr<const FragilityRays> fragility_rays;
 };
 
 /// Eq. 5's integrand at one interior sample for a plane of normal @p n.

@@ -198,6 +198,43 @@ TEST_CASE("search: fragility forbids a cut just under a flat top", "[search]") {
   CHECK(saw_sound);
 }
 
+TEST_CASE("search: fragility rays cast once give the candidates cast on demand", "[search]") {
+  // A block with a thin fin on top: near-parallel faces, some rays short, some long.
+  vdbops::TriangleMesh m = test::box_mesh({0, 0, 0}, {60, 60, 30});
+  vdbops::append(m, test::box_mesh({0, 28, 30}, {60, 32, 70}));
+  Fixture f(m, 1.0, "200x200x200");
+  const BspTree root = root_tree(*f.ctx);
+  const Part& part = *root.leaves[0];
+  REQUIRE(f.ctx->fragility_rays);
+  const std::vector<CutCandidate> cast = part_cuts(*f.ctx, part);
+  // Every stored ray is what fragility_run gives, and only normals within T_n have one.
+  const std::vector<Vec3> normals = octahedron_normals(3);
+  const auto& S = f.samples.surface;
+  size_t rays = 0, short_rays = 0;
+  for (uint32_t i = 0; i < S.points.size(); i += 7)
+    for (size_t k = 0; k < normals.size(); ++k) {
+      const double c = vdbops::dot(S.normals[i].d(), normals[k]);
+      const auto r = f.ctx->fragility_rays->run(i, int(k));
+      REQUIRE(r.has_value() == (std::abs(c) > f.ctx->params.fragility_tn));
+      if (!r) continue;
+      CHECK(*r == fragility_run(f.grid, S.points[i].d(), normals[k] * (c > 0 ? -1.0 : 1.0),
+                                f.ctx->params.fragility_tau));
+      ++rays;
+      short_rays += *r < 5;  // across the 4 mm fin
+    }
+  CHECK(rays > 100);
+  CHECK(short_rays > 10);
+  f.ctx->fragility_rays.reset();
+  const std::vector<CutCandidate> on_demand = part_cuts(*f.ctx, part);
+  REQUIRE(on_demand.size() == cast.size());
+  size_t fragile = 0;
+  for (size_t k = 0; k < cast.size(); ++k) {
+    CHECK(cast[k].fragile == on_demand[k].fragile);
+    fragile += cast[k].fragile;
+  }
+  CHECK(fragile > 0);
+}
+
 TEST_CASE("search: connector feasibility of a cross-section", "[search]") {
   // A dumbbell: two 40 mm blocks joined by a 4 mm rod. A cut through a block is feasible;
   // through the rod no connector fits.
