@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 
@@ -387,16 +388,23 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
 
   vdbops::SdfGrid search_grid;
   vdbops::SolidSamples samples;
+  // A model that fits the printer whole is not cut (unless the user fixes cuts): it has no
+  // seam to weigh and no cut to mirror, so neither occlusion nor a mirror plane is looked for,
+  // and its search grid needs no distances deep inside (connector room, fragility rays).
+  sp.whole_fits = fits_printer(model.box.size(), opt.printer, opt.rotate);
+  const bool shallow = sp.whole_fits && opt.cuts.empty();
   {
     StageTimer t(report, progress, "search grid");
-    search_grid = vdbops::resample_filled(sdf, hs);
-    samples = vdbops::sample_solid(search_grid);
+    auto resample = [&] {
+      search_grid = vdbops::resample_filled(sdf, hs, shallow ? 3 * hs : HUGE_VAL);
+      samples = vdbops::sample_solid(search_grid);
+    };
+    resample();
     if (samples.interior.empty() && hs > res.voxel_size) {
       // Thinner than the search voxel everywhere: search on the fine voxel instead.
       hs = res.voxel_size;
       report.search_voxel_size = hs;
-      search_grid = vdbops::resample_filled(sdf, hs);
-      samples = vdbops::sample_solid(search_grid);
+      resample();
     }
     if (samples.interior.empty())
       throw InputError(opt.input + ": the model is thinner than the search voxel " +
@@ -406,8 +414,6 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   }
   SearchContext ctx{search_grid, samples, {}, 1.0, 1.0, sp, std::nullopt, {}, 0.0, 0.0, nullptr};
   const BspTree root = root_tree(ctx);
-  // A model that fits the printer whole is not cut (unless the user fixes cuts): it has no
-  // seam to weigh and no cut to mirror, so neither occlusion nor a mirror plane is looked for.
   const bool uncut = root.leaves[0]->fits && opt.cuts.empty();
   {
     StageTimer t(report, progress, "seam penalty");
@@ -469,7 +475,9 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   ctx.theta0 = root.leaves[0]->theta;
   ctx.d0 = root.leaves[0]->obb.size().x == 0 ? model.box.diagonal()
                                              : vdbops::norm(root.leaves[0]->obb.size());
-  report.theta0 = tiling_count(root.leaves[0]->obb.size(), opt.printer, opt.rotate);
+  report.theta0 = root.leaves[0]->fits
+                      ? 1.0
+                      : tiling_count(root.leaves[0]->obb.size(), opt.printer, opt.rotate);
   report.occupied_grid_cells = occupied_cells(samples, model.box, opt.printer);
   if (opt.max_parts > 0) {
     const double bound = std::ceil(report.model_volume_mm3 /

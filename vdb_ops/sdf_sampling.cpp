@@ -56,7 +56,7 @@ SolidSamples sample_solid(const SdfGrid& sdf) {
   return out;
 }
 
-SdfGrid resample_filled(const SdfGrid& sdf, double h) {
+SdfGrid resample_filled(const SdfGrid& sdf, double h, double interior_band) {
   ensure_openvdb_initialized();
   std::vector<openvdb::Vec3s> points;
   std::vector<openvdb::Vec3I> tris;
@@ -72,9 +72,11 @@ SdfGrid resample_filled(const SdfGrid& sdf, double h) {
   std::vector<openvdb::Vec4I> polys(quads);
   for (const auto& t : tris) polys.emplace_back(t[0], t[1], t[2], openvdb::util::INVALID_IDX);
   openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec4I> adapter(points, polys);
-  auto grid = openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, *xform, 3.0f,
-                                                               std::numeric_limits<float>::max());
-  return wrap_grid(grid, 3 * h, 1e30);
+  const bool filled = !(interior_band < 1e30);
+  const float in =
+      filled ? std::numeric_limits<float>::max() : float(std::max(1.0, interior_band / h));
+  auto grid = openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, *xform, 3.0f, in);
+  return wrap_grid(grid, 3 * h, filled ? 1e30 : in * h);
 }
 
 double inside_run(const SdfGrid& sdf, const Vec3& p, const Vec3& dir, double max_dist) {

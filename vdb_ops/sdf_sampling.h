@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "sdf_grid.h"
@@ -26,9 +27,9 @@ struct SurfaceSamples {
 };
 
 struct SolidSamples {
-  std::vector<Vec3f> interior;  ///< centres of voxels with φ < 0
+  std::vector<Vec3f> interior;      ///< centres of voxels with φ < 0
   std::vector<float> interior_phi;  ///< φ at each interior centre (mm, < 0)
-  double voxel_volume = 0;      ///< mm³ per interior sample
+  double voxel_volume = 0;          ///< mm³ per interior sample
   SurfaceSamples surface;
 };
 
@@ -37,8 +38,11 @@ struct SolidSamples {
 SolidSamples sample_solid(const SdfGrid& sdf);
 
 /// A copy of @p sdf at voxel size @p h (mm) whose interior is filled with distances (a grid for
-/// fit tests and the search), built through the surface so it stays a clean level set.
-SdfGrid resample_filled(const SdfGrid& sdf, double h);
+/// fit tests and the search), built through the surface so it stays a clean level set. Distances
+/// reach @p interior_band mm inside; deeper, the interior is tiles at −interior_band (the
+/// exact distances of a large interior are most of the cost).
+SdfGrid resample_filled(const SdfGrid& sdf, double h,
+                        double interior_band = std::numeric_limits<double>::infinity());
 
 /// Distance travelled from @p p along unit @p dir while inside the solid, up to @p max_dist.
 double inside_run(const SdfGrid& sdf, const Vec3& p, const Vec3& dir, double max_dist);

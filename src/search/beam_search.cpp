@@ -20,7 +20,12 @@ BspTree root_tree(const SearchContext& ctx) {
   std::iota(interior.begin(), interior.end(), 0u);
   std::iota(surface.begin(), surface.end(), 0u);
   BspTree t;
-  t.leaves.push_back(make_part(ctx, 0, {}, std::move(interior), std::move(surface), {}));
+  std::shared_ptr<Part> whole = make_part(ctx, 0, {}, std::move(interior), std::move(surface), {});
+  if (ctx.params.whole_fits) {
+    whole->fits = true;
+    whole->theta = 1;
+  }
+  t.leaves.push_back(std::move(whole));
   t.next_id = 1;
   std::vector<PartSummary> parts{{t.leaves[0]->theta, t.leaves[0]->volume, 0}};
   t.terms.part = objective_part(parts, ctx.theta0);

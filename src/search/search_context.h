@@ -45,6 +45,10 @@ struct SearchParams {
   /// cuts on a common grid of printer boxes whose offsets the search still chooses. The
   /// pipeline uses it above kModelFrameThetaLimit printer boxes.
   bool theta_in_model_frame = false;
+  /// The model is known to fit whole (its mesh's own box fits the printer): the root is at goal.
+  /// The samples' box can overshoot the surface by up to a search voxel, and a sphere a hair
+  /// smaller than the printer would be cut in two.
+  bool whole_fits = false;
   int max_steps = 400;            ///< safety stop for degenerate inputs
   int max_parts = 0;              ///< trees with more leaves are dropped (0 = no limit)
   bool bound_by_grid = true;      ///< stop growing trees that cannot beat the best grid tree

@@ -65,6 +65,23 @@ TEST_CASE("cli: a model that fits comes out as one closed part with a report", "
   CHECK(r.output.empty());  // --quiet
 }
 
+TEST_CASE("cli: a sphere a hair smaller than the printer stays whole", "[e2e]") {
+  // 99.8 mm across on a 100 mm printer: the search samples' box overshoots the surface by up to
+  // a voxel and called it too big (two halves); the mesh's own box says it fits.
+  test::TempDir dir;
+  const std::string input = dir / "ball.stl";
+  chopper::write_stl(input, test::icosphere(49.9, 5));
+  const std::string out = dir / "out";
+  const auto r = test::run_chopper(input + " --printer 100x100x100 -q -o " + out);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto report = read_json(out + "/report.json");
+  REQUIRE(report["parts"].size() == 1);
+  CHECK(report["parts"][0]["fits_printer"].get<bool>());
+  CHECK(report["search"]["theta0"].get<double>() == 1);
+  for (const auto& s : report["parts"][0]["print_size_mm"]) CHECK(s.get<double>() <= 100);
+}
+
 TEST_CASE("cli: info subcommand, --json, and the summary table", "[e2e]") {
   test::TempDir dir;
   chopper::write_stl(dir / "box.stl", test::box_mesh({0, 0, 0}, {30, 20, 10}));
