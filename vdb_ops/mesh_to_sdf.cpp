@@ -290,8 +290,6 @@ class WindingSigner {
   size_t queries_ = 0;
 };
 
-using Sampler = openvdb::tools::GridSampler<FloatGrid::ConstAccessor, openvdb::tools::BoxSampler>;
-
 /// How far from the mesh (voxels) the zero crossing of the signs is a cap, and how far off a
 /// triangle its sides are probed.
 constexpr double kCapVoxels = 0.75;
@@ -303,8 +301,7 @@ constexpr double kCapVoxels = 0.75;
 std::vector<char> crossing_triangles(const FloatGrid& signs, const IndexSpaceMesh& mesh) {
   std::vector<char> on(mesh.triangles.size(), 0);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, on.size(), 256), [&](const auto& range) {
-    const FloatGrid::ConstAccessor acc = signs.getConstAccessor();  // the sampler keeps a reference
-    const Sampler sample(acc, signs.transform());
+    const BoxSampled sign(signs);
     for (size_t i = range.begin(); i < range.end(); ++i) {
       const auto& t = mesh.triangles[i];
       const openvdb::Vec3d a = mesh.points[t[0]], b = mesh.points[t[1]], c = mesh.points[t[2]];
@@ -319,7 +316,7 @@ std::vector<char> crossing_triangles(const FloatGrid& signs, const IndexSpaceMes
       for (int j = 0; j <= m && !on[i]; ++j)
         for (int k = 0; j + k <= m; ++k) {
           const openvdb::Vec3d q = a + (b - a) * (double(j) / m) + (c - a) * (double(k) / m);
-          if ((sample.isSample(q + n) < 0) != (sample.isSample(q - n) < 0)) {
+          if ((sign.index(q + n) < 0) != (sign.index(q - n) < 0)) {
             on[i] = 1;
             break;
           }
@@ -405,10 +402,9 @@ FloatGrid::Ptr redistance_keeping_signs(const FloatGrid& signs, const FloatGrid&
   const double h = signs.voxelSize()[0];
   std::vector<char> off_mesh(points.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 4096), [&](const auto& range) {
-    const FloatGrid::ConstAccessor acc = near_mesh.getConstAccessor();  // kept by reference
-    const Sampler sample(acc, near_mesh.transform());
+    const BoxSampled distance(near_mesh);
     for (size_t i = range.begin(); i < range.end(); ++i) {
-      off_mesh[i] = std::abs(sample.wsSample(points[i])) > kCapVoxels * h;
+      off_mesh[i] = std::abs(distance.world(points[i])) > kCapVoxels * h;
       // volumeToMesh gives world-space points; meshToVolume takes index-space ones.
       points[i] = openvdb::Vec3s(signs.transform().worldToIndex(points[i]));
     }

@@ -29,20 +29,36 @@ struct SdfGrid::Impl {
   std::shared_ptr<const DenseValues> dense;  // with_dense_copy; null for most grids
 };
 
+/// OpenVDB's trilinear samples of a FloatGrid for one thread, with the accessor its GridSampler
+/// keeps a reference to (a sampler built over a temporary accessor dangles).
+class BoxSampled {
+ public:
+  explicit BoxSampled(const openvdb::FloatGrid& grid)
+      : acc_(grid.getConstAccessor()), sampler_(acc_, grid.transform()) {}
+  BoxSampled(const BoxSampled&) = delete;
+  BoxSampled& operator=(const BoxSampled&) = delete;
+  float world(const openvdb::Vec3d& p) const { return sampler_.wsSample(p); }
+  float index(const openvdb::Vec3d& p) const { return sampler_.isSample(p); }
+
+ private:
+  openvdb::FloatGrid::ConstAccessor acc_;
+  openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler>
+      sampler_;
+};
+
 /// Trilinear samples for one thread: from the grid's dense copy where the 8 voxels lie in it,
 /// with OpenVDB's BoxSampler arithmetic (so the same doubles), else through an accessor. A copy
 /// builds its own accessor (the sampler keeps a reference to it).
 class PointSampler {
  public:
-  explicit PointSampler(const SdfGrid::Impl& impl)
-      : impl_(&impl), acc_(impl.grid->getConstAccessor()), sampler_(acc_, impl.grid->transform()) {}
+  explicit PointSampler(const SdfGrid::Impl& impl) : impl_(&impl), sampler_(*impl.grid) {}
   PointSampler(const PointSampler& o) : PointSampler(*o.impl_) {}
   PointSampler& operator=(const PointSampler&) = delete;
 
   double operator()(const Vec3& p) const {
     double v;
     if (impl_->dense && dense_sample(*impl_->dense, p, v)) return v;
-    return sampler_.wsSample(openvdb::Vec3d(p.x, p.y, p.z));
+    return sampler_.world(openvdb::Vec3d(p.x, p.y, p.z));
   }
 
   /// The sample at @p p from @p d; false where its 8 voxels are not all in the copy.
@@ -69,9 +85,7 @@ class PointSampler {
 
  private:
   const SdfGrid::Impl* impl_;
-  openvdb::FloatGrid::ConstAccessor acc_;
-  openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler>
-      sampler_;
+  BoxSampled sampler_;
 };
 
 /// Wrap a finished level set; the bands are read from the grid's background and its most
