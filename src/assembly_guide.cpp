@@ -91,8 +91,8 @@ std::string step_text(const RunReport& r, size_t k, const std::map<int, int>& nu
   for (const ComponentReport& g : cut.interfaces)
     if (g.connectors == 0)
       html << "<li>The " << format("%.0f", g.area_mm2) << " mm² contact of parts "
-           << number(g.parts[0]) << " and " << number(g.parts[1])
-           << " has no connector (" << escaped(g.problem) << "): glue it.</li>\n";
+           << number(g.parts[0]) << " and " << number(g.parts[1]) << " has no connector ("
+           << escaped(g.problem) << "): glue it.</li>\n";
   if (cut.connectors.empty() && cut.interfaces.empty())
     html << "<li>Glue the faces together.</li>\n";
   html << "</ul>\n";

@@ -25,7 +25,8 @@ LoadedModel load_model(const std::string& path, const LoadOptions& options) {
                      " triangles are degenerate (zero area)");
   const vdbops::Vec3 s = m.box.size();
   if (std::min({s.x, s.y, s.z}) <= 0)
-    throw InputError(path + ": the model is flat (zero thickness along an axis), no volume to print");
+    throw InputError(path +
+                     ": the model is flat (zero thickness along an axis), no volume to print");
   return m;
 }
 

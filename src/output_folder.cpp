@@ -1,7 +1,7 @@
 #include "output_folder.h"
 
-#include <filesystem>
 #include <unistd.h>
+#include <filesystem>
 
 #include "errors.h"
 

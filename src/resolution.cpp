@@ -1,8 +1,8 @@
 #include "resolution.h"
 
+#include <unistd.h>
 #include <cmath>
 #include <sstream>
-#include <unistd.h>
 
 #include "errors.h"
 #include "vdb_ops/sdf_grid.h"
@@ -29,7 +29,8 @@ double default_memory_budget() {
 Resolution choose_resolution(const vdbops::Box3& box, double surface_area,
                              const ResolutionParams& params) {
   Resolution r;
-  const double budget = params.max_memory_bytes > 0 ? params.max_memory_bytes : default_memory_budget();
+  const double budget =
+      params.max_memory_bytes > 0 ? params.max_memory_bytes : default_memory_budget();
   if (params.requested_voxel > 0) {
     r.voxel_size = params.requested_voxel;
     r.estimated_bytes = estimate_bytes(surface_area, params, r.voxel_size);

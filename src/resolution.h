@@ -16,15 +16,15 @@
 namespace chopper {
 
 struct ResolutionParams {
-  double requested_voxel = 0;     ///< mm; 0 = automatic
-  double min_printer_side = 0;    ///< mm; 0 = no printer term in the rule
-  double max_memory_bytes = 0;    ///< budget for the level set
+  double requested_voxel = 0;   ///< mm; 0 = automatic
+  double min_printer_side = 0;  ///< mm; 0 = no printer term in the rule
+  double max_memory_bytes = 0;  ///< budget for the level set
   double exterior_band_voxels = 3;
   double interior_band_mm = 0;
 };
 
 struct Resolution {
-  double voxel_size = 0;          ///< mm
+  double voxel_size = 0;  ///< mm
   size_t estimated_voxels = 0;
   double estimated_bytes = 0;
 };

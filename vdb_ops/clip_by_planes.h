@@ -18,7 +18,7 @@ SdfGrid clip_by_planes(const SdfGrid& model, const std::vector<HalfSpace>& keep)
 /// @p tolerance inside the model) exactly onto that plane, so mating faces are coplanar, and every
 /// surface vertex up to a voxel beyond a plane back onto it.
 /// @return the number of vertices moved
-size_t snap_to_planes(TriangleMesh& mesh, const SdfGrid& model,
-                      const std::vector<HalfSpace>& keep, double tolerance);
+size_t snap_to_planes(TriangleMesh& mesh, const SdfGrid& model, const std::vector<HalfSpace>& keep,
+                      double tolerance);
 
 }  // namespace vdbops

@@ -18,20 +18,20 @@
 namespace vdbops {
 
 struct MeshToSdfParams {
-  double voxel_size = 1.0;          ///< mm
-  double exterior_band_voxels = 3;  ///< distance kept outside, voxel units
-  double interior_band_mm = 0;      ///< distance kept inside (at least 3 voxels), mm
-  bool winding_number_sign = false; ///< true for meshes that are not closed
+  double voxel_size = 1.0;           ///< mm
+  double exterior_band_voxels = 3;   ///< distance kept outside, voxel units
+  double interior_band_mm = 0;       ///< distance kept inside (at least 3 voxels), mm
+  bool winding_number_sign = false;  ///< true for meshes that are not closed
   /// Called with the fraction done (0..1) during the long phases; may be empty.
   std::function<void(double)> progress;
 };
 
 struct MeshToSdfStats {
-  std::string method;            ///< "meshToLevelSet" or "winding-number"
+  std::string method;  ///< "meshToLevelSet" or "winding-number"
   size_t winding_queries = 0;
-  double seconds = 0;           ///< total
-  double sign_seconds = 0;      ///< unsigned band + winding-number signing
-  double rebuild_seconds = 0;   ///< redistancing into the final bands
+  double seconds = 0;          ///< total
+  double sign_seconds = 0;     ///< unsigned band + winding-number signing
+  double rebuild_seconds = 0;  ///< redistancing into the final bands
 };
 
 /// @throws std::invalid_argument for a non-positive voxel size or an empty mesh.

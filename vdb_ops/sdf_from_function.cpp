@@ -47,8 +47,8 @@ SdfGrid sdf_from_function(const std::function<double(const Vec3&)>& f, const Box
   openvdb::tools::pruneInactive(grid->tree());
   openvdb::tools::signedFloodFill(grid->tree());
   grid->setGridClass(openvdb::GRID_LEVEL_SET);
-  auto rebuilt = openvdb::tools::levelSetRebuild(*grid, 0.0f, float(band_voxels),
-                                                 float(band_voxels));
+  auto rebuilt =
+      openvdb::tools::levelSetRebuild(*grid, 0.0f, float(band_voxels), float(band_voxels));
   return wrap_grid(rebuilt, band_voxels * h, band_voxels * h);
 }
 

@@ -31,8 +31,10 @@ TriangleMesh sdf_to_mesh(const SdfGrid& sdf, const SdfToMeshParams& params) {
   for (const auto& q : quads) {
     // Split along the shorter diagonal, unless that leaves a zero-area triangle (three
     // collinear corners) and the other diagonal does not.
-    const double ac = dot(out.vertices[q[0]] - out.vertices[q[2]], out.vertices[q[0]] - out.vertices[q[2]]);
-    const double bd = dot(out.vertices[q[1]] - out.vertices[q[3]], out.vertices[q[1]] - out.vertices[q[3]]);
+    const double ac =
+        dot(out.vertices[q[0]] - out.vertices[q[2]], out.vertices[q[0]] - out.vertices[q[2]]);
+    const double bd =
+        dot(out.vertices[q[1]] - out.vertices[q[3]], out.vertices[q[1]] - out.vertices[q[3]]);
     const double min_ac = std::min(area2(q[0], q[1], q[2]), area2(q[0], q[2], q[3]));
     const double min_bd = std::min(area2(q[0], q[1], q[3]), area2(q[1], q[2], q[3]));
     const bool use_ac = (min_ac > 0) == (min_bd > 0) ? ac <= bd : min_ac > 0;

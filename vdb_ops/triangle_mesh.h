@@ -12,8 +12,8 @@
 namespace vdbops {
 
 struct TriangleMesh {
-  std::vector<Vec3> vertices;                        ///< world mm
-  std::vector<std::array<uint32_t, 3>> triangles;    ///< indices into vertices
+  std::vector<Vec3> vertices;                      ///< world mm
+  std::vector<std::array<uint32_t, 3>> triangles;  ///< indices into vertices
 };
 
 Box3 bounds(const TriangleMesh& mesh);

@@ -20,8 +20,8 @@ double triangle_winding(const Vec3& a, const Vec3& b, const Vec3& c) {
 
 struct Node {
   Box3 box;
-  Vec3 centre;      // area-weighted centroid
-  Vec3 normal_sum;  // Σ a_t n_t (dipole moment)
+  Vec3 centre;       // area-weighted centroid
+  Vec3 normal_sum;   // Σ a_t n_t (dipole moment)
   double moment[9];  // Σ a_t (c_t - centre)_i (n_t)_j (quadrupole moment)
   double radius = 0;
   uint32_t left = 0, right = 0;  // children (internal nodes)
@@ -50,8 +50,9 @@ struct WindingNumber::Impl {
     const Vec3 s = cbox.size();
     const int axis = s.x >= s.y && s.x >= s.z ? 0 : (s.y >= s.z ? 1 : 2);
     const uint32_t mid = begin + (end - begin) / 2;
-    std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
-                     [&](uint32_t p, uint32_t q) { return centroids[p][axis] < centroids[q][axis]; });
+    std::nth_element(
+        order.begin() + begin, order.begin() + mid, order.begin() + end,
+        [&](uint32_t p, uint32_t q) { return centroids[p][axis] < centroids[q][axis]; });
     const uint32_t l = build(order, centroids, begin, mid, mesh);
     const uint32_t r = build(order, centroids, mid, end, mesh);
     nodes[id].left = l;
@@ -89,8 +90,8 @@ struct WindingNumber::Impl {
       const Vec3 d = (a[t] + b[t] + c[t]) / 3.0 - n.centre;
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) n.moment[3 * i + j] += d[i] * an[j];
-      r2 = std::max({r2, dot(a[t] - n.centre, a[t] - n.centre), dot(b[t] - n.centre, b[t] - n.centre),
-                     dot(c[t] - n.centre, c[t] - n.centre)});
+      r2 = std::max({r2, dot(a[t] - n.centre, a[t] - n.centre),
+                     dot(b[t] - n.centre, b[t] - n.centre), dot(c[t] - n.centre, c[t] - n.centre)});
     }
     n.radius = std::sqrt(r2);
   }

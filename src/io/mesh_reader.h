@@ -18,7 +18,7 @@ struct ReadOptions {
 
 struct ReadResult {
   vdbops::TriangleMesh mesh;
-  std::string format;  ///< "stl-binary", "stl-ascii", "obj", "ply-ascii", ...
+  std::string format;         ///< "stl-binary", "stl-ascii", "obj", "ply-ascii", ...
   size_t repaired_faces = 0;  ///< malformed face records read as far as they were valid
   /// Per vertex, 0..1 (PLY red/green/blue); empty when the file has no colours.
   std::vector<std::array<float, 3>> vertex_colours;

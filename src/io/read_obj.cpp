@@ -43,12 +43,12 @@ ReadResult parse_obj(const std::string& bytes, const std::string& name) {
         r.mesh.triangles.push_back({uint32_t(poly[0]), uint32_t(poly[k]), uint32_t(poly[k + 1])});
     } else if (!key.empty() && key[0] != '#') {
       // vt, vn, g, o, s, usemtl, mtllib, l, p ...: not geometry we use.
-      if (key == "vt" || key == "vn" || key == "g" || key == "o" || key == "s" ||
-          key == "usemtl" || key == "mtllib" || key == "l" || key == "vp")
+      if (key == "vt" || key == "vn" || key == "g" || key == "o" || key == "s" || key == "usemtl" ||
+          key == "mtllib" || key == "l" || key == "vp")
         any_directive = true;
       else if (!any_directive)
-        throw fail(line, "not an OBJ file (unknown directive '" +
-                             std::string(key.substr(0, 20)) + "')");
+        throw fail(line,
+                   "not an OBJ file (unknown directive '" + std::string(key.substr(0, 20)) + "')");
     }
     s.skip_line();
     if (r.mesh.vertices.size() > UINT32_MAX - 1) throw fail(line, "more than 4 billion vertices");

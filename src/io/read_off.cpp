@@ -55,11 +55,12 @@ ReadResult parse_off(const std::string& bytes, const std::string& name) {
         throw fail("bad index in face " + std::to_string(f));
       }
       if (k >= nv)
-        throw fail("face " + std::to_string(f) + " index " + std::to_string(k) +
-                   " out of range (" + std::to_string(nv) + " vertices)");
+        throw fail("face " + std::to_string(f) + " index " + std::to_string(k) + " out of range (" +
+                   std::to_string(nv) + " vertices)");
       idx.push_back(uint32_t(k));
     }
-    for (size_t k = 1; k + 1 < idx.size(); ++k) r.mesh.triangles.push_back({idx[0], idx[k], idx[k + 1]});
+    for (size_t k = 1; k + 1 < idx.size(); ++k)
+      r.mesh.triangles.push_back({idx[0], idx[k], idx[k + 1]});
     s.skip_line();  // optional face colour
   }
   return r;

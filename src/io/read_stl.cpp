@@ -34,7 +34,8 @@ ReadResult parse_ascii(const std::string& bytes, const std::string& name) {
       s.skip_line();
       continue;
     }
-    if (tok != "facet") throw fail("expected 'facet', found '" + std::string(tok.substr(0, 40)) + "'");
+    if (tok != "facet")
+      throw fail("expected 'facet', found '" + std::string(tok.substr(0, 40)) + "'");
     s.skip_line();
     if (s.any_token() != "outer" || s.token() != "loop") throw fail("expected 'outer loop'");
     uint32_t idx[3];

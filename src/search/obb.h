@@ -38,7 +38,6 @@ OrientedBox minimum_obb(const std::vector<vdbops::Vec3f>& points,
                         const std::vector<uint32_t>& subset,
                         const std::vector<uint32_t>& boundary = {}, size_t max_points = 4000);
 
-
 /// Area of the convex hull of 2D points (x, y pairs), and its perimeter.
 void convex_hull_2d(std::vector<std::array<double, 2>> pts, double& area, double& perimeter);
 

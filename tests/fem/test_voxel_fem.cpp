@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 
-#include <cmath>
 #include <tbb/global_control.h>
+#include <cmath>
 
 #include "fem/validation.h"
 #include "fem/voxel_fem.h"

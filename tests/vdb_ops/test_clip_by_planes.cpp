@@ -10,8 +10,7 @@
 
 using namespace vdbops;
 
-TEST_CASE("clip_by_planes: snapping a thin wedge between two cuts keeps it manifold",
-          "[vdb_ops]") {
+TEST_CASE("clip_by_planes: snapping a thin wedge between two cuts keeps it manifold", "[vdb_ops]") {
   // Two cut faces at a small angle meet in a wedge thinner than a voxel: vertices of both faces
   // lie within the snap tolerance of both planes and would land on one another (on the igea
   // bust at 1 m this made a part with 18 non-manifold edges).
