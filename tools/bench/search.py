@@ -57,14 +57,20 @@ def row(name, tris, rep, wall, rss, err):
     stages = " / ".join(f"{t.get(k, 0):.1f}" for k in ["level set", "search grid", "search",
                                                         "connectors", "parts"])
     c = rep["connectors"]
-    # Parts carry pegs and pockets: compare the model with Σ parts − pegs + pockets.
+    # Parts carry pegs and pockets: compare the model with Σ parts − pegs + pockets. The model's
+    # volume is the input's own when it is closed (parts rebuilt from its triangles come out
+    # nearer it than the coarse model-wide level set), else the level set's.
+    inp = rep["input"]
+    closed = inp["closed"] and inp["shells"] == 1 and inp["signed_volume_mm3"] > 0
+    model = inp["signed_volume_mm3"] if closed else rep["level_set"]["volume_mm3"]
     vol = (rep["search"]["parts_volume_mm3"] - c["pegs_volume_mm3"] + c["pockets_volume_mm3"]) \
-        / rep["level_set"]["volume_mm3"]
+        / model
     missing = f", {c['interfaces_without_connector']} bare" if c["interfaces_without_connector"] else ""
     won = f" {s['chosen']} (beam {s['beam_parts']}, grid {s['grid_parts']})"
     return (f"| {name} | {tris} | {len(rep['parts'])}{'' if fits else ' (NOT ALL FIT)'}{won} | "
             f"{s['theta0']:.0f} | {s['occupied_grid_cells']} | {s['objective']['total']:.3f} | "
-            f"{c['count']}{missing} | {stages} | {wall:.1f} | {rss:.0f} | {vol:.4f} |")
+            f"{c['count']}{missing} | {stages} | {wall:.1f} | {rss:.0f} | {vol:.4f} "
+            f"({'input' if closed else 'level set'}) |")
 
 
 def main():
