@@ -23,7 +23,9 @@ struct Node {
   Vec3 centre;       // area-weighted centroid
   Vec3 normal_sum;   // Σ a_t n_t (dipole moment)
   double moment[9];  // Σ a_t (c_t - centre)_i (n_t)_j (quadrupole moment)
+  double moment_trace = 0;
   double radius = 0;
+  double far2 = 0;               // (β · radius)²: queries farther than that use the expansion
   uint32_t left = 0, right = 0;  // children (internal nodes)
   uint32_t begin = 0, end = 0;   // triangle range (leaves)
   bool leaf() const { return left == right; }
@@ -94,20 +96,23 @@ struct WindingNumber::Impl {
                      dot(b[t] - n.centre, b[t] - n.centre), dot(c[t] - n.centre, c[t] - n.centre)});
     }
     n.radius = std::sqrt(r2);
+    n.far2 = beta * beta * r2;
+    n.moment_trace = n.moment[0] + n.moment[4] + n.moment[8];
   }
 
   double far_field(const Node& n, const Vec3& q) const {
     const Vec3 x = n.centre - q;
-    const double r2 = dot(x, x), r = std::sqrt(r2), inv_r3 = 1.0 / (r2 * r);
+    const double inv_r = 1.0 / std::sqrt(dot(x, x)), inv_r2 = inv_r * inv_r,
+                 inv_r3 = inv_r2 * inv_r, inv_r5 = inv_r3 * inv_r2;
     // Order 1: ∇Φ(x) · N with Φ = -1/(4π|x|).
-    double w = dot(x, n.normal_sum) * inv_r3;
-    // Order 2: Σ_ij H_ij M_ij with H = (I/|x|³ - 3 x xᵀ/|x|⁵).
-    const double inv_r5 = inv_r3 / r2;
-    double h = 0;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        h += ((i == j ? inv_r3 : 0.0) - 3.0 * x[i] * x[j] * inv_r5) * n.moment[3 * i + j];
-    return (w + h) * kInvFourPi;
+    const double w = dot(x, n.normal_sum) * inv_r3;
+    // Order 2: Σ_ij H_ij M_ij with H = I/|x|³ − 3 x xᵀ/|x|⁵, that is tr(M)/|x|³ − 3 xᵀMx/|x|⁵
+    // (the hottest expression of a signing: written out, one division).
+    const double* M = n.moment;
+    const double xmx = x.x * (M[0] * x.x + M[1] * x.y + M[2] * x.z) +
+                       x.y * (M[3] * x.x + M[4] * x.y + M[5] * x.z) +
+                       x.z * (M[6] * x.x + M[7] * x.y + M[8] * x.z);
+    return (w + n.moment_trace * inv_r3 - 3.0 * xmx * inv_r5) * kInvFourPi;
   }
 };
 
@@ -193,7 +198,7 @@ double WindingNumber::operator()(const Vec3& q) const {
   while (top > 0) {
     const Node& n = m.nodes[stack[--top]];
     const Vec3 d = q - n.centre;
-    if (dot(d, d) > m.beta * m.beta * n.radius * n.radius) {
+    if (dot(d, d) > n.far2) {
       w += m.far_field(n, q);
     } else if (n.leaf()) {
       for (uint32_t t = n.begin; t < n.end; ++t)
