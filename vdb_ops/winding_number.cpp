@@ -24,8 +24,7 @@ struct Node {
   Vec3 normal_sum;   // Σ a_t n_t (dipole moment)
   double moment[9];  // Σ a_t (c_t - centre)_i (n_t)_j (quadrupole moment)
   double moment_trace = 0;
-  double radius = 0;
-  double far2 = 0;               // (β · radius)²: queries farther than that use the expansion
+  double far2 = 0;  // (β · bounding radius about centre)²: farther queries use the expansion
   uint32_t left = 0, right = 0;  // children (internal nodes)
   uint32_t begin = 0, end = 0;   // triangle range (leaves)
   bool leaf() const { return left == right; }
@@ -95,7 +94,6 @@ struct WindingNumber::Impl {
       r2 = std::max({r2, dot(a[t] - n.centre, a[t] - n.centre),
                      dot(b[t] - n.centre, b[t] - n.centre), dot(c[t] - n.centre, c[t] - n.centre)});
     }
-    n.radius = std::sqrt(r2);
     n.far2 = beta * beta * r2;
     n.moment_trace = n.moment[0] + n.moment[4] + n.moment[8];
   }
