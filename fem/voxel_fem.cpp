@@ -351,6 +351,12 @@ double utilisation(const Stress& s, double tensile, double shear) {
   return std::max(0.0, ev[2]) / tensile + 0.5 * (ev[2] - ev[0]) / shear;
 }
 
+double von_mises(const Stress& s) {
+  const double dxy = s[0] - s[1], dyz = s[1] - s[2], dzx = s[2] - s[0];
+  return std::sqrt(0.5 * (dxy * dxy + dyz * dyz + dzx * dzx) +
+                   3.0 * (double(s[3]) * s[3] + double(s[4]) * s[4] + double(s[5]) * s[5]));
+}
+
 FemResult solve_self_weight(const std::vector<Voxel>& voxels, double h, const FemSettings& s) {
   const auto start = std::chrono::steady_clock::now();
   FemResult out;

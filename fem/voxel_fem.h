@@ -79,4 +79,7 @@ PlaneLoad plane_load(const Stress& s, const Eigen::Vector3d& n);
 /// σ1 the largest principal stress and τmax = (σ1 − σ3) / 2 (strengths in MPa).
 double utilisation(const Stress& s, double tensile, double shear);
 
+/// The von Mises equivalent stress (MPa): what stress.png shows.
+double von_mises(const Stress& s);
+
 }  // namespace fem

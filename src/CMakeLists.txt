@@ -1,25 +1,22 @@
-# src: the Chopper core (input, resolution, pipeline, report). Talks to vdb_ops and fem through
-# their value types; includes no OpenVDB header.
+# src: the Chopper core, one folder per stage of the flow (input → search → structure →
+# connectors, labels → parts → kit) and the orchestration at the top. Talks to vdb_ops and fem
+# through their value types; includes no OpenVDB header.
 add_library(chopper_core STATIC
-  io/read_mesh.cpp
-  io/read_stl.cpp
-  io/read_obj.cpp
-  io/read_ply.cpp
-  io/read_off.cpp
-  io/mesh_writer.cpp
-  io/write_3mf.cpp
-  printer.cpp
-  progress.cpp
-  model_input.cpp
-  resolution.cpp
-  output_folder.cpp
-  report.cpp
-  print_placement.cpp
-  print_estimate.cpp
-  png_image.cpp
-  preview_render.cpp
-  structure_analysis.cpp
-  stress_image.cpp
+  # input/: reading the model and the user's guidance, units, printer, material, resolution
+  input/read_mesh.cpp
+  input/read_stl.cpp
+  input/read_obj.cpp
+  input/read_ply.cpp
+  input/read_off.cpp
+  input/model_input.cpp
+  input/printer.cpp
+  input/material.cpp
+  input/guidance.cpp
+  input/resolution.cpp
+  input/load_stage.cpp
+  input/grid_plan.cpp
+  input/level_set_stage.cpp
+  # search/: the BSP beam search (Section 3.1-3.2) and the stages that prepare it
   search/candidate_normals.cpp
   search/obb.cpp
   search/objectives.cpp
@@ -29,7 +26,13 @@ add_library(chopper_core STATIC
   search/beam_search.cpp
   search/grid_partition.cpp
   search/symmetry.cpp
-  material.cpp
+  search/search_grid_stage.cpp
+  search/seam_penalty_stage.cpp
+  search/search_stage.cpp
+  # structure/: the FEM under self-weight on the search grid (Section 3.2.3)
+  structure/structure_analysis.cpp
+  structure/structure_stage.cpp
+  # connectors/, labels/: what goes onto the cut faces (Section 3.3)
   connectors/connector.cpp
   connectors/connector_shapes.cpp
   connectors/annealing.cpp
@@ -37,13 +40,31 @@ add_library(chopper_core STATIC
   labels/stroke_font.cpp
   labels/label_shape.cpp
   labels/label_placement.cpp
-  fit_test.cpp
-  guidance.cpp
-  plate_packing.cpp
-  plate_files.cpp
-  assembly_guide.cpp
-  stop_request.cpp
+  # parts/: each leaf built on its fine grid, checked, placed on the bed; pins
+  parts/part_stage.cpp
+  parts/print_placement.cpp
+  parts/pins.cpp
+  # kit/: what is written: files, pictures, report, assembly guide, plates, estimates
+  kit/mesh_writer.cpp
+  kit/write_3mf.cpp
+  kit/output_folder.cpp
+  kit/report.cpp
+  kit/print_estimate.cpp
+  kit/png_image.cpp
+  kit/preview_render.cpp
+  kit/stress_image.cpp
+  kit/part_files.cpp
+  kit/kit_pictures.cpp
+  kit/plate_packing.cpp
+  kit/plate_files.cpp
+  kit/assembly_guide.cpp
+  # the orchestration: options → settings, the pipeline, its report, the fit-test command
+  run_settings.cpp
+  stage_reports.cpp
   pipeline.cpp
+  fit_test.cpp
+  progress.cpp
+  stop_request.cpp
 )
 add_library(chopper::core ALIAS chopper_core)
 target_include_directories(chopper_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -9,10 +9,10 @@
 
 #include "connectors/connector_shapes.h"
 #include "errors.h"
-#include "io/mesh_writer.h"
 #include "labels/label_shape.h"
-#include "output_folder.h"
-#include "preview_render.h"
+#include "src/kit/mesh_writer.h"
+#include "src/kit/output_folder.h"
+#include "src/kit/preview_render.h"
 #include "vdb_ops/sdf_from_function.h"
 #include "vdb_ops/sdf_to_mesh.h"
 
@@ -65,7 +65,7 @@ std::vector<double> parse_clearances(const std::string& text, const std::string&
   return out;
 }
 
-FitTestResult write_fit_test(const FitTestOptions& opt) {
+FitTestResult write_fit_test(const FitTestOptions& opt, Progress& progress) {
   if (opt.spec.type == ConnectorType::none)
     throw InputError("fit-test: --connector none has nothing to fit");
   StagingFolder out(opt.output_dir, opt.overwrite);
@@ -84,6 +84,7 @@ FitTestResult write_fit_test(const FitTestOptions& opt) {
   const Vec3 bar(pitch * double(opt.clearances.size()) + 2, width, thick);
 
   FitTestResult result;
+  progress.stage("pocket bar");
   std::vector<vdbops::ShapeEdit> edits;
   for (size_t i = 0; i < opt.clearances.size(); ++i) {
     ConnectorSpec s = spec;
@@ -113,6 +114,7 @@ FitTestResult write_fit_test(const FitTestOptions& opt) {
   write_stl(out.path("female.stl"), meshes.back());
   result.files.push_back("female.stl");
 
+  progress.stage("male");
   if (spec.type == ConnectorType::prism) {
     const double side = 2 * r + 10, base = 3;
     Connector c;
@@ -135,6 +137,7 @@ FitTestResult write_fit_test(const FitTestOptions& opt) {
     write_stl(out.path("pin.stl"), pin);
     result.files.push_back("pin.stl");
   }
+  progress.stage("preview");
   render_preview(meshes, out.path("preview.png"));
   result.files.push_back("preview.png");
 
@@ -152,8 +155,10 @@ FitTestResult write_fit_test(const FitTestOptions& opt) {
   j["how_to_use"] =
       "Print female.stl and the male (or pin) in the material you will use. Push the peg into each "
       "pocket: the label of the tightest pocket it enters fully by hand is your --clearance.";
-  std::ofstream(out.path("fit_test.json")) << j.dump(2) << '\n';
+  result.json = j.dump(2);
+  std::ofstream(out.path("fit_test.json")) << result.json << '\n';
   result.files.push_back("fit_test.json");
+  progress.finish();
   out.commit();
   return result;
 }

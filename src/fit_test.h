@@ -7,7 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "connectors/connector.h"
+#include "progress.h"
+#include "src/connectors/connector.h"
 
 namespace chopper {
 
@@ -22,11 +23,12 @@ struct FitTestOptions {
 struct FitTestResult {
   std::vector<std::string> files;   ///< relative to the output folder
   std::vector<double> pocket_x_mm;  ///< centre of each pocket along the bar
+  std::string json;                 ///< what fit_test.json holds
 };
 
 /// Writes female.stl, male.stl (or pin.stl), fit_test.json and preview.png into the folder.
 /// @throws InputError for bad options or an existing folder without overwrite
-FitTestResult write_fit_test(const FitTestOptions& options);
+FitTestResult write_fit_test(const FitTestOptions& options, Progress& progress);
 
 /// "0.1,0.15,0.2" → values. @throws InputError naming @p option.
 std::vector<double> parse_clearances(const std::string& text,

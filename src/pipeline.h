@@ -1,66 +1,15 @@
 /// @file pipeline.h
-/// @brief The whole job: load → level set → parts → remesh → check → write, into a staged
-/// output folder. Each stage is a free function of values; run_pipeline composes them.
+/// @brief The whole job, stage by stage: load → grids → level set → search grid → seam penalty
+/// → symmetry → structure → search → connectors → labels → parts → kit, into a staged output
+/// folder. Each stage is a function of plain values in the folder that owns it; run_pipeline
+/// only composes them (and stage_reports.h records what each found).
 #pragma once
 
-#include <optional>
-#include <string>
-
-#include "connectors/annealing.h"
-#include "connectors/connector.h"
-#include "fem/voxel_fem.h"
-#include "guidance.h"
-#include "printer.h"
 #include "progress.h"
-#include "report.h"
-#include "search/objectives.h"
+#include "run_options.h"
+#include "src/kit/report.h"
 
 namespace chopper {
-
-struct RunOptions {
-  std::string input;
-  std::string output_dir;
-  PrinterBox printer;
-  std::string units = "mm";
-  double scale = 1.0;
-  double voxel_size = 0;        ///< 0 = automatic (see resolution.h)
-  double max_memory_bytes = 0;  ///< 0 = half the physical memory
-  double max_file_bytes = 4.0 * (1ULL << 30);
-  double interior_band_mm = 0;  ///< mm of true distance inside (0 = 3 voxels)
-  double adaptivity = 0.001;    ///< remesh: flat cut faces merge (normals within 2.6°)
-  bool rotate = true;           ///< parts may be turned to fit the printer
-  bool overwrite = false;
-  int threads = 0;
-  double time_limit_s = 0;  ///< 0 = none; see stop_request.h and the README
-  // search (Section 3 of the paper)
-  int beam_width = 4;
-  double plane_spacing = 5.0;  ///< mm
-  double diversity = 0.1;      ///< × printer diagonal
-  double search_voxels = 160;  ///< search-grid voxels along the model's longest side
-  Weights weights;
-  // connectors (Section 3.3); radius 0 = from the printer, clearance < 0 = from the material
-  ConnectorSpec connector{ConnectorType::prism, 0.0, 1.5, 2.0, -1.0, 1.2};
-  double connector_depth = 0;  ///< mm into each part; 0 = 2 × radius
-  std::string material = "pla";
-  AnnealParams anneal;
-  // user guidance (Figure 11), in INPUT's coordinates and units
-  std::vector<SeamRegion> avoid, prefer;  ///< --avoid / --prefer
-  std::vector<std::string> paint;         ///< --paint PLYs (red = avoid, green = prefer)
-  std::vector<vdbops::Plane> cuts;        ///< --cut: fixed planes, applied first
-  int max_parts = 0;                      ///< 0 = no limit
-  // output
-  bool pack = false;         ///< --pack: plates/plate_NN.3mf
-  double plate_spacing = 5;  ///< mm between parts on a plate
-  bool labels = true;        ///< deboss "N-M" on every cut face
-  double label_depth = 0.6;  ///< mm
-  double hollow_wall = 0;    ///< --hollow: mm of wall; 0 = solid parts
-  // structure (Section 3.2.3): the FEM runs when `up` is given, unless `fem` is false
-  std::optional<vdbops::Vec3> up;
-  bool fem = true;
-  fem::Support support = fem::Support::lowest;
-  size_t fem_max_voxels = 1000000;  ///< above this the FEM grid is coarsened 2× per axis
-  double structure_weight = -1;     ///< α_structure; < 0 = 0.25 with FEM, else 0
-};
 
 /// Runs the job and writes OUTDIR. @throws InputError for bad input, std::exception otherwise;
 /// nothing is left at OUTDIR on failure.

@@ -4,7 +4,7 @@
 
 #include <memory>
 
-#include "src/printer.h"
+#include "src/input/printer.h"
 #include "src/search/beam_search.h"
 #include "src/search/cut_evaluation.h"
 #include "src/search/search_context.h"

@@ -12,7 +12,7 @@
 #include <random>
 #include <string>
 
-#include "src/io/mesh_writer.h"
+#include "src/kit/mesh_writer.h"
 #include "vdb_ops/mesh_topology.h"
 #include "vdb_ops/triangle_mesh.h"
 

@@ -11,7 +11,7 @@
 
 #include "annealing.h"
 #include "connector.h"
-#include "src/printer.h"
+#include "src/input/printer.h"
 #include "src/search/bsp_tree.h"
 #include "vdb_ops/sdf_grid.h"
 #include "vdb_ops/sdf_sampling.h"

@@ -1,6 +1,7 @@
 /// @file stroke_font.h
-/// @brief A built-in single-stroke font (digits, '.', '-', and the capitals needed for part
-/// labels), so labels need no font file: each glyph is a few polylines in a 0.6 × 1 cell.
+/// @brief A built-in single-stroke font (digits, '.', '-', ',', ':', parentheses and the
+/// capitals that part labels and picture captions use), so no font file is needed: each glyph
+/// is a few polylines in a 0.6 × 1 cell.
 #pragma once
 
 #include <array>

@@ -6,7 +6,7 @@
 #include <array>
 #include <vector>
 
-#include "src/printer.h"
+#include "src/input/printer.h"
 #include "vdb_ops/geometry.h"
 #include "vdb_ops/sdf_sampling.h"
 

@@ -11,7 +11,7 @@
 #include "fem/voxel_fem.h"
 #include "fragility_rays.h"
 #include "objectives.h"
-#include "src/printer.h"
+#include "src/input/printer.h"
 #include "vdb_ops/sdf_grid.h"
 #include "vdb_ops/sdf_sampling.h"
 

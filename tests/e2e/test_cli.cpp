@@ -7,8 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "src/io/mesh_reader.h"
-#include "src/io/write_3mf.h"
+#include "src/input/mesh_reader.h"
+#include "src/kit/write_3mf.h"
 #include "test_common.h"
 
 namespace fs = std::filesystem;
@@ -579,5 +579,77 @@ TEST_CASE("cli: --time-limit stops cleanly: exit 3 and nothing, or the same resu
     const auto r = test::run_chopper((dir / "bar.stl") + " -p 100x100x100 --time-limit " + bad +
                                      " -o " + (dir / "x"));
     CHECK(r.exit_code == 2);
+  }
+}
+
+TEST_CASE("cli: every command takes the common options under the same names", "[e2e]") {
+  test::TempDir dir;
+  const std::string box = dir / "box.stl";
+  chopper::write_stl(box, test::box_mesh({0, 0, 0}, {30, 20, 10}));
+  write_text(dir, "list.txt", "box.stl\n");
+  // Each command: its arguments before the common options, and what --config can set for it.
+  struct Command {
+    std::string name, args, config_line;
+    bool writes_folder;
+  };
+  const std::vector<Command> commands = {
+      {"run", box + " -p 100x100x100 -o " + (dir / "run"), "material = petg", true},
+      {"batch", "batch " + (dir / "list.txt") + " -p 100x100x100 -o " + (dir / "batch"),
+       "material = petg", true},
+      {"info", "info " + box, "scale = 2", false},
+      {"fit-test", "fit-test -o " + (dir / "ft"), "clearances = 0.1,0.2", false},
+  };
+  for (const Command& c : commands) {
+    SECTION(c.name) {
+      const bool fit_test = c.name == "fit-test";
+      const auto help =
+          test::run_chopper((c.name == "run" ? std::string() : c.name + " ") + "--help");
+      INFO(help.output);
+      CHECK(help.exit_code == 0);
+      for (const char* o : {"--quiet", "--threads", "--json", "--config"})
+        CHECK_THAT(help.output, Catch::Contains(o));
+      if (c.writes_folder || fit_test) CHECK_THAT(help.output, Catch::Contains("--force"));
+
+      // --quiet prints nothing but the command's result (info's JSON, batch's table).
+      const auto quiet = test::run_chopper(c.args + " --quiet --threads 1");
+      INFO(quiet.output);
+      REQUIRE(quiet.exit_code == 0);
+      CHECK(quiet.output.find("[1/") == std::string::npos);
+      if (c.name == "run" || fit_test) CHECK(quiet.output.empty());
+
+      // --force replaces the folder the first run wrote (info writes none).
+      if (c.name != "info") {
+        const auto again = test::run_chopper(c.args + " --quiet");
+        CHECK(again.exit_code == 2);
+        const auto forced = test::run_chopper(c.args + " --quiet --force");
+        INFO(forced.output);
+        CHECK(forced.exit_code == 0);
+      }
+
+      // --json: stdout is one JSON document.
+      const std::string json_out = dir / (c.name + ".json");
+      const std::string args_for_json = c.name == "info" ? c.args : c.args + " --force";
+      const auto json = test::run_command(std::string(CHOPPER_EXE) + " " + args_for_json +
+                                          " --quiet --json > " + json_out);
+      REQUIRE(json.exit_code == 0);
+      const nlohmann::json j = read_json(json_out);
+      CHECK_FALSE(j.empty());
+
+      // --config: a setting from the file takes effect.
+      const std::string ini = write_text(dir, c.name + ".ini", c.config_line + "\n");
+      const auto configured =
+          test::run_command(std::string(CHOPPER_EXE) + " " + args_for_json +
+                            " --quiet --json --config " + ini + " > " + json_out);
+      REQUIRE(configured.exit_code == 0);
+      const nlohmann::json k = read_json(json_out);
+      if (c.name == "info")
+        CHECK(k["bounding_box_mm"]["max"][0].get<double>() == Approx(60));
+      else if (fit_test)
+        CHECK(k["pockets"].size() == 2);
+      else if (c.name == "run")
+        CHECK(k["connectors"]["material"] == "petg");
+      else
+        CHECK(read_json(dir / "batch/box/report.json")["connectors"]["material"] == "petg");
+    }
   }
 }

@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
-#include "src/io/mesh_reader.h"
-#include "src/io/mesh_writer.h"
-#include "src/io/write_3mf.h"
+#include "src/input/mesh_reader.h"
+#include "src/kit/mesh_writer.h"
+#include "src/kit/write_3mf.h"
 #include "test_common.h"
 #include "vdb_ops/winding_number.h"
 

@@ -4,21 +4,22 @@
 set(CHOPPER_FUZZ_SECONDS 60 CACHE STRING "seconds per target in the fuzz CTest suite")
 set(fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -g -O1)
 add_library(chopper_fuzz_parsers STATIC
-  ${PROJECT_SOURCE_DIR}/src/io/read_mesh.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/read_stl.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/read_obj.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/read_ply.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/read_off.cpp
-  ${PROJECT_SOURCE_DIR}/src/printer.cpp
-  ${PROJECT_SOURCE_DIR}/src/material.cpp
-  ${PROJECT_SOURCE_DIR}/src/guidance.cpp
+  ${PROJECT_SOURCE_DIR}/src/input/read_mesh.cpp
+  ${PROJECT_SOURCE_DIR}/src/input/read_stl.cpp
+  ${PROJECT_SOURCE_DIR}/src/input/read_obj.cpp
+  ${PROJECT_SOURCE_DIR}/src/input/read_ply.cpp
+  ${PROJECT_SOURCE_DIR}/src/input/read_off.cpp
+  ${PROJECT_SOURCE_DIR}/src/input/printer.cpp
+  ${PROJECT_SOURCE_DIR}/src/input/material.cpp
+  ${PROJECT_SOURCE_DIR}/src/input/guidance.cpp
   ${PROJECT_SOURCE_DIR}/src/connectors/connector.cpp
+  ${PROJECT_SOURCE_DIR}/tools/chopper-vdb/common_options.cpp
   ${PROJECT_SOURCE_DIR}/tools/chopper-vdb/cli_options.cpp)
 target_include_directories(chopper_fuzz_parsers PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(chopper_fuzz_parsers PRIVATE CHOPPER_VERSION="${PROJECT_VERSION}")
 target_compile_options(chopper_fuzz_parsers PUBLIC -fsanitize=fuzzer-no-link,address,undefined
                        -fno-sanitize-recover=undefined -g -O1)
-target_link_libraries(chopper_fuzz_parsers PUBLIC Boost::program_options Eigen3::Eigen)
+target_link_libraries(chopper_fuzz_parsers PUBLIC Boost::program_options Eigen3::Eigen TBB::tbb)
 foreach(target stl obj ply off options config)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_compile_options(fuzz_${target} PRIVATE ${fuzz_flags})

@@ -1,6 +1,6 @@
 // libFuzzer target: the OBJ reader on arbitrary bytes.
 #include "fuzz_target.h"
-#include "src/io/mesh_reader.h"
+#include "src/input/mesh_reader.h"
 
 static void parse(const std::string& bytes) {
   chopper::parse_obj(bytes, "fuzz.obj");

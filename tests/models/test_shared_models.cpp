@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "src/io/mesh_reader.h"
+#include "src/input/mesh_reader.h"
 #include "test_common.h"
 
 TEST_CASE("shared model: level set and remesh give a closed manifold part", "[models]") {

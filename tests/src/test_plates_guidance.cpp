@@ -3,10 +3,10 @@
 
 #include <random>
 
-#include "src/assembly_guide.h"
 #include "src/errors.h"
-#include "src/guidance.h"
-#include "src/plate_packing.h"
+#include "src/input/guidance.h"
+#include "src/kit/assembly_guide.h"
+#include "src/kit/plate_packing.h"
 
 using chopper::Footprint;
 

@@ -1,8 +1,8 @@
 #include <catch2/catch.hpp>
 
 #include "src/errors.h"
-#include "src/printer.h"
-#include "src/resolution.h"
+#include "src/input/printer.h"
+#include "src/input/resolution.h"
 
 using namespace chopper;
 
@@ -56,7 +56,7 @@ TEST_CASE("units and the voxel size rule", "[core]") {
   CHECK_THROWS_WITH(choose_resolution(box, 1e5, rp), Catch::Contains("would fit"));
 }
 
-#include "src/print_estimate.h"
+#include "src/kit/print_estimate.h"
 
 TEST_CASE("print estimate: a 20 mm cube by hand", "[core]") {
   // Volume 8000, area 2400: shells 2880 mm³, infill 15 % of 5120 = 768, deposited 3648 mm³.
@@ -69,7 +69,7 @@ TEST_CASE("print estimate: a 20 mm cube by hand", "[core]") {
   CHECK(estimate_print(100, 1000, 1, 1).deposited_cm3 == Approx(0.1));
 }
 
-#include "src/print_placement.h"
+#include "src/parts/print_placement.h"
 #include "vdb_ops/triangle_mesh.h"
 
 TEST_CASE("placement: a part the fit test fits tilted is placed tilted", "[core]") {

@@ -4,8 +4,8 @@
 #include <fstream>
 
 #include "src/errors.h"
-#include "src/io/mesh_reader.h"
-#include "src/io/mesh_writer.h"
+#include "src/input/mesh_reader.h"
+#include "src/kit/mesh_writer.h"
 #include "test_common.h"
 
 using chopper::InputError;

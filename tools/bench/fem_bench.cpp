@@ -8,7 +8,7 @@
 #include <string>
 
 #include "fem/validation.h"
-#include "src/io/mesh_reader.h"
+#include "src/input/mesh_reader.h"
 #include "vdb_ops/mesh_to_sdf.h"
 #include "vdb_ops/sdf_sampling.h"
 

@@ -1,7 +1,5 @@
 #include "batch.h"
 
-#include <tbb/global_control.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -10,13 +8,15 @@
 #include <memory>
 #include <set>
 
+#include <nlohmann/json.hpp>
+
 #include "cli_options.h"
 #include "exit_codes.h"
 #include "src/errors.h"
-#include "src/io/mesh_reader.h"
+#include "src/input/mesh_reader.h"
+#include "src/input/text_lines.h"
+#include "src/kit/report.h"
 #include "src/pipeline.h"
-#include "src/report.h"
-#include "src/text_lines.h"
 
 namespace fs = std::filesystem;
 
@@ -77,17 +77,37 @@ void write_summary(const std::string& root, const std::vector<Outcome>& rows) {
   fs::rename(path + ".partial", path);
 }
 
+/// The summary as a JSON array, one object per model (the columns of batch_summary.tsv).
+std::string summary_json(const std::vector<Outcome>& rows) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Outcome& o : rows)
+    out.push_back({{"model", o.model},
+                   {"folder", o.folder},
+                   {"exit_code", o.code},
+                   {"parts", o.parts},
+                   {"plates", o.plates},
+                   {"grams", o.grams},
+                   {"hours", o.hours},
+                   {"seconds", o.seconds},
+                   {"message", o.message}});
+  return out.dump(2);
+}
+
 }  // namespace
 
 int batch_main(int argc, char** argv) {
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    const char* const help_args[] = {"chopper-vdb", "--help"};
     std::printf(
         "Usage: chopper-vdb batch LIST -o OUTROOT [options of a single run]\n\n"
         "Runs every model LIST names (a folder of .stl/.obj/.ply/.off, or a text file with one\n"
         "path per line) with the same options (--config FILE works too), writing\n"
         "OUTROOT/<file stem>/ for each and OUTROOT/batch_summary.tsv. A model that fails is\n"
         "reported and the batch goes on. Exit code: 0 when all succeeded, else the first\n"
-        "failing model's.\n");
+        "failing model's. --json prints the summary as JSON instead of the table; --quiet\n"
+        "drops the progress and the per-model lines; --force replaces each model's folder.\n\n"
+        "The options of a single run, all of which apply:\n\n%s",
+        parse_command_line(2, help_args).text.c_str());
     return argc < 2 ? kExitBadInput : kExitOk;
   }
   const std::vector<std::string> models = batch_models(argv[1]);
@@ -99,10 +119,7 @@ int batch_main(int argc, char** argv) {
     throw chopper::InputError("batch: --info, --help and --print-config work on single runs");
   const std::string root = request.options.output_dir;
   fs::create_directories(root);
-  std::unique_ptr<tbb::global_control> threads;
-  if (request.options.threads > 0)
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                    size_t(request.options.threads));
+  const auto threads = limit_threads(request.options.threads);
   std::vector<Outcome> rows;
   std::set<std::string> used;
   for (size_t k = 0; k < models.size(); ++k) {
@@ -136,15 +153,20 @@ int batch_main(int argc, char** argv) {
   write_summary(root, rows);
   int code = kExitOk;
   size_t failed = 0;
-  std::printf("%-40s %5s %6s %8s %7s %8s  %s\n", "model", "exit", "parts", "grams", "hours",
-              "seconds", "folder or error");
   for (const Outcome& o : rows) {
-    std::printf("%-40s %5d %6zu %8.1f %7.1f %8.1f  %s\n", fs::path(o.model).filename().c_str(),
-                o.code, o.parts, o.grams, o.hours, o.seconds,
-                o.code == kExitOk ? o.folder.c_str() : o.message.c_str());
     if (o.code != kExitOk && code == kExitOk) code = o.code;
     failed += o.code != kExitOk;
   }
+  if (request.json) {
+    std::printf("%s\n", summary_json(rows).c_str());
+    return code;
+  }
+  std::printf("%-40s %5s %6s %8s %7s %8s  %s\n", "model", "exit", "parts", "grams", "hours",
+              "seconds", "folder or error");
+  for (const Outcome& o : rows)
+    std::printf("%-40s %5d %6zu %8.1f %7.1f %8.1f  %s\n", fs::path(o.model).filename().c_str(),
+                o.code, o.parts, o.grams, o.hours, o.seconds,
+                o.code == kExitOk ? o.folder.c_str() : o.message.c_str());
   std::printf("\n%zu of %zu models done, %zu failed; summary in %s/batch_summary.tsv\n",
               rows.size() - failed, models.size(), failed, root.c_str());
   return code;

@@ -1,37 +1,16 @@
 #include "cli_options.h"
 
-#include <cctype>
 #include <sstream>
 
 #include "src/errors.h"
-#include "src/guidance.h"
-#include "src/io/mesh_reader.h"
-#include "src/material.h"
-#include "src/number_list.h"
+#include "src/input/guidance.h"
+#include "src/input/material.h"
+#include "src/input/mesh_reader.h"
+#include "src/input/number_list.h"
 
 namespace po = boost::program_options;
 
 namespace {
-
-double parse_bytes(const std::string& text) {
-  // "8G", "512M", "2000000000"
-  double v = 0;
-  size_t used = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    throw chopper::InputError("--max-memory '" + text + "': not a size (e.g. 8G, 512M)");
-  }
-  const std::string unit = text.substr(used);
-  const double mul = unit.empty() || unit == "B"   ? 1
-                     : unit == "K" || unit == "KB" ? 1e3
-                     : unit == "M" || unit == "MB" ? 1e6
-                     : unit == "G" || unit == "GB" ? 1e9
-                                                   : -1;
-  if (mul < 0 || !(v > 0))
-    throw chopper::InputError("--max-memory '" + text + "': not a size (e.g. 8G, 512M)");
-  return v * mul;
-}
 
 vdbops::Vec3 parse_direction(const std::string& text, const std::string& option) {
   const auto v = chopper::parse_number_list(text, 3, option, "a direction X,Y,Z, e.g. 0,0,1");
@@ -75,25 +54,11 @@ std::string options_as_ini(const po::variables_map& vm, const po::options_descri
 
 }  // namespace
 
-void reject_placeholders(const std::string& text, const std::string& where) {
-  // Any %name% could be one of the parser's substitution keys (%option%, %invalid_line%, ...).
-  for (size_t at = text.find('%'); at != std::string::npos; at = text.find('%', at + 1)) {
-    size_t end = at + 1;
-    while (end < text.size() &&
-           (std::isalnum(static_cast<unsigned char>(text[end])) || text[end] == '_'))
-      ++end;
-    if (end > at + 1 && end < text.size() && text[end] == '%')
-      throw chopper::InputError(where + " contains '" + text.substr(at, end - at + 1) +
-                                "', which the option parser cannot report on");
-  }
-}
-
 CliRequest parse_command_line(int argc, const char* const* argv, const std::string* config_text) {
   CliRequest request;
   chopper::RunOptions& opt = request.options;
-  bool& quiet = request.quiet;
-  bool& json = request.json;
-  std::string printer, max_memory, max_file, connector, up, support, labels, config;
+  CommonOptions common;
+  std::string printer, max_memory, max_file, connector, up, support, labels;
   std::vector<std::string> avoid, prefer, cuts;
   bool no_fem = false, print_config = false;
   bool no_rotate = false;
@@ -103,7 +68,6 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
       "printer and writes them, with report.json, into OUTDIR.\n\nOptions");
   // clang-format off
   visible.add_options()
-    ("help,h", "show this help")
     ("version", "print the version")
     ("info", "print what was read from INPUT (JSON: counts, defects, box) and exit")
     ("printer,p", po::value(&printer), "print volume in mm, e.g. 250x210x210")
@@ -175,18 +139,13 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
        "FEM supports: lowest (lowest 5% of surface nodes, >= 20) or plane (all nodes at the lowest level)")
     ("fem-max-voxels", po::value(&opt.fem_max_voxels)->default_value(1000000),
        "FEM voxel budget; beyond it the FEM grid is coarsened 2x per axis")
-    ("threads,j", po::value(&opt.threads)->default_value(0), "worker threads (0 = all cores)")
     ("time-limit", po::value(&opt.time_limit_s)->default_value(0.0),
        "seconds: stop the search there and write its best finished partition, or exit 3 if it "
        "has none (0 = no limit)")
-    ("force", po::bool_switch(&opt.overwrite), "replace OUTDIR if it exists")
-    ("quiet,q", po::bool_switch(&quiet), "no progress output and no summary")
-    ("json", po::bool_switch(&json), "print report.json to stdout as well")
-    ("config", po::value(&config),
-       "INI file of options (the long names, e.g. printer = 250x210x210); the command line wins")
     ("print-config", po::bool_switch(&print_config),
        "print the effective options as a --config file and exit");
   // clang-format on
+  visible.add(common_options(common, "print report.json to stdout as well", true));
   po::options_description all;
   all.add(visible).add_options()("input", po::value(&opt.input));
   po::positional_options_description pos;
@@ -194,24 +153,11 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
 
   {
     po::variables_map vm;
-    for (int i = 1; i < argc; ++i) reject_placeholders(argv[i], "argument " + std::to_string(i));
-    po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
-    // Config text is stored after the command line, so options given there keep their values.
-    auto store_config = [&](const std::string& text, const std::string& file) {
-      reject_placeholders(text, file);
-      std::istringstream in(text);
-      try {
-        po::store(po::parse_config_file(in, all), vm);
-      } catch (const po::error& e) {
-        throw chopper::InputError(file + ": " + e.what());
-      }
-    };
-    if (vm.count("config")) {
-      const std::string file = vm["config"].as<std::string>();
-      store_config(chopper::read_file_bytes(file, 1 << 20, "config file"), file);
-    }
-    if (config_text) store_config(*config_text, "config text");
-    po::notify(vm);
+    parse_with_config(argc, argv, all, pos, vm, config_text);
+    request.quiet = common.quiet;
+    request.json = common.json;
+    opt.overwrite = common.force;
+    opt.threads = common.threads;
     if (vm.count("help")) {
       std::ostringstream text;
       text << visible << '\n';
@@ -259,8 +205,8 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
       throw chopper::InputError("--clearance must be between 0 and 2 mm");
     if (opt.anneal.init_iterations < 0 || opt.anneal.iterations < 0)
       throw chopper::InputError("--anneal-init and --anneal-iterations must be >= 0");
-    if (!max_memory.empty()) opt.max_memory_bytes = parse_bytes(max_memory);
-    if (!max_file.empty()) opt.max_file_bytes = parse_bytes(max_file);
+    if (!max_memory.empty()) opt.max_memory_bytes = parse_bytes(max_memory, "--max-memory");
+    if (!max_file.empty()) opt.max_file_bytes = parse_bytes(max_file, "--max-file-size");
     if (opt.voxel_size < 0 || !std::isfinite(opt.voxel_size))
       throw chopper::InputError("--voxel-size must be positive (or 0 for automatic)");
     if (opt.threads < 0) throw chopper::InputError("--threads must be 0 or more");

@@ -7,6 +7,7 @@
 
 #include <boost/program_options.hpp>
 
+#include "common_options.h"
 #include "src/pipeline.h"
 
 struct CliRequest {
@@ -20,9 +21,3 @@ struct CliRequest {
 /// @throws chopper::InputError or boost::program_options::error for bad options.
 CliRequest parse_command_line(int argc, const char* const* argv,
                               const std::string* config_text = nullptr);
-
-/// Boost.ProgramOptions (1.74) loops forever formatting an error whose option name, value or line
-/// holds one of its own placeholders ("%option%", "%invalid_line%"…): text with any %name% is
-/// refused before it reaches the parser.
-/// @throws chopper::InputError naming @p where
-void reject_placeholders(const std::string& text, const std::string& where);

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "src/io/mesh_writer.h"
+#include "src/kit/mesh_writer.h"
 #include "vdb_ops/mesh_topology.h"
 #include "vdb_ops/sdf_from_function.h"
 #include "vdb_ops/sdf_to_mesh.h"

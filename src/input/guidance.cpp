@@ -3,9 +3,9 @@
 #include <unistd.h>
 #include <unordered_map>
 
-#include "errors.h"
-#include "io/mesh_reader.h"
+#include "mesh_reader.h"
 #include "number_list.h"
+#include "src/errors.h"
 #include "text_lines.h"
 
 namespace chopper {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "errors.h"
+#include "src/errors.h"
 #include "vdb_ops/sdf_grid.h"
 
 namespace chopper {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "search/obb.h"
+#include "src/search/obb.h"
 
 namespace chopper {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "errors.h"
+#include "src/errors.h"
 
 namespace chopper {
 

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "output_folder.h"
-#include "printer.h"
 #include "report.h"
+#include "src/input/printer.h"
 #include "vdb_ops/triangle_mesh.h"
 
 namespace chopper {

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "io/mesh_reader.h"
+#include "mesh_reader.h"
 #include "vdb_ops/mesh_topology.h"
 
 namespace chopper {

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "errors.h"
-#include "io/text_scanner.h"
+#include "src/errors.h"
+#include "text_scanner.h"
 
 namespace chopper {
 

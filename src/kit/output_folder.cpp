@@ -3,7 +3,7 @@
 #include <unistd.h>
 #include <filesystem>
 
-#include "errors.h"
+#include "src/errors.h"
 
 namespace fs = std::filesystem;
 

@@ -4,8 +4,8 @@
 #include <array>
 #include <cmath>
 
-#include "errors.h"
-#include "io/text_scanner.h"
+#include "src/errors.h"
+#include "text_scanner.h"
 
 namespace chopper {
 PrinterBox parse_printer(const std::string& text, const std::string& option) {

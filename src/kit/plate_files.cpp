@@ -2,8 +2,8 @@
 
 #include <cstdio>
 
-#include "io/write_3mf.h"
 #include "plate_packing.h"
+#include "write_3mf.h"
 
 namespace chopper {
 

@@ -1,6 +1,6 @@
 #include "material.h"
 
-#include "errors.h"
+#include "src/errors.h"
 
 namespace chopper {
 

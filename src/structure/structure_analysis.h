@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "fem/voxel_fem.h"
-#include "material.h"
+#include "src/input/material.h"
 #include "vdb_ops/geometry.h"
 #include "vdb_ops/sdf_sampling.h"
 

@@ -1,0 +1,39 @@
+#include "load_stage.h"
+
+#include <cstdio>
+
+#include "src/errors.h"
+
+namespace chopper {
+
+LoadedInput load_input(const LoadRequest& r) {
+  LoadedInput in;
+  in.model = load_model(r.path, r.load);
+  const LoadedModel& model = in.model;
+  in.guidance = {r.avoid, r.prefer, {}};
+  // Paint is sampled at half a search voxel (estimated here from the model's size).
+  const double paint_spacing = 0.5 * model.box.max_side() / r.search_voxels / r.load.scale;
+  for (const std::string& path : r.paint) {
+    const PaintedPoints p = read_paint(path, paint_spacing);
+    in.guidance.paint.avoid.insert(in.guidance.paint.avoid.end(), p.avoid.begin(), p.avoid.end());
+    in.guidance.paint.prefer.insert(in.guidance.paint.prefer.end(), p.prefer.begin(),
+                                    p.prefer.end());
+  }
+  in.guidance.scale(r.load.scale);
+
+  // Coordinates beyond ~1e12 mm lose sub-millimetre precision in the single-precision grids.
+  const double far = std::max(vdbops::norm(model.box.lo), vdbops::norm(model.box.hi));
+  if (!(far < 1e12)) {
+    char text[48];
+    std::snprintf(text, sizeof text, "%.3g", far);
+    throw InputError(r.path + ": coordinates reach " + text +
+                     " mm, too large to voxelise (check --units / --scale)");
+  }
+  in.theta0 = tiling_count(model.box.size(), r.printer, r.rotate);
+  if (in.theta0 > 100000)
+    throw InputError(r.path + ": the model (" + std::to_string(int64_t(model.box.max_side())) +
+                     " mm) would need over 100,000 printer volumes; check --units / --scale");
+  return in;
+}
+
+}  // namespace chopper

@@ -1,0 +1,64 @@
+/// @file part_stage.h
+/// @brief Stage "parts": every leaf of the chosen tree on its fine grid — clipped by its cells'
+/// planes, hollowed (--hollow), connectors grown and carved, labels sunk — remeshed closed and
+/// manifold with exactly planar cut faces, checked, and placed on the printer's bed. Leaves are
+/// independent and built in parallel.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "print_placement.h"
+#include "src/connectors/connector.h"
+#include "src/labels/label_placement.h"
+#include "src/search/bsp_tree.h"
+#include "vdb_ops/mesh_topology.h"
+#include "vdb_ops/part_level_set.h"
+#include "vdb_ops/sdf_grid.h"
+
+namespace chopper {
+
+struct PartSources {
+  const vdbops::SdfGrid& model;             ///< the model-wide level set
+  const vdbops::PartLevelSets* part_grids;  ///< null: every part is clipped from @p model
+  double voxel = 0;                         ///< the output voxel
+  bool voxel_given = false;                 ///< --voxel-size: no finer voxel for small parts
+  double interior_band_mm = 0;              ///< of each part's own grid
+};
+
+struct PartRecipe {
+  const std::vector<Connector>& connectors;
+  ConnectorSpec spec;
+  const std::vector<PartLabel>& labels;
+  double label_depth = 0;  ///< 0 without labels
+  double hollow_wall = 0;  ///< 0 = solid
+  double adaptivity = 0.001;
+  PrinterBox printer;
+  bool rotate = true;
+};
+
+struct BuiltPart {
+  const Part* leaf = nullptr;
+  vdbops::TriangleMesh mesh;       ///< model coordinates; empty: thinner than the voxel
+  vdbops::TriangleMesh printable;  ///< on the bed
+  vdbops::MeshTopology topo;
+  Placement place;
+  double hollowed_mm3 = 0, voxel = 0;
+  bool unsnapped = false;  ///< cut faces left as meshed: snapping broke the topology
+};
+
+struct BuiltParts {
+  std::vector<BuiltPart> parts;  ///< one per leaf, in the order given
+  std::vector<std::string> warnings;
+};
+
+/// @param leaves  the parts, numbered by their position (messages use these numbers)
+/// @param progress  fraction of the leaves done
+/// @throws std::runtime_error when a part is not closed, manifold and outward-oriented
+BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
+                       const PartSources& sources, const PartRecipe& recipe,
+                       const std::function<void(double)>& progress);
+
+}  // namespace chopper

@@ -1,0 +1,204 @@
+#include "stage_reports.h"
+
+#include <cmath>
+
+#include "src/connectors/connector_shapes.h"
+
+namespace chopper {
+namespace {
+
+TreeTerms tree_terms(const BspTree& t, const SearchContext& ctx) {
+  TreeTerms r;
+  r.part = t.terms.part;
+  r.util = t.terms.util;
+  r.connector = t.terms.connector;
+  r.fragility = t.terms.fragility;
+  r.seam = t.terms.seam;
+  r.symmetry = t.terms.symmetry;
+  r.structure = t.terms.structure;
+  r.total = t.terms.total(ctx.params.weights);
+  r.parts = int(t.leaves.size());
+  return r;
+}
+
+/// Printer-sized cells of a regular grid over the model's box that hold some of the solid: the
+/// naive partition a user would otherwise cut by hand.
+size_t occupied_cells(const vdbops::SolidSamples& samples, const vdbops::Box3& box,
+                      const PrinterBox& printer) {
+  std::vector<uint64_t> keys;
+  keys.reserve(samples.interior.size());
+  for (const auto& p : samples.interior) {
+    const vdbops::Vec3 q = p.d() - box.lo;
+    keys.push_back(fem::lattice_key(int(std::max(0.0, q.x / printer.size.x)),
+                                    int(std::max(0.0, q.y / printer.size.y)),
+                                    int(std::max(0.0, q.z / printer.size.z))));
+  }
+  std::sort(keys.begin(), keys.end());
+  return size_t(std::unique(keys.begin(), keys.end()) - keys.begin());
+}
+
+}  // namespace
+
+void record_input(RunReport& report, const RunOptions& opt, const LoadedModel& model) {
+  report.version = CHOPPER_VERSION;
+  report.printer = opt.printer.size;
+  report.units = opt.units;
+  report.scale = opt.scale;
+  report.threads = opt.threads;
+  report.input_path = opt.input;
+  report.input_format = model.format;
+  report.topology = model.topology;
+  report.input_box = model.box;
+  report.input_signed_volume = model.topology.signed_volume;
+  report.repaired_faces = model.repaired_faces;
+}
+
+void record_settings(RunReport& report, const RunOptions& opt, const RunSettings& s) {
+  report.voxel_size_auto = opt.voxel_size <= 0;
+  report.hollow_wall_mm = opt.hollow_wall;
+  report.material = s.material.name;
+  report.connector_type = connector_type_name(s.connector.type);
+  report.connector_radius_mm = s.connector.radius;
+  report.connector_clearance_mm = s.connector.clearance;
+  report.connector_depth_ratio = s.connector.depth_ratio;
+  report.beam_width = s.search.beam_width;
+  report.max_parts = opt.max_parts;
+}
+
+void record_grids(RunReport& report, const GridPlan& plan, const ModelLevelSet& level_set) {
+  report.voxel_size = plan.resolution.voxel_size;
+  report.model_voxel_size = plan.model_voxel;
+  report.part_grids = plan.part_grids;
+  const vdbops::SdfGrid& sdf = level_set.sdf;
+  report.sdf_method = level_set.method;
+  report.exterior_band_mm = sdf.exterior_band();
+  report.interior_band_mm = sdf.interior_band();
+  report.active_voxels = sdf.active_voxels();
+  report.model_volume_mm3 = sdf.volume();
+  report.model_area_mm2 = sdf.area();
+}
+
+void record_search_grid(RunReport& report, const SearchGrid& grid, const SearchContext& ctx,
+                        const vdbops::Box3& model_box, const PrinterBox& printer) {
+  report.search_voxel_size = grid.voxel;
+  report.theta_frame = ctx.params.theta_in_model_frame ? "model" : "part";
+  report.occupied_grid_cells = occupied_cells(grid.samples, model_box, printer);
+}
+
+void record_guidance(RunReport& report, const RunOptions& opt, const GuidanceCounts& g) {
+  report.guidance = {opt.avoid.size(), opt.prefer.size(), opt.paint.size(),
+                     opt.cuts.size(),  g.avoided,         g.preferred};
+}
+
+void record_symmetry(RunReport& report, const std::optional<SymmetryPlane>& sym) {
+  if (!sym) return;
+  report.symmetry_normal = sym->plane.normal;
+  report.symmetry_offset = sym->plane.offset;
+  report.symmetry_score = sym->score;
+}
+
+void record_structure(RunReport& report, const RunOptions& opt, const StructureAnalysis& a) {
+  StructureReport& r = report.structure;
+  r.ran = true;
+  r.up = vdbops::normalized(*opt.up);
+  r.support = opt.support == fem::Support::plane ? "plane" : "lowest";
+  r.voxel_mm = a.fem_voxel;
+  r.voxels = a.fem_voxels;
+  r.dofs = a.fem.dofs;
+  r.levels = a.fem.levels;
+  r.iterations = a.fem.iterations;
+  r.residual = a.fem.residual;
+  r.converged = a.fem.converged;
+  r.seconds = a.fem.seconds;
+  r.fixed_nodes = a.fem.fixed_nodes;
+  r.unsupported_pieces = a.fem.unsupported_pieces;
+  r.max_displacement_mm = a.fem.max_displacement;
+  r.load_p95 = a.load_p95;
+}
+
+void record_root(RunReport& report, const BspTree& root, const PrinterBox& printer, bool rotate) {
+  const Part& whole = *root.leaves[0];
+  report.theta0 = whole.fits ? 1.0 : tiling_count(whole.obb.size(), printer, rotate);
+}
+
+void record_search(RunReport& report, const SearchOutcome& outcome, const SearchContext& ctx) {
+  const SearchResult& found = outcome.found;
+  report.structure.weight = ctx.params.weights.structure;
+  report.search_timed_out = found.timed_out;
+  report.search_steps = found.stats.steps;
+  report.chosen = found.best.grid ? "grid" : "beam";
+  report.beam_parts = found.beam_parts;
+  report.grid_parts = found.grid_parts;
+  report.candidates = found.stats.candidates;
+  report.parts_enumerated = found.stats.parts_enumerated;
+  report.connector_evaluations = found.stats.connector_evaluations;
+  report.trees_bounded = found.stats.trees_bounded;
+  report.search_phase_seconds = {{"candidates", found.stats.candidate_seconds},
+                                 {"selection", found.stats.selection_seconds},
+                                 {"extension", found.stats.extension_seconds},
+                                 {"grid", found.stats.grid_seconds}};
+  report.objective = tree_terms(found.best, ctx);
+  for (size_t k = 1; k < found.beam.size(); ++k)
+    report.runner_ups.push_back(tree_terms(found.beam[k], ctx));
+  for (size_t k = 0; k < found.best.cuts.size(); ++k) {
+    const Cut& c = found.best.cuts[k];
+    CutReport r;
+    r.parent = c.parent;
+    r.negative_child = c.negative_child;
+    r.positive_child = c.positive_child;
+    r.normal = c.plane.normal;
+    r.offset = c.plane.offset;
+    r.area_mm2 = c.area;
+    r.components = c.components;
+    r.seam = c.seam;
+    r.connector = c.connector;
+    r.structure = c.structure;
+    r.fixed = k < outcome.fixed_cuts;
+    report.cuts.push_back(r);
+  }
+}
+
+void record_cut_stress(RunReport& report, const CutStresses& stress) {
+  for (size_t k = 0; k < stress.per_cut.size(); ++k) {
+    const CutStress& cs = stress.per_cut[k];
+    report.cuts[k].stress = {true,          cs.tension_mean, cs.tension_p95,
+                             cs.shear_mean, cs.shear_p95,    cs.safety_factor};
+  }
+}
+
+std::vector<std::string> record_connectors(RunReport& report, const ConnectorPlan& plan,
+                                           const ConnectorSpec& spec,
+                                           const std::map<int, int>& number) {
+  std::vector<std::string> warnings;
+  report.connector_sites = plan.candidate_sites;
+  report.anneal_energy = plan.energy;
+  report.interfering_pairs = plan.interfering_pairs;
+  report.connector_count = int(plan.connectors.size());
+  for (const InterfaceComponent& g : plan.components) {
+    report.cuts[g.cut].interfaces.push_back(
+        {{g.parts[0], g.parts[1]}, g.area, g.connectors, g.problem});
+    if (g.connectors == 0) {
+      ++report.components_without_connector;
+      if (spec.type != ConnectorType::none)
+        warnings.push_back("cut " + std::to_string(g.cut) + ", interface of parts " +
+                           std::to_string(number.at(g.parts[0])) + "/" +
+                           std::to_string(number.at(g.parts[1])) + ": no connector: " + g.problem);
+    }
+  }
+  for (const Connector& c : plan.connectors) {
+    report.cuts[c.cut].connectors.push_back({connector_type_name(c.type),
+                                             c.position,
+                                             c.axis,
+                                             c.radius,
+                                             spec.depth(c.radius),
+                                             spec.clearance,
+                                             {c.parts[0], c.parts[1]},
+                                             c.male_part,
+                                             c.component});
+    if (c.type == ConnectorType::prism) report.pegs_volume_mm3 += peg_volume(spec, c.radius);
+    report.pockets_volume_mm3 += pocket_volume(spec, c.radius, c.type);
+  }
+  return warnings;
+}
+
+}  // namespace chopper

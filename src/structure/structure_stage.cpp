@@ -1,0 +1,50 @@
+#include "structure_stage.h"
+
+#include <cmath>
+
+namespace chopper {
+
+StructureStage run_structure(const vdbops::SolidSamples& samples, double voxel,
+                             const fem::FemSettings& settings, const MaterialPreset& material,
+                             size_t max_voxels) {
+  StructureStage out;
+  out.analysis = analyse_structure(samples, voxel, settings, material, max_voxels);
+  const fem::FemResult& fem = out.analysis.fem;
+  if (!fem.converged)
+    out.warnings.push_back(
+        "FEM did not converge (relative residual " + std::to_string(fem.residual) + " after " +
+        std::to_string(fem.iterations) + " iterations); stresses are approximate");
+  if (fem.unsupported_pieces > 0)
+    out.warnings.push_back(
+        std::to_string(fem.unsupported_pieces) +
+        " piece(s) of the model touch no support; each is held at its own lowest points");
+  return out;
+}
+
+void attach_stress(SearchContext& ctx, const StructureAnalysis& a, const MaterialPreset& material) {
+  if (!(a.load_p95 > 0)) return;
+  ctx.stress = a.per_sample;
+  ctx.alpha_tension = 1.0 / (material.tensile_mpa * a.load_p95);
+  ctx.alpha_shear = 1.0 / (material.shear_mpa * a.load_p95);
+}
+
+CutStresses stress_on_cuts(const BspTree& tree, const vdbops::SolidSamples& samples,
+                           const StructureAnalysis& analysis, double voxel,
+                           const MaterialPreset& material) {
+  CutStresses out;
+  out.on_seam.assign(samples.interior.size(), 0);
+  for (size_t k = 0; k < tree.cuts.size(); ++k) {
+    const Cut& c = tree.cuts[k];
+    std::vector<uint32_t> on_cut;
+    for (const auto& leaf : tree.leaves) {
+      if (tree.cut_above(leaf->id, c.plane) != int(k)) continue;
+      for (uint32_t i : leaf->interior)
+        if (std::abs(c.plane.signed_distance(samples.interior[i].d())) < voxel) on_cut.push_back(i);
+    }
+    for (uint32_t i : on_cut) out.on_seam[i] = 1;
+    out.per_cut.push_back(cut_stress(analysis.per_sample, on_cut, c.plane.normal, material));
+  }
+  return out;
+}
+
+}  // namespace chopper
