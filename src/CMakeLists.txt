@@ -1,6 +1,18 @@
 # src: the Chopper core, one folder per stage of the flow (input → search → structure →
 # connectors, labels → parts → kit) and the orchestration at the top. Talks to vdb_ops and fem
 # through their value types; includes no OpenVDB header.
+# The viewer's script is built into the executable; three.js is copied from Debian's libjs-three
+# at run time (found here; $CHOPPER_THREE_JS_DIR overrides).
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/kit/viewer/viewer.js CHOPPER_VIEWER_JS)
+configure_file(kit/viewer/viewer_script.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS kit/viewer/viewer.js)
+find_path(CHOPPER_THREE_JS_DIR build/three.min.js PATHS /usr/share/javascript/three)
+if(NOT CHOPPER_THREE_JS_DIR)
+  message(WARNING "three.js (libjs-three) not found: kits will have no 3D viewer")
+  set(CHOPPER_THREE_JS_DIR /usr/share/javascript/three)
+endif()
+find_package(OpenMesh REQUIRED)
+
 add_library(chopper_core STATIC
   # input/: reading the model and the user's guidance, units, printer, material, resolution
   input/read_mesh.cpp
@@ -44,6 +56,7 @@ add_library(chopper_core STATIC
   parts/part_stage.cpp
   parts/print_placement.cpp
   parts/pins.cpp
+  parts/simplify_mesh.cpp
   # kit/: what is written: files, pictures, report, assembly guide, plates, estimates
   kit/mesh_writer.cpp
   kit/write_3mf.cpp
@@ -55,9 +68,14 @@ add_library(chopper_core STATIC
   kit/stress_image.cpp
   kit/part_files.cpp
   kit/kit_pictures.cpp
+  kit/explode.cpp
   kit/plate_packing.cpp
   kit/plate_files.cpp
   kit/assembly_guide.cpp
+  kit/up_guess.cpp
+  kit/runner_ups.cpp
+  kit/kit_viewer.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/viewer_script.cpp
   # the orchestration: options → settings, the pipeline, its report, the fit-test command
   run_settings.cpp
   stage_reports.cpp
@@ -68,7 +86,9 @@ add_library(chopper_core STATIC
 )
 add_library(chopper::core ALIAS chopper_core)
 target_include_directories(chopper_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(chopper_core PRIVATE CHOPPER_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(chopper_core PRIVATE CHOPPER_VERSION="${PROJECT_VERSION}"
+                                               CHOPPER_THREE_JS_DIR="${CHOPPER_THREE_JS_DIR}")
 target_link_libraries(chopper_core
   PUBLIC chopper::vdb_ops chopper::fem
-  PRIVATE nlohmann_json::nlohmann_json TBB::tbb PNG::PNG PkgConfig::LIB3MF chopper_warnings)
+  PRIVATE nlohmann_json::nlohmann_json TBB::tbb PNG::PNG PkgConfig::LIB3MF OpenMeshCore
+          OpenMeshTools chopper_warnings)

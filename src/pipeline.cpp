@@ -2,14 +2,19 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <map>
 
 #include "src/connectors/connector_placement.h"
 #include "src/kit/assembly_guide.h"
+#include "src/kit/explode.h"
 #include "src/kit/kit_pictures.h"
+#include "src/kit/kit_viewer.h"
 #include "src/kit/part_files.h"
 #include "src/kit/plate_files.h"
+#include "src/kit/runner_ups.h"
 #include "src/kit/stress_image.h"
+#include "src/kit/up_guess.h"
 #include "src/parts/part_stage.h"
 #include "src/parts/pins.h"
 #include "src/search/seam_penalty_stage.h"
@@ -38,6 +43,19 @@ auto stage(const char* name, RunReport& report, Progress& progress, F&& run) {
 
 void warn(Progress& progress, const std::vector<std::string>& warnings) {
   for (const std::string& w : warnings) progress.warn(w);
+}
+
+/// The viewer's copies are meshed at this adaptivity (about 16× fewer triangles than the print
+/// files' 0.001), then decimated to their share of the viewer's budget.
+constexpr double kLightAdaptivity = 0.2;
+
+/// The command line the runner-ups' reruns extend (the CLI's own, when it gave one).
+std::string rerun_base(const RunOptions& opt) {
+  if (!opt.command_line.empty()) return opt.command_line;
+  char printer[96];
+  std::snprintf(printer, sizeof printer, " --printer %gx%gx%g", opt.printer.size.x,
+                opt.printer.size.y, opt.printer.size.z);
+  return "chopper-vdb '" + opt.input + "'" + printer;
 }
 
 }  // namespace
@@ -150,7 +168,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
                     {level_set.sdf, level_set.part_level_sets.get(), grids.resolution.voxel_size,
                      opt.voxel_size > 0, grids.part_interior_band_mm},
                     {plan.connectors, set.connector, labels, set.labels ? opt.label_depth : 0,
-                     opt.hollow_wall, opt.adaptivity, opt.printer, opt.rotate},
+                     opt.hollow_wall, opt.adaptivity, kLightAdaptivity, opt.printer, opt.rotate},
                     fraction);
     warn(progress, built.warnings);
     std::vector<Pin> pins = make_pins(plan.connectors, report.cuts.size(), set.connector,
@@ -164,14 +182,27 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
       return write_plates(kit.printables, kit.files, opt.printer, opt.plate_spacing, out);
     });
   report.plate_spacing_mm = opt.pack ? opt.plate_spacing : 0;
+  // Pictures and the viewer show the model upright: --up, else the pose it stands on best.
+  report.view_up = opt.up ? vdbops::normalized(*opt.up) : guess_up(kit.assembled).up;
+  report.view_up_source = opt.up ? "--up" : "largest stable base";
   stage("preview", report, progress, [&] {
     std::vector<size_t> colours;
     for (const PartReport& p : report.parts) colours.push_back(size_t(p.number));
-    render_kit_pictures(kit.assembled, colours, kit.leaves, opt.up ? &*opt.up : nullptr,
-                        0.15 * model.box.diagonal(), out);
+    render_kit_pictures(kit.assembled, colours, explode_offsets(report, model.box.diagonal(), 1.0),
+                        report.view_up, out);
+    RenderView view;
+    view.up = report.view_up;
+    describe_runner_ups(report, kit.light, view, rerun_base(opt), set.mm_per_unit, opt.output_dir,
+                        out);
   });
+  const std::vector<AssemblyStep> steps = assembly_steps(report);
+  const ViewerFiles viewer = stage("viewer", report, progress, [&] {
+    return write_kit_viewer(report, kit.light, kit.leaves, report.view_up, steps, out);
+  });
+  record_viewer(report, viewer);
+  if (!viewer.written) progress.warn(viewer.problem);
   stage("assembly guide", report, progress, [&] {
-    write_assembly_guide(report, kit.assembled, opt.up.value_or(vdbops::Vec3(0, 0, 1)), out);
+    write_assembly_guide(report, kit.assembled, steps, report.view_up, viewer.written, out);
   });
   progress.finish();
   report.warnings = progress.warnings();

@@ -12,6 +12,7 @@
 #include "src/connectors/connector.h"
 #include "src/input/guidance.h"
 #include "src/input/printer.h"
+#include "src/search/beam_search.h"
 #include "src/search/objectives.h"
 
 namespace chopper {
@@ -19,6 +20,7 @@ namespace chopper {
 struct RunOptions {
   std::string input;
   std::string output_dir;
+  std::string command_line;  ///< this run's, without its output folder (the runner-ups' reruns)
   PrinterBox printer;
   std::string units = "mm";
   double scale = 1.0;
@@ -45,7 +47,7 @@ struct RunOptions {
   // user guidance (Figure 11), in INPUT's coordinates and units
   std::vector<SeamRegion> avoid, prefer;  ///< --avoid / --prefer
   std::vector<std::string> paint;         ///< --paint PLYs (red = avoid, green = prefer)
-  std::vector<vdbops::Plane> cuts;        ///< --cut: fixed planes, applied first
+  std::vector<FixedCut> cuts;             ///< --cut: fixed planes, applied first
   int max_parts = 0;                      ///< 0 = no limit
   // output
   bool pack = false;         ///< --pack: plates/plate_NN.3mf

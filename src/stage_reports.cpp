@@ -18,6 +18,7 @@ TreeTerms tree_terms(const BspTree& t, const SearchContext& ctx) {
   r.structure = t.terms.structure;
   r.total = t.terms.total(ctx.params.weights);
   r.parts = int(t.leaves.size());
+  r.grid = t.grid;
   return r;
 }
 
@@ -138,8 +139,13 @@ void record_search(RunReport& report, const SearchOutcome& outcome, const Search
                                  {"extension", found.stats.extension_seconds},
                                  {"grid", found.stats.grid_seconds}};
   report.objective = tree_terms(found.best, ctx);
-  for (size_t k = 1; k < found.beam.size(); ++k)
-    report.runner_ups.push_back(tree_terms(found.beam[k], ctx));
+  for (size_t k = 1; k < found.beam.size(); ++k) {
+    TreeTerms t = tree_terms(found.beam[k], ctx);
+    for (const Cut& c : found.beam[k].cuts)
+      t.cuts.push_back({c.parent, c.negative_child, c.positive_child, c.plane});
+    t.fixed_cuts = outcome.fixed_cuts;
+    report.runner_ups.push_back(std::move(t));
+  }
   for (size_t k = 0; k < found.best.cuts.size(); ++k) {
     const Cut& c = found.best.cuts[k];
     CutReport r;
@@ -156,6 +162,12 @@ void record_search(RunReport& report, const SearchOutcome& outcome, const Search
     r.fixed = k < outcome.fixed_cuts;
     report.cuts.push_back(r);
   }
+}
+
+void record_viewer(RunReport& report, const ViewerFiles& viewer) {
+  report.viewer = viewer.written;
+  report.viewer_triangles = viewer.triangles;
+  report.viewer_bytes = viewer.bytes;
 }
 
 void record_cut_stress(RunReport& report, const CutStresses& stress) {

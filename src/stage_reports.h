@@ -11,6 +11,7 @@
 #include "src/input/grid_plan.h"
 #include "src/input/level_set_stage.h"
 #include "src/input/load_stage.h"
+#include "src/kit/kit_viewer.h"
 #include "src/kit/report.h"
 #include "src/run_options.h"
 #include "src/run_settings.h"
@@ -34,6 +35,7 @@ void record_structure(RunReport& report, const RunOptions& options,
 void record_root(RunReport& report, const BspTree& root, const PrinterBox& printer, bool rotate);
 void record_search(RunReport& report, const SearchOutcome& outcome, const SearchContext& ctx);
 void record_cut_stress(RunReport& report, const CutStresses& stress);
+void record_viewer(RunReport& report, const ViewerFiles& viewer);
 /// The connectors and interfaces of every cut; a warning per interface left without one.
 /// @param number  part id → part number
 std::vector<std::string> record_connectors(RunReport& report, const ConnectorPlan& plan,

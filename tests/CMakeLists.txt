@@ -21,6 +21,7 @@ add_executable(chopper_tests
   src/test_search.cpp
   src/test_connectors.cpp
   src/test_plates_guidance.cpp
+  src/test_viewer.cpp
   fem/test_hex_element.cpp
   fem/test_voxel_fem.cpp
   e2e/test_cli.cpp

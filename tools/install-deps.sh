@@ -7,6 +7,7 @@ packages=(
   libopenvdb-dev libtbb-dev libeigen3-dev libopenmesh-dev libtet1.5-dev
   libboost-program-options-dev libboost-iostreams-dev catch2
   libpng-dev nlohmann-json3-dev lib3mf-dev libzip-dev zlib1g-dev
+  libjs-three
   admesh chromium prusa-slicer
 )
 missing=()

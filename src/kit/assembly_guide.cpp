@@ -99,11 +99,55 @@ std::string step_text(const RunReport& r, size_t k, const std::map<int, int>& nu
   return html.str();
 }
 
+/// Up to four other partitions the search ranked next, each with the command that makes it.
+std::string runner_ups_html(const RunReport& r) {
+  std::ostringstream html;
+  size_t shown = 0;
+  for (const TreeTerms& t : r.runner_ups) shown += !t.thumbnail.empty();
+  if (shown == 0) return "";
+  html << "<h2>Other partitions</h2>\n<p>The search's next best, by total score (lower is "
+          "better; this kit: "
+       << format("%.3f", r.objective.total) << ", " << r.objective.parts
+       << " parts). To print one instead, run its command.</p>\n<div class=\"runners\">\n";
+  for (size_t k = 0; k < r.runner_ups.size(); ++k) {
+    const TreeTerms& t = r.runner_ups[k];
+    if (t.thumbnail.empty()) continue;
+    html << "<div class=\"runner\"><img src=\"" << escaped(t.thumbnail) << "\" alt=\"runner-up "
+         << k + 1 << "\"><br><b>" << t.parts << " parts</b> (" << (t.grid ? "grid" : "beam")
+         << "), total " << format("%.3f", t.total) << "<br>f_part " << format("%.3f", t.part)
+         << ", f_util " << format("%.3f", t.util) << ", f_connector " << format("%.3g", t.connector)
+         << ", f_fragility " << format("%.3g", t.fragility) << ", f_seam " << format("%.3f", t.seam)
+         << ", f_symmetry " << format("%.3f", t.symmetry) << ", f_structure "
+         << format("%.3f", t.structure) << "<br><code>" << escaped(t.command) << "</code></div>\n";
+  }
+  html << "</div>\n";
+  return html.str();
+}
+
 const char* kStyle = R"(body{font-family:sans-serif;max-width:1000px;margin:2em auto;color:#222}
 table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}
 img{max-width:100%}.pics img{width:48%}.step{border-top:1px solid #ddd;margin-top:1.5em}
 .step img{width:420px;float:right;margin-left:1em}.step:after{content:"";display:block;clear:both}
-td img{width:120px})";
+td img{width:120px}
+#viewer{border:1px solid #ccc;border-radius:6px;padding:8px;margin-bottom:1.5em}
+#viewer-canvas{width:100%;height:540px;display:block;touch-action:none;background:#f4f4f4}
+#viewer .bar{display:flex;flex-wrap:wrap;gap:8px;align-items:center;margin-top:6px}
+#viewer-step-text{min-height:2em}#viewer-info{color:#333}
+.runners{display:flex;flex-wrap:wrap;gap:12px}.runner{width:230px;font-size:90%}
+.runner img{width:230px}.runner code{font-size:80%;word-break:break-all})";
+
+const char* kViewerHtml = R"(<div id="viewer">
+<canvas id="viewer-canvas" aria-label="the parts in 3D: drag to turn, right-drag to pan, wheel or pinch to zoom, click a part"></canvas>
+<div class="bar"><label>Explode <input id="viewer-explode" type="range" min="0" max="100" value="0"></label>
+<button id="viewer-prev" type="button">&#9664; step</button><button id="viewer-next" type="button">step &#9654;</button>
+<span id="viewer-step-label"></span>
+<button id="viewer-up" type="button">Up</button><button id="viewer-reset" type="button">Reset view</button>
+<label><input id="viewer-connectors" type="checkbox" checked> connectors</label></div>
+<div id="viewer-step-text"></div><div id="viewer-info"></div>
+</div>
+<script src="viewer/three.min.js"></script><script src="viewer/OrbitControls.js"></script>
+<script src="viewer/kit.js"></script><script src="viewer/viewer.js"></script>
+)";
 
 }  // namespace
 
@@ -126,16 +170,28 @@ std::vector<std::array<std::vector<size_t>, 2>> cut_sides(const RunReport& r) {
   return sides;
 }
 
-void write_assembly_guide(const RunReport& r, const std::vector<vdbops::TriangleMesh>& assembled,
-                          const vdbops::Vec3& up, const StagingFolder& out) {
+std::vector<AssemblyStep> assembly_steps(const RunReport& r) {
   std::map<int, int> number_of_id;
   for (const PartReport& p : r.parts) number_of_id[p.id] = p.number;
+  const auto sides = cut_sides(r);
+  std::vector<AssemblyStep> steps;
+  for (size_t step = 1; step <= r.cuts.size(); ++step) {
+    const size_t k = r.cuts.size() - step;  // the last cut closes first
+    steps.push_back({k, "join " + part_list(r, sides[k][0]) + " and " + part_list(r, sides[k][1]),
+                     step_text(r, k, number_of_id)});
+  }
+  return steps;
+}
+
+void write_assembly_guide(const RunReport& r, const std::vector<vdbops::TriangleMesh>& assembled,
+                          const std::vector<AssemblyStep>& assembly, const vdbops::Vec3& up,
+                          bool viewer, const StagingFolder& out) {
   const auto sides = cut_sides(r);
   if (!r.cuts.empty()) out.make_dir("assembly");
 
   std::ostringstream steps;
-  for (size_t step = 1; step <= r.cuts.size(); ++step) {
-    const size_t k = r.cuts.size() - step;  // the last cut closes first
+  for (size_t step = 1; step <= assembly.size(); ++step) {
+    const size_t k = assembly[step - 1].cut;
     const CutReport& cut = r.cuts[k];
     // The picture: the two sides pulled apart along the cut normal, in their part colours.
     std::vector<vdbops::TriangleMesh> meshes;
@@ -154,20 +210,21 @@ void write_assembly_guide(const RunReport& r, const std::vector<vdbops::Triangle
         view.colours.push_back(size_t(r.parts[p].number));
       }
     render_preview(meshes, out.path(step_image(step)), view);
-    steps << "<div class=\"step\"><h3>Step " << step << ": join " << part_list(r, sides[k][0])
-          << " and " << part_list(r, sides[k][1]) << "</h3>\n<img src=\"" << step_image(step)
-          << "\" alt=\"step " << step << "\">\n<p>Cut " << k << ", normal "
+    steps << "<div class=\"step\"><h3>Step " << step << ": " << assembly[step - 1].title
+          << "</h3>\n<img src=\"" << step_image(step) << "\" alt=\"step " << step << "\">\n<p>Cut "
+          << k << ", normal "
           << format("(%.2f, %.2f, %.2f)", cut.normal.x, cut.normal.y, cut.normal.z) << ", "
           << format("%.0f", cut.area_mm2) << " mm² of contact.</p>\n"
-          << step_text(r, k, number_of_id) << "</div>\n";
+          << assembly[step - 1].html << "</div>\n";
   }
 
   const KitTotals t = kit_totals(r);
   std::ostringstream html;
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>Assembly of "
        << escaped(r.input_path) << "</title>\n<style>" << kStyle << "</style></head><body>\n";
-  html << "<h1>Assembly guide</h1>\n<p>" << escaped(r.input_path) << " cut into <b>"
-       << r.parts.size() << " parts</b> for a "
+  html << "<h1>Assembly guide</h1>\n";
+  if (viewer) html << kViewerHtml;
+  html << "<p>" << escaped(r.input_path) << " cut into <b>" << r.parts.size() << " parts</b> for a "
        << format("%.0f × %.0f × %.0f mm", r.printer.x, r.printer.y, r.printer.z)
        << " printer, with " << r.connector_count << " " << escaped(r.connector_type) << " connector"
        << (r.connector_count == 1 ? "" : "s");
@@ -178,6 +235,7 @@ void write_assembly_guide(const RunReport& r, const std::vector<vdbops::Triangle
        << " of printing.</p>\n";
   html << "<div class=\"pics\"><img src=\"preview.png\" alt=\"assembled\">"
           "<img src=\"exploded.png\" alt=\"exploded\"></div>\n";
+  html << runner_ups_html(r);
   html << "<h2>Steps</h2>\n<p>Print every part (the files in <code>parts/</code>, or "
           "<code>parts.3mf</code>), clean the pockets, and dry-fit each joint before gluing. Every "
           "cut face carries a label <i>this-partner</i>: face <b>3-5</b> of part 3 meets face "

@@ -6,18 +6,17 @@
 namespace chopper {
 
 void render_kit_pictures(const std::vector<vdbops::TriangleMesh>& assembled,
-                         const std::vector<size_t>& colours, const std::vector<const Part*>& leaves,
-                         const vdbops::Vec3* up, double push, const StagingFolder& out) {
+                         const std::vector<size_t>& colours,
+                         const std::vector<vdbops::Vec3>& offsets, const vdbops::Vec3& up,
+                         const StagingFolder& out) {
   RenderView front;
   front.colours = colours;
-  if (up) front.up = *up;
+  front.up = up;
   render_preview(assembled, out.path("preview.png"), front);
   std::vector<vdbops::TriangleMesh> exploded;
   for (size_t m = 0; m < assembled.size(); ++m) {
-    vdbops::Vec3 shift;
-    for (const auto& b : leaves[m]->bounds) shift -= b.outward() * push;  // away from the face
     vdbops::TriangleMesh moved = assembled[m];
-    for (auto& v : moved.vertices) v += shift;
+    for (auto& v : moved.vertices) v += offsets[m];
     exploded.push_back(std::move(moved));
   }
   RenderView side = front;

@@ -69,6 +69,7 @@ KitMeshes write_part_files(std::vector<BuiltPart>& parts, std::vector<Pin>& pins
     kit.files.push_back(pr.file);
     kit.printables.push_back(std::move(f.printable));
     kit.assembled.push_back(std::move(f.mesh));
+    kit.light.push_back(std::move(f.light));
     kit.leaves.push_back(&leaf);
   }
   for (Pin& pin : pins) {

@@ -19,6 +19,7 @@ namespace chopper {
 struct KitMeshes {
   std::vector<vdbops::TriangleMesh> assembled;   ///< per written part, model coordinates
   std::vector<vdbops::TriangleMesh> printables;  ///< parts, then pins, print poses
+  std::vector<vdbops::TriangleMesh> light;       ///< per written part, BuiltPart::light
   std::vector<const Part*> leaves;               ///< the leaf of each written part
   std::vector<std::string> files;                ///< of each printable, as the report names it
 };

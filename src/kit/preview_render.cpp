@@ -12,9 +12,6 @@ namespace chopper {
 
 using vdbops::Vec3;
 
-namespace {
-
-/// Distinct, print-like colours (golden-angle hues).
 Vec3 part_colour(size_t i) {
   const double h = std::fmod(0.08 + 0.618034 * double(i), 1.0) * 6.0, s = 0.55, v = 0.92;
   const int k = int(h);
@@ -35,7 +32,7 @@ Vec3 part_colour(size_t i) {
   }
 }
 
-}  // namespace
+namespace {}  // namespace
 
 void render_preview(const std::vector<vdbops::TriangleMesh>& meshes, const std::string& path,
                     const RenderView& view) {

@@ -18,6 +18,9 @@ struct RenderView {
   vdbops::Vec3 up{0, 0, 1};                     ///< the world direction shown upright
 };
 
+/// The colour of part number @p i in every picture and the viewer (golden-angle hues), 0..1.
+vdbops::Vec3 part_colour(size_t i);
+
 /// Renders @p meshes (world mm) into @p path. @throws std::runtime_error if it cannot write.
 void render_preview(const std::vector<vdbops::TriangleMesh>& meshes, const std::string& path,
                     const RenderView& view = {});

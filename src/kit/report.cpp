@@ -119,6 +119,12 @@ std::string report_json(const RunReport& r) {
                  {"plates", r.plates.size()}};
   j["unlabelled_faces"] = r.unlabelled_faces;
   j["warnings"] = r.warnings;
+  j["view"] = {{"up", vec(r.view_up)},
+               {"up_source", r.view_up_source},
+               {"viewer", r.viewer ? nlohmann::json{{"triangles", r.viewer_triangles},
+                                                    {"bytes", r.viewer_bytes},
+                                                    {"page", "assembly.html"}}
+                                   : nlohmann::json(nullptr)}};
   double hollowed = 0;
   for (const PartReport& p : r.parts) hollowed += p.hollowed_mm3;
   j["hollow"] =
@@ -132,6 +138,21 @@ std::string report_json(const RunReport& r) {
         {"parts", t.parts},           {"f_part", t.part},           {"f_util", t.util},
         {"f_connector", t.connector}, {"f_fragility", t.fragility}, {"f_seam", t.seam},
         {"f_symmetry", t.symmetry},   {"f_structure", t.structure}, {"total", t.total}};
+  };
+  auto runner_up = [&](const TreeTerms& t) {
+    nlohmann::json j = terms(t);
+    nlohmann::json cuts = nlohmann::json::array();
+    for (const TreeCut& c : t.cuts)
+      cuts.push_back({{"parent", c.parent},
+                      {"negative_child", c.negative_child},
+                      {"positive_child", c.positive_child},
+                      {"normal", vec(c.plane.normal)},
+                      {"offset_mm", c.plane.offset}});
+    j["grid"] = t.grid;
+    j["cuts"] = cuts;
+    j["thumbnail"] = t.thumbnail.empty() ? nlohmann::json(nullptr) : nlohmann::json(t.thumbnail);
+    j["command"] = t.command;
+    return j;
   };
   nlohmann::json cuts = nlohmann::json::array();
   for (const auto& c : r.cuts) {
@@ -216,7 +237,7 @@ std::string report_json(const RunReport& r) {
                      {"pockets_volume_mm3", r.pockets_volume_mm3},
                      {"pins", pins}};
   nlohmann::json runner = nlohmann::json::array();
-  for (const auto& t : r.runner_ups) runner.push_back(terms(t));
+  for (const auto& t : r.runner_ups) runner.push_back(runner_up(t));
   j["search"] = {
       {"search_voxel_size_mm", r.search_voxel_size},
       {"theta0", r.theta0},

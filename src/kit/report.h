@@ -105,10 +105,21 @@ struct PinReport {
   int cut = 0;
 };
 
+/// One cut of a tree: its node ids and plane (the runner-ups keep theirs to be drawn and rerun).
+struct TreeCut {
+  int parent = 0, negative_child = 0, positive_child = 0;
+  vdbops::Plane plane;
+};
+
 struct TreeTerms {
   double part = 0, util = 0, connector = 0, fragility = 0, seam = 0, symmetry = 0, structure = 0,
          total = 0;
   int parts = 0;
+  bool grid = false;          ///< a grid partition (else the beam's)
+  std::vector<TreeCut> cuts;  ///< BSP order (runner-ups only)
+  size_t fixed_cuts = 0;      ///< the first cuts, the user's --cut planes
+  std::string thumbnail;      ///< runner_ups/runner_up_N.png (the page shows up to four)
+  std::string command;        ///< the command line that reproduces it
 };
 
 struct RunReport {
@@ -151,11 +162,11 @@ struct RunReport {
   int trees_bounded = 0;     ///< beam trees not grown: they could not beat the best grid partition
   /// Search phases in wall seconds: candidates, selection, extension, grid (SearchStats).
   std::vector<std::pair<std::string, double>> search_phase_seconds;
-  std::vector<CutReport> cuts;  ///< BSP order; assembly order is the reverse
-  TreeTerms objective;          ///< of the chosen tree
-  std::vector<TreeTerms> runner_ups;
-  double parts_volume_mm3 = 0;  ///< Σ part volumes (meshes)
-  double symmetry_score = 0;    ///< 0 = no mirror plane found
+  std::vector<CutReport> cuts;        ///< BSP order; assembly order is the reverse
+  TreeTerms objective;                ///< of the chosen tree
+  std::vector<TreeTerms> runner_ups;  ///< the rest of the final beam and the grid partitions
+  double parts_volume_mm3 = 0;        ///< Σ part volumes (meshes)
+  double symmetry_score = 0;          ///< 0 = no mirror plane found
   vdbops::Vec3 symmetry_normal;
   double symmetry_offset = 0;
   // connectors
@@ -175,6 +186,12 @@ struct RunReport {
   double hollow_wall_mm = 0;        ///< --hollow; 0 = solid parts
   std::vector<PlateReport> plates;  ///< with --pack
   double plate_spacing_mm = 0;
+  // pictures and viewer
+  vdbops::Vec3 view_up{0, 0, 1};  ///< shown upwards: --up, else guessed (kit/up_guess.h)
+  std::string view_up_source;     ///< "--up" or "largest stable base"
+  bool viewer = false;            ///< assembly.html has its 3D viewer (viewer/)
+  size_t viewer_triangles = 0, viewer_bytes = 0;
+  std::string command_line;  ///< the run's own, without its output folder (for reruns)
 };
 
 /// Material and time of the whole kit (parts and pins).

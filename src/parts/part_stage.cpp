@@ -33,8 +33,9 @@ vdbops::MeshTopology settle_to_float(vdbops::TriangleMesh& mesh) {
 
 struct RemeshedPart {
   vdbops::TriangleMesh mesh;
-  vdbops::MeshTopology topo;  ///< of mesh
-  double hollowed_mm3 = 0;    ///< the cavity (grid volumes)
+  vdbops::TriangleMesh light;  ///< at the light adaptivity
+  vdbops::MeshTopology topo;   ///< of mesh
+  double hollowed_mm3 = 0;     ///< the cavity (grid volumes)
   bool unsnapped = false;
 };
 
@@ -44,7 +45,8 @@ struct RemeshedPart {
 /// @param model  the model's level set over (at least) the leaf's cell
 RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops::HalfSpace>& bounds,
                          const vdbops::HollowSpec* hollow,
-                         const std::vector<vdbops::ShapeEdit>& connectors, double adaptivity) {
+                         const std::vector<vdbops::ShapeEdit>& connectors, double adaptivity,
+                         double light_adaptivity) {
   if (model.empty()) return {};
   vdbops::SdfGrid part = vdbops::clip_by_planes(model, bounds);
   if (part.empty()) return {};
@@ -53,8 +55,12 @@ RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops:
   if (!connectors.empty()) part = vdbops::apply_shapes(part, connectors);
   vdbops::SdfToMeshParams mp;
   mp.adaptivity = adaptivity;
-  RemeshedPart out{vdbops::sdf_to_mesh(part, mp), {}, hollowed};
+  RemeshedPart out{vdbops::sdf_to_mesh(part, mp), {}, {}, hollowed};
   if (out.mesh.triangles.empty()) return out;  // a sliver below the output resolution
+  if (light_adaptivity > 0) {
+    mp.adaptivity = light_adaptivity;
+    out.light = vdbops::sdf_to_mesh(part, mp);
+  }
   // Snapping can land two vertices on one point (two sheets of a thin fold within the
   // tolerance of a plane) and the sliver collapse can pinch a fan; marching cubes' own mesh is
   // closed. So the first of snapped + collapsed, snapped, as meshed that is closed and manifold.
@@ -131,9 +137,10 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
     const vdbops::SdfGrid near =
         src.part_grids ? src.part_grids->around(leaf.bounds, f.voxel, src.interior_band_mm)
                        : src.model;
-    RemeshedPart r =
-        remesh_part(near, leaf.bounds, shell ? &*shell : nullptr, edits, recipe.adaptivity);
+    RemeshedPart r = remesh_part(near, leaf.bounds, shell ? &*shell : nullptr, edits,
+                                 recipe.adaptivity, recipe.light_adaptivity);
     f.mesh = std::move(r.mesh);
+    f.light = std::move(r.light);
     f.topo = r.topo;
     f.hollowed_mm3 = r.hollowed_mm3;
     f.unsnapped = r.unsnapped;

@@ -35,6 +35,9 @@ struct PartRecipe {
   double label_depth = 0;  ///< 0 without labels
   double hollow_wall = 0;  ///< 0 = solid
   double adaptivity = 0.001;
+  /// > 0: also mesh each part at this adaptivity (a light copy for the viewer, from the same
+  /// grid: pegs, pockets and labels included).
+  double light_adaptivity = 0;
   PrinterBox printer;
   bool rotate = true;
 };
@@ -43,6 +46,7 @@ struct BuiltPart {
   const Part* leaf = nullptr;
   vdbops::TriangleMesh mesh;       ///< model coordinates; empty: thinner than the voxel
   vdbops::TriangleMesh printable;  ///< on the bed
+  vdbops::TriangleMesh light;      ///< model coordinates, PartRecipe::light_adaptivity
   vdbops::MeshTopology topo;
   Placement place;
   double hollowed_mm3 = 0, voxel = 0;

@@ -130,6 +130,16 @@ BspTree with_fixed_cuts(const SearchContext& ctx, BspTree tree,
   return tree;
 }
 
+BspTree with_cut_of_node(const SearchContext& ctx, BspTree tree, const vdbops::Plane& plane,
+                         int node) {
+  for (const auto& leaf : tree.leaves)
+    if (leaf->id == node && plane_splits(ctx, *leaf, plane)) {
+      const std::shared_ptr<const Part> part = leaf;  // apply_cut replaces the leaf
+      return apply_cut(ctx, tree, *part, plane_candidate(ctx, *part, plane));
+    }
+  return tree;
+}
+
 SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
   SearchResult result;
   std::vector<BspTree> current{start};

@@ -36,6 +36,18 @@ struct SearchResult {
 /// The root tree: one part holding every sample.
 BspTree root_tree(const SearchContext& ctx);
 
+/// A cut the user fixes (`--cut`): a plane, and the leaf it cuts (its BSP node id), or every leaf
+/// it crosses (node −1).
+struct FixedCut {
+  vdbops::Plane plane;
+  int node = -1;
+};
+
+/// @p tree with its leaf @p node cut by @p plane; @p tree itself when there is no such leaf or
+/// the plane does not split it.
+BspTree with_cut_of_node(const SearchContext& ctx, BspTree tree, const vdbops::Plane& plane,
+                         int node);
+
 /// @p tree with every leaf that @p planes cross (samples on both sides) cut by it, in order: the
 /// user's fixed cuts (`--cut`), which the search then continues from.
 BspTree with_fixed_cuts(const SearchContext& ctx, BspTree tree,

@@ -122,6 +122,10 @@ double box_volume(const OrientedBox& b) {
 
 }  // namespace
 
+std::vector<std::array<double, 2>> convex_hull_2d(std::vector<std::array<double, 2>> pts) {
+  return hull(std::move(pts));
+}
+
 void convex_hull_2d(std::vector<std::array<double, 2>> pts, double& area, double& perimeter) {
   const std::vector<P2> h = hull(std::move(pts));
   area = 0;

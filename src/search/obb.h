@@ -38,6 +38,9 @@ OrientedBox minimum_obb(const std::vector<vdbops::Vec3f>& points,
                         const std::vector<uint32_t>& subset,
                         const std::vector<uint32_t>& boundary = {}, size_t max_points = 4000);
 
+/// The convex hull of 2D points (x, y pairs), counter-clockwise, without collinear points.
+std::vector<std::array<double, 2>> convex_hull_2d(std::vector<std::array<double, 2>> pts);
+
 /// Area of the convex hull of 2D points (x, y pairs), and its perimeter.
 void convex_hull_2d(std::vector<std::array<double, 2>> pts, double& area, double& perimeter);
 

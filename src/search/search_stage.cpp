@@ -28,14 +28,21 @@ SearchOutcome run_search(SearchContext& ctx, const BspTree& root, const SearchRe
   }
   // The user's fixed cuts, in INPUT's units: n·x = D scales to n·x = D × mm_per_unit.
   BspTree start = root;
-  for (const vdbops::Plane& p : r.fixed_cuts) {
+  for (const FixedCut& cut : r.fixed_cuts) {
+    const vdbops::Plane& p = cut.plane;
     const vdbops::Plane mm{p.normal, p.offset * r.mm_per_unit};
     const size_t before = start.cuts.size();
-    start = with_fixed_cuts(ctx, std::move(start), {mm});
+    start = cut.node < 0 ? with_fixed_cuts(ctx, std::move(start), {mm})
+                         : with_cut_of_node(ctx, std::move(start), mm, cut.node);
     if (start.cuts.size() == before) {
-      char text[160];
-      std::snprintf(text, sizeof text, "--cut %g,%g,%g,%g: the plane does not cross ", p.normal.x,
-                    p.normal.y, p.normal.z, p.offset);
+      char text[200];
+      if (cut.node < 0)
+        std::snprintf(text, sizeof text, "--cut %g,%g,%g,%g: the plane does not cross ", p.normal.x,
+                      p.normal.y, p.normal.z, p.offset);
+      else
+        std::snprintf(text, sizeof text,
+                      "--cut %g,%g,%g,%g@%d: no part %d that the plane splits in ", p.normal.x,
+                      p.normal.y, p.normal.z, p.offset, cut.node, cut.node);
       throw InputError(text + r.input);
     }
   }

@@ -11,8 +11,8 @@
 namespace chopper {
 
 struct SearchRequest {
-  std::string input;                      ///< for messages
-  std::vector<vdbops::Plane> fixed_cuts;  ///< --cut, INPUT's units
+  std::string input;                 ///< for messages
+  std::vector<FixedCut> fixed_cuts;  ///< --cut, INPUT's units
   double mm_per_unit = 1;
   double model_volume_mm3 = 0;  ///< bounds the parts from below (--max-parts)
   double time_limit_s = 0;      ///< for messages; the search stops at the deadline itself

@@ -412,19 +412,27 @@ TEST_CASE("cli: the same run with 1 and 2 threads gives the same report and file
                           std::to_string(j) + " -o " + (dir / ("o" + std::to_string(j))));
     REQUIRE(r.exit_code == 0);
   }
-  // The whole report, timings and the thread count itself aside.
+  // The whole report, timings and the thread count itself aside, and the output folder the
+  // runner-ups' commands name (o1-runner-up-1 and o2-runner-up-1).
   auto a = read_json(dir / "o1/report.json"), b = read_json(dir / "o2/report.json");
+  const auto same_folder = [](std::string text) {
+    for (size_t at = text.find("o1-runner-up"); at != std::string::npos;
+         at = text.find("o1-runner-up", at))
+      text[at + 1] = '2';
+    return text;
+  };
   for (auto* j : {&a, &b}) {
     (*j)["timings_s"] = nullptr;
     (*j)["settings"]["threads"] = nullptr;
+    for (auto& r : (*j)["search"]["runner_ups"]) r["command"] = same_folder(r["command"]);
   }
   CHECK(a == b);
-  std::vector<std::string> files{"parts.3mf", "assembly.html", "preview.png"};
+  std::vector<std::string> files{"parts.3mf", "assembly.html", "preview.png", "viewer/kit.js"};
   for (const auto& p : a["parts"]) files.push_back(p["file"]);
   for (const auto& p : a["plates"]["plates"]) files.push_back(p["file"]);
   for (const auto& f : files) {
     INFO(f);
-    CHECK(test::file_bytes(dir / ("o1/" + f)) == test::file_bytes(dir / ("o2/" + f)));
+    CHECK(same_folder(test::file_bytes(dir / ("o1/" + f))) == test::file_bytes(dir / ("o2/" + f)));
   }
 }
 

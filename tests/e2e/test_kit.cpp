@@ -49,6 +49,17 @@ double plane_distance(const nlohmann::json& cut, const vdbops::Vec3& p) {
                   cut["offset_mm"].get<double>());
 }
 
+/// Headless Chromium as the tests run it: software WebGL (SwiftShader), its own profile, and no
+/// network at all (every host name fails to resolve, every proxy connection is refused), so a
+/// page that reached outside its folder would show it.
+std::string chromium_command(const test::TempDir& dir) {
+  return "timeout 120 /usr/bin/chromium --headless --no-sandbox --use-angle=swiftshader "
+         "--enable-unsafe-swiftshader --disable-background-networking --disable-component-update "
+         "--disable-sync --no-first-run --host-resolver-rules='MAP * ~NOTFOUND' "
+         "--proxy-server=127.0.0.1:9 --user-data-dir=" +
+         (dir / "profile") + " ";
+}
+
 }  // namespace
 
 TEST_CASE("kit: assembly.html loads in headless Chromium, every image there and not blank",
@@ -60,17 +71,17 @@ TEST_CASE("kit: assembly.html loads in headless Chromium, every image there and 
   const std::string page = dir / "o/assembly.html";
   REQUIRE(fs::exists(page));
   REQUIRE(fs::exists("/usr/bin/chromium"));  // tools/install-deps.sh installs it
-  const std::string chromium =
-      "timeout 120 /usr/bin/chromium --headless --no-sandbox --disable-gpu "
-      "--user-data-dir=" +
-      (dir / "profile") + " ";
+  const std::string chromium = chromium_command(dir);
 
-  // The page alone: it has no scripts, so any console line from it is an error.
-  const auto log =
-      test::run_command(chromium + "--enable-logging=stderr --v=0 --dump-dom file://" + page);
+  // The page alone: any console line from it (its viewer logs nothing) is an error.
+  const auto log = test::run_command(chromium +
+                                     "--enable-logging=stderr --v=0 --virtual-time-budget=5000 "
+                                     "--dump-dom file://" +
+                                     page);
   REQUIRE(log.exit_code == 0);
   CHECK_THAT(log.output, Catch::Contains("Assembly guide"));
   CHECK_THAT(log.output, !Catch::Contains("CONSOLE"));
+  CHECK_THAT(log.output, !Catch::Contains("data-viewer-error"));
 
   // A harness frames it and checks every <img>: loaded, and more than a background gradient.
   std::ofstream(dir / "harness.html") << R"(<!DOCTYPE html><html><body>
@@ -105,7 +116,11 @@ document.getElementById('f').onload = function () {
   }();
   REQUIRE(m.size() == 3);
   const size_t parts = c.report["parts"].size(), steps = c.report["tree"]["cuts"].size();
-  CHECK(std::stoul(m[1]) == 2 + parts + steps);  // preview, exploded, thumbnails, steps
+  size_t runner_ups = 0;  // the other partitions shown, each with its picture
+  for (const auto& r : c.report["search"]["runner_ups"]) runner_ups += !r["thumbnail"].is_null();
+  CHECK(runner_ups >= 1);
+  // preview, exploded, thumbnails, runner-ups, steps
+  CHECK(std::stoul(m[1]) == 2 + parts + runner_ups + steps);
   const std::string lines = m[2];
   CHECK_THAT(lines, !Catch::Contains("BROKEN") && !Catch::Contains("BLANK"));
   CHECK_THAT(lines,
@@ -441,4 +456,87 @@ TEST_CASE("kit: a sculpture five times the printer: closed parts that fit, each 
         Approx(report["level_set"]["volume_mm3"].get<double>() +
                conn["pegs_volume_mm3"].get<double>() - conn["pockets_volume_mm3"].get<double>())
             .epsilon(0.01));
+}
+
+TEST_CASE("kit: the 3D viewer draws every part, plays every step and explodes, offline",
+          "[e2e][browser]") {
+  test::TempDir dir;
+  const Chopped c = chop(dir, "o", "");
+  INFO(c.run.output);
+  REQUIRE(c.run.exit_code == 0);
+  REQUIRE(c.report["view"]["viewer"].is_object());  // tools/install-deps.sh installs libjs-three
+  for (const char* f : {"three.min.js", "OrbitControls.js", "kit.js", "viewer.js"})
+    CHECK(fs::exists(dir / (std::string("o/viewer/") + f)));
+  const std::string page = dir / "o/assembly.html";
+  // A harness frames the page, reads the canvas, moves the explode slider as a user would (its
+  // input event), and reads the canvas again.
+  std::ofstream(dir / "harness.html") << R"(<!DOCTYPE html><html><body>
+<iframe id="f" src="file://)" << page << R"(" width="1000" height="800"></iframe>
+<pre id="out">pending</pre><script>
+function stats(c) {
+  var t = document.createElement('canvas'); t.width = c.width; t.height = c.height;
+  var g = t.getContext('2d'); g.drawImage(c, 0, 0);
+  var px = g.getImageData(0, 0, t.width, t.height).data, drawn = 0, hash = 0;
+  for (var i = 0; i < px.length; i += 4) {
+    if (Math.abs(px[i] - 244) + Math.abs(px[i + 1] - 244) + Math.abs(px[i + 2] - 244) > 30) ++drawn;
+    hash = (hash * 31 + px[i] + 7 * px[i + 1] + 13 * px[i + 2]) % 1000000007;
+  }
+  return {drawn: drawn / (t.width * t.height), hash: hash};
+}
+document.getElementById('f').onload = function () {
+  var d = this.contentDocument;
+  setTimeout(function () {
+    var c = d.getElementById('viewer-canvas'), a = stats(c), s = d.getElementById('viewer-explode');
+    s.value = 100; s.dispatchEvent(new Event('input'));
+    setTimeout(function () {
+      var b = stats(c);
+      document.getElementById('out').textContent = 'VIEWER parts=' +
+        c.getAttribute('data-viewer-parts') + ' steps=' + c.getAttribute('data-viewer-steps') +
+        ' drawn=' + a.drawn.toFixed(4) + ' drawn_exploded=' + b.drawn.toFixed(4) +
+        ' changed=' + (a.hash !== b.hash) + ' error=' +
+        (d.body.getAttribute('data-viewer-error') || 'none') + ' END';
+    }, 1500);
+  }, 2500);
+};
+</script></body></html>)";
+  const auto dom = test::run_command(chromium_command(dir) +
+                                     "--allow-file-access-from-files --window-size=1100,1000 "
+                                     "--virtual-time-budget=15000 --dump-dom file://" +
+                                     (dir / "harness.html"));
+  REQUIRE(dom.exit_code == 0);
+  std::smatch m;
+  REQUIRE(std::regex_search(dom.output, m,
+                            std::regex("VIEWER parts=(\\d+) steps=(\\d+) drawn=([0-9.]+) "
+                                       "drawn_exploded=([0-9.]+) changed=(\\w+) error=(.*?) END")));
+  INFO(m[0]);
+  CHECK(std::stoul(m[1]) == c.report["parts"].size());
+  CHECK(std::stoul(m[2]) == c.report["tree"]["cuts"].size());
+  CHECK(std::stod(m[3]) > 0.02);  // the model covers a good part of the canvas
+  CHECK(std::stod(m[4]) > 0.02);
+  CHECK(m[5] == "true");  // the slider moved the parts
+  CHECK(m[6] == "none");
+}
+
+TEST_CASE("kit: a runner-up's command line makes that partition", "[e2e]") {
+  test::TempDir dir;
+  const Chopped c = chop(dir, "o", "--connector none --labels none");
+  INFO(c.run.output);
+  REQUIRE(c.run.exit_code == 0);
+  const auto& runners = c.report["search"]["runner_ups"];
+  REQUIRE(!runners.empty());
+  const auto& r = runners[0];
+  std::string command = r["command"].get<std::string>();
+  INFO(command);
+  // The command names its own output folder; run it with ours, from the program we test.
+  command = command.substr(std::string("chopper-vdb").size(),
+                           command.rfind(" -o ") - std::string("chopper-vdb").size());
+  CHECK_THAT(command, Catch::Contains("--cut"));
+  const auto rerun = test::run_chopper(command + " -q -o " + (dir / "again"));
+  INFO(rerun.output);
+  REQUIRE(rerun.exit_code == 0);
+  const nlohmann::json again = read_json(dir / "again/report.json");
+  CHECK(again["search"]["objective"]["parts"] == r["parts"]);
+  CHECK(again["search"]["objective"]["total"].get<double>() ==
+        Approx(r["total"].get<double>()).epsilon(1e-6));
+  CHECK(again["tree"]["cuts"].size() == r["cuts"].size());
 }

@@ -18,7 +18,7 @@ when gnuplot is installed, a PNG plot of the two studies.
 """
 import argparse, json, os, shutil, subprocess, sys, tempfile
 
-STAGES = ["level set", "search grid", "search", "connectors", "labels", "parts", "3mf"]
+STAGES = ["level set", "search grid", "search", "connectors", "labels", "parts", "3mf", "viewer"]
 
 
 def longest_side(exe, path):
@@ -50,6 +50,10 @@ def run(exe, path, size_mm, printer, tmp):
     row["stages"] = {s: rep["timings_s"].get(s, 0.0) for s in STAGES}
     row["voxel"] = rep["settings"]["voxel_size_mm"]
     row["model_voxel"] = rep["level_set"]["voxel_size_mm"]
+    # The kit's page: assembly.html and its viewer (target: a 60-part page under 6 MB).
+    viewer = (rep.get("view") or {}).get("viewer") or {}
+    row["page_mb"] = (os.path.getsize(os.path.join(out, "assembly.html")) +
+                      viewer.get("bytes", 0)) / 1e6
     shutil.rmtree(out)
     return row
 
@@ -57,19 +61,19 @@ def run(exe, path, size_mm, printer, tmp):
 def table(title, rows):
     print(f"\n### {title}\n")
     print("| model | triangles | mm | voxel (model) | parts | chosen (beam/grid) | cells | closed | " +
-          " | ".join(STAGES) + " | wall s | s/part | peak GB |")
+          " | ".join(STAGES) + " | wall s | s/part | peak GB | page MB |")
     print("| --- | ---: | ---: | ---: | ---: | --- | ---: | :---: | " + " | ".join("---:" for _ in STAGES) +
-          " | ---: | ---: | ---: |")
+          " | ---: | ---: | ---: | ---: |")
     for r in rows:
         if not r["ok"]:
             print(f"| {r['model']} | {r['triangles']} | {r['size']:.0f} | | | | | FAILED: {r['error']} |" +
-                  " |" * len(STAGES) + f" {r['wall']:.1f} | | {r['rss_gb']:.2f} |")
+                  " |" * len(STAGES) + f" {r['wall']:.1f} | | {r['rss_gb']:.2f} | |")
             continue
         st = " | ".join(f"{r['stages'][s]:.1f}" for s in STAGES)
         print(f"| {r['model']} | {r['triangles']} | {r['size']:.0f} | {r['voxel']:.2f} "
               f"({r['model_voxel']:.2f}) | {r['parts']} | {r['won']} | {r['cells']} | "
               f"{'yes' if r['closed'] else 'NO'} | {st} | {r['wall']:.1f} | "
-              f"{r['wall'] / r['parts']:.2f} | {r['rss_gb']:.2f} |")
+              f"{r['wall'] / r['parts']:.2f} | {r['rss_gb']:.2f} | {r['page_mb']:.1f} |")
     sys.stdout.flush()
 
 

@@ -132,6 +132,9 @@ int batch_main(int argc, char** argv) {
     chopper::RunOptions opt = request.options;
     opt.input = o.model;
     opt.output_dir = o.folder;
+    std::vector<std::string> rerun{o.model};
+    for (int i = 2; i < argc; ++i) rerun.push_back(argv[i]);
+    opt.command_line = rerun_command(rerun);
     const auto t0 = std::chrono::steady_clock::now();
     o.code = run_guarded(
         [&] {

@@ -1,5 +1,7 @@
 #include "cli_options.h"
 
+#include <cctype>
+#include <cstring>
 #include <sstream>
 
 #include "src/errors.h"
@@ -53,6 +55,30 @@ std::string options_as_ini(const po::variables_map& vm, const po::options_descri
 }
 
 }  // namespace
+
+std::string rerun_command(const std::vector<std::string>& args) {
+  std::string out = "chopper-vdb";
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "-o" || a == "--output" || a == "-j" || a == "--threads") {
+      ++i;  // and its value
+      continue;
+    }
+    auto joined = [&](const char* shortname, const char* longname) {  // -oDIR, --output=DIR
+      return (a.size() > 2 && a.rfind(shortname, 0) == 0 && a[2] != '-') ||
+             a.rfind(longname, 0) == 0;
+    };
+    if (joined("-o", "--output=") || joined("-j", "--threads=") || a == "--force" ||
+        a == "--json" || a == "--quiet" || a == "-q")
+      continue;
+    bool plain = !a.empty();
+    for (char c : a) plain &= std::isalnum(static_cast<unsigned char>(c)) || strchr("-_.,/:=@+", c);
+    std::string quoted = "'";
+    for (char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    out += " " + (plain ? a : quoted + "'");
+  }
+  return out;
+}
 
 CliRequest parse_command_line(int argc, const char* const* argv, const std::string* config_text) {
   CliRequest request;
@@ -119,8 +145,9 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
     ("paint", po::value(&opt.paint)->composing(),
        "PLY with vertex colours over the model: red = avoid, green = prefer; repeatable")
     ("cut", po::value(&cuts)->composing(),
-       "NX,NY,NZ,D: a fixed cut on the plane n.x = D (INPUT's units); the search continues "
-       "from the fixed cuts; repeatable")
+       "NX,NY,NZ,D: a fixed cut on the plane n.x = D (INPUT's units) through every part it "
+       "crosses, or NX,NY,NZ,D@NODE through part NODE (a BSP node id) only; the search "
+       "continues from the fixed cuts; repeatable")
     ("max-parts", po::value(&opt.max_parts)->default_value(0),
        "fail (exit 2) if no partition into at most N parts is found (0 = no limit)")
     ("pack", po::bool_switch(&opt.pack), "arrange the parts onto build plates: plates/plate_NN.3mf")
@@ -154,6 +181,7 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
   {
     po::variables_map vm;
     parse_with_config(argc, argv, all, pos, vm, config_text);
+    opt.command_line = rerun_command(std::vector<std::string>(argv + 1, argv + argc));
     request.quiet = common.quiet;
     request.json = common.json;
     opt.overwrite = common.force;
@@ -240,11 +268,21 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
     for (const auto& a : prefer)
       for (const auto& r : chopper::parse_seam_regions(a, "--prefer")) opt.prefer.push_back(r);
     for (const auto& c : cuts) {
-      const auto v = chopper::parse_number_list(c, 4, "--cut", "NX,NY,NZ,D");
+      // NX,NY,NZ,D or NX,NY,NZ,D@NODE: the plane, and the BSP node it cuts (the runner-ups'
+      // command lines replay their trees this way).
+      const size_t at = c.find('@');
+      const auto v = chopper::parse_number_list(c.substr(0, at), 4, "--cut", "NX,NY,NZ,D");
       const vdbops::Vec3 n(v[0], v[1], v[2]);
       if (!(vdbops::norm(n) > 1e-9))
         throw chopper::InputError("--cut '" + c + "': the normal is zero");
-      opt.cuts.push_back({vdbops::normalized(n), v[3] / vdbops::norm(n)});
+      int node = -1;
+      if (at != std::string::npos) {
+        const auto id = chopper::parse_number_list(c.substr(at + 1), 1, "--cut", "NX,NY,NZ,D@NODE");
+        if (!(id[0] >= 0 && id[0] < 1e6 && id[0] == std::floor(id[0])))
+          throw chopper::InputError("--cut '" + c + "': NODE must be a part id (0, 1, 2, ...)");
+        node = int(id[0]);
+      }
+      opt.cuts.push_back({{vdbops::normalized(n), v[3] / vdbops::norm(n)}, node});
     }
     if (opt.max_parts < 0) throw chopper::InputError("--max-parts must be 0 (no limit) or more");
     if (!(opt.plate_spacing >= 0 && opt.plate_spacing <= 100))

@@ -17,6 +17,11 @@ struct CliRequest {
   std::string text;  ///< what to print for Action::print (help, version, --print-config)
 };
 
+/// The command line of @p args (not the program name) as a shell would take it, without the
+/// options that name the output or do not change it (-o, --force, --json, --quiet, --threads):
+/// what a rerun starts from.
+std::string rerun_command(const std::vector<std::string>& args);
+
 /// @p config_text, when given, is read like a --config file after the command line.
 /// @throws chopper::InputError or boost::program_options::error for bad options.
 CliRequest parse_command_line(int argc, const char* const* argv,
