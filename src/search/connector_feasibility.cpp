@@ -140,11 +140,14 @@ ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part&
   }
   out.area = 0;
   double worst = 0;
-  bool all_feasible = out.components > 0;
+  bool all_feasible = out.components > 0, glued = false;
   for (int g = 0; g < out.components; ++g) {
     out.area += out.component_areas[g];
     if (comp_sites[g].empty()) {
-      all_feasible = false;
+      if (out.component_areas[g] <= ctx.params.glue_area)
+        glued = true;  // a sliver: glued, at a price
+      else
+        all_feasible = false;
       continue;
     }
     double hull_area = 0, perimeter = 0;
@@ -153,7 +156,9 @@ ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part&
     const double a = hull_area + perimeter * r + M_PI * r * r;
     worst = std::max(worst, out.component_areas[g] / a);
   }
-  out.value = all_feasible ? std::max(worst - ctx.params.connector_tc, 0.0) : kInfeasible;
+  out.value = !all_feasible ? kInfeasible
+                            : std::max(std::max(worst - ctx.params.connector_tc, 0.0),
+                                       glued ? ctx.params.glued_penalty : 0.0);
   return out;
 }
 

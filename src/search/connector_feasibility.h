@@ -15,8 +15,10 @@
 namespace chopper {
 
 struct ConnectorFeasibility {
-  double value = kInfeasible;  ///< max(max_G A_G/a_G − T_c, 0), kInfeasible if a G has no site
-  double area = 0;             ///< mm² of the cross-section
+  /// max(max_G A_G/a_G − T_c, 0), at least SearchParams::glued_penalty when a G of at most
+  /// glue_area has no site; kInfeasible if a larger G has none
+  double value = kInfeasible;
+  double area = 0;  ///< mm² of the cross-section
   int components = 0;
   std::vector<double> component_areas;  ///< A_G
   std::vector<vdbops::Vec3> spread;     ///< a few cross-section points (centroid ± extent)

@@ -33,7 +33,13 @@ struct SearchParams {
   /// The connectors a cross-section may take, largest first: a component too thin for one
   /// takes the next (as the placement does); infeasible only when even the last has no room.
   std::vector<ConnectorRoom> connector_sizes{{5.0, 10.0}};
-  double connector_tc = 10.0;   ///< T_c of eq. 4
+  double connector_tc = 10.0;  ///< T_c of eq. 4
+  /// A cross-section component this small (mm²) with no room for a connector is glued, not a
+  /// reason to drop the tree: its cut scores glued_penalty (f_connector) instead of
+  /// kInfeasible. Slivers like it are where a plane grazes a bump; the placement leaves them
+  /// bare and the assembly guide says to glue them.
+  double glue_area = 50.0;
+  double glued_penalty = 0.5;   ///< as a section whose connectors cover 1/(T_c + 0.5) of it
   double fragility_tn = 0.95;   ///< T_n of Section 3.2.3
   double fragility_tau = 15.0;  ///< mm, τ (1.5 × connector diameter)
   /// Θ counted as the paper does (the best of each part's own frames: its minimum OBB, the

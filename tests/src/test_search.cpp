@@ -237,7 +237,8 @@ TEST_CASE("search: fragility rays cast once give the candidates cast on demand",
 
 TEST_CASE("search: connector feasibility of a cross-section", "[search]") {
   // A dumbbell: two 40 mm blocks joined by a 4 mm rod. A cut through a block is feasible;
-  // through the rod no connector fits.
+  // through the rod no connector fits: a 16 mm² sliver is glued at a price, a larger section
+  // without room makes the cut infeasible.
   vdbops::TriangleMesh m = test::box_mesh({0, 0, 0}, {40, 40, 40});
   vdbops::append(m, test::box_mesh({40, 18, 18}, {80, 22, 22}));
   vdbops::append(m, test::box_mesh({80, 0, 0}, {120, 40, 40}));
@@ -250,7 +251,32 @@ TEST_CASE("search: connector feasibility of a cross-section", "[search]") {
   CHECK(block.value < kInfeasible);
   const auto rod = connector_feasibility(*f.ctx, part, vdbops::Plane{{1, 0, 0}, 60});
   CHECK(rod.components == 1);
-  CHECK(rod.value == kInfeasible);
+  CHECK(rod.area < f.ctx->params.glue_area);
+  CHECK(rod.value == f.ctx->params.glued_penalty);
+  f.ctx->params.glue_area = 0.5 * rod.area;
+  CHECK(connector_feasibility(*f.ctx, part, vdbops::Plane{{1, 0, 0}, 60}).value == kInfeasible);
+}
+
+TEST_CASE("search: a sliver beside a good section costs the glue penalty, not the tree",
+          "[search]") {
+  // A block with a 3 × 3 mm fin 4 mm beside it, joined to it beyond x = 30: the plane x = 20
+  // crosses both apart; the block's section takes connectors, the fin's 9 mm² is glued.
+  vdbops::TriangleMesh m = test::box_mesh({0, 0, 0}, {40, 40, 40});
+  vdbops::append(m, test::box_mesh({0, 44, 10}, {40, 47, 13}));
+  vdbops::append(m, test::box_mesh({30, 40, 10}, {40, 44, 13}));
+  Fixture f(m, 1.0, "200x200x200");
+  const BspTree root = root_tree(*f.ctx);
+  const Part& part = *root.leaves[0];
+  const vdbops::Plane plane{{1, 0, 0}, 20};
+  const auto both = connector_feasibility(*f.ctx, part, plane);
+  CHECK(both.components == 2);
+  CHECK(both.value >= f.ctx->params.glued_penalty);
+  CHECK(both.value < kInfeasible);
+  // The cut scores as its worst: the block's own value or the glue penalty.
+  Fixture g(test::box_mesh({0, 0, 0}, {40, 40, 40}), 1.0, "200x200x200");
+  const BspTree block = root_tree(*g.ctx);
+  const double alone = connector_feasibility(*g.ctx, *block.leaves[0], plane).value;
+  CHECK(both.value == Approx(std::max(alone, f.ctx->params.glued_penalty)));
 }
 
 TEST_CASE("search: a section too thin for the connector takes a smaller one", "[search]") {
