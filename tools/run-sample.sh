@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs dependencies, builds, and runs chopper-vdb on the bundled sculpture sample.
-# Output: out/sculpture/ (assembly.html, parts/ ready to print, parts.3mf, plates/, assembled/,
-# report.json, preview.png, exploded.png, stress.png).
+# Output: out/sculpture/ (assembly.html with its 3D viewer in viewer/, parts/ ready to print,
+# parts.3mf, plates/, assembled/, report.json, preview.png, exploded.png, stress.png).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/build.sh

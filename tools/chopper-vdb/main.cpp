@@ -38,10 +38,10 @@ void print_summary(const chopper::RunReport& r, const std::string& dir) {
     std::fprintf(stderr, "%zu build plate%s in plates/\n", r.plates.size(),
                  r.plates.size() == 1 ? "" : "s");
   std::fprintf(stderr,
-               "written to %s/: assembly.html, parts/, parts.3mf, assembled/, report.json, "
+               "written to %s/: assembly.html%s, parts/, parts.3mf, assembled/, report.json, "
                "preview.png, exploded.png%s%s\n",
-               dir.c_str(), r.structure.ran ? ", stress.png" : "",
-               r.plates.empty() ? "" : ", plates/");
+               dir.c_str(), r.viewer ? " (3D viewer in viewer/)" : "",
+               r.structure.ran ? ", stress.png" : "", r.plates.empty() ? "" : ", plates/");
 }
 
 int chop_main(int argc, char** argv);
