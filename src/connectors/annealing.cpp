@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <random>
 #include <unordered_map>
 
@@ -41,15 +42,15 @@ double segment_distance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Ve
   return vdbops::norm((p0 + d1 * s) - (q0 + d2 * t));
 }
 
-namespace {
-
-bool interfere(const AnnealSite& x, const AnnealSite& y) {
+bool sites_interfere(const AnnealSite& x, const AnnealSite& y) {
   const double need = x.radius + y.radius;
   if (vdbops::norm(x.position - y.position) >
       need + vdbops::norm(x.b - x.a) + vdbops::norm(y.b - y.a))
     return false;
   return segment_distance(x.a, x.b, y.a, y.b) < need;
 }
+
+namespace {
 
 /// Coverage two connectors of one component share: 2π (r_C − d/2)² when d < 2 r_C.
 double overlap(const AnnealSite& x, const AnnealSite& y, double rc) {
@@ -149,7 +150,7 @@ class State {
         for (int dz = -1; dz <= 1; ++dz) {
           const auto it = chosen_cells_.find(cell_key(c[0] + dx, c[1] + dy, c[2] + dz));
           if (it == chosen_cells_.end()) continue;
-          for (int l : it->second) n += l != k && interfere(s, p_.sites[l]);
+          for (int l : it->second) n += l != k && sites_interfere(s, p_.sites[l]);
         }
     return n;
   }
@@ -251,6 +252,81 @@ AnnealResult anneal_connectors(const AnnealProblem& problem, const AnnealParams&
   State check(problem, params);
   for (int k : best) check.toggle(k);
   out.interfering_pairs = check.interfering();
+  return out;
+}
+
+std::vector<int> cover_bare_components(const AnnealProblem& problem, std::vector<int> chosen) {
+  const size_t groups = problem.component_area.size();
+  std::vector<int> count(groups, 0);
+  std::vector<std::vector<int>> sites_of(groups);
+  for (int k = 0; k < int(problem.sites.size()); ++k)
+    sites_of[size_t(problem.sites[size_t(k)].component)].push_back(k);
+  std::vector<char> on(problem.sites.size(), 0);
+  for (int k : chosen) {
+    on[size_t(k)] = 1;
+    ++count[size_t(problem.sites[size_t(k)].component)];
+  }
+  for (size_t g = 0; g < groups; ++g) {
+    if (count[g] > 0 || sites_of[g].empty()) continue;
+    // A site clear of everything chosen but @p out (the sites about to go) and of @p with.
+    auto clear = [&](int k, const std::vector<int>& out, int with) {
+      if (with >= 0 && sites_interfere(problem.sites[size_t(k)], problem.sites[size_t(with)]))
+        return false;
+      for (size_t l = 0; l < on.size(); ++l)
+        if (on[l] && std::find(out.begin(), out.end(), int(l)) == out.end() &&
+            sites_interfere(problem.sites[size_t(k)], problem.sites[l]))
+          return false;
+      return true;
+    };
+    // The site with the fewest conflicts whose conflicts can all go: dropped where their
+    // component keeps another connector, else moved to another of its sites clear of the rest.
+    int best = -1;
+    std::vector<int> best_drop, best_add;
+    for (int k : sites_of[g]) {
+      std::vector<int> drop, add;
+      std::map<int, int> taken;  // component → its conflicting sites
+      for (size_t l = 0; l < on.size(); ++l)
+        if (on[l] && sites_interfere(problem.sites[size_t(k)], problem.sites[l])) {
+          drop.push_back(int(l));
+          ++taken[problem.sites[l].component];
+        }
+      bool possible = true;
+      for (const auto& [c, n] : taken) {
+        if (count[size_t(c)] > n) continue;
+        int moved = -1;
+        for (int r : sites_of[size_t(c)])
+          if (!on[size_t(r)] && clear(r, drop, k)) {
+            moved = r;
+            break;
+          }
+        if (moved < 0) {
+          possible = false;
+          break;
+        }
+        add.push_back(moved);
+      }
+      if (possible && (best < 0 || drop.size() + add.size() < best_drop.size() + best_add.size())) {
+        best = k;
+        best_drop = drop;
+        best_add = add;
+        if (drop.empty()) break;
+      }
+    }
+    if (best < 0) continue;
+    for (int l : best_drop) {
+      on[size_t(l)] = 0;
+      --count[size_t(problem.sites[size_t(l)].component)];
+    }
+    for (int r : best_add) {
+      on[size_t(r)] = 1;
+      ++count[size_t(problem.sites[size_t(r)].component)];
+    }
+    on[size_t(best)] = 1;
+    ++count[g];
+  }
+  std::vector<int> out;
+  for (size_t k = 0; k < on.size(); ++k)
+    if (on[k]) out.push_back(int(k));
   return out;
 }
 

@@ -47,6 +47,17 @@ double placement_energy(const AnnealProblem& problem, const std::vector<int>& ch
 
 AnnealResult anneal_connectors(const AnnealProblem& problem, const AnnealParams& params = {});
 
+/// Do two connectors' volumes come closer than their clearances allow?
+bool sites_interfere(const AnnealSite& x, const AnnealSite& y);
+
+/// The annealer can end in a state where a component with sites has none chosen because each
+/// of its sites interferes with a chosen one of another cut. This gives every such component a
+/// site: one that interferes with nothing chosen, else one whose conflicting sites can go — each
+/// dropped where its component keeps another connector, else moved to another site of its
+/// component clear of the rest. Deterministic (sites in index order). @return the new chosen
+/// set, ascending
+std::vector<int> cover_bare_components(const AnnealProblem& problem, std::vector<int> chosen);
+
 /// Shortest distance between segments [a0, a1] and [b0, b1].
 double segment_distance(const vdbops::Vec3& a0, const vdbops::Vec3& a1, const vdbops::Vec3& b0,
                         const vdbops::Vec3& b1);

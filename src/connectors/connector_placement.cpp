@@ -203,7 +203,8 @@ ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spe
   }
   plan.candidate_sites = int(problem.sites.size());
   const AnnealResult result = anneal_connectors(problem, anneal);
-  plan.energy = result.energy;
+  const std::vector<int> chosen = cover_bare_components(problem, result.chosen);
+  plan.energy = chosen == result.chosen ? result.energy : placement_energy(problem, chosen, anneal);
   plan.interfering_pairs = result.interfering_pairs;
 
   // Connectors per component, then which side carries the pegs.
@@ -211,7 +212,7 @@ ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spe
   std::map<int, const Part*> by_id;
   for (const auto& l : leaves) by_id[l->id] = l.get();
   std::vector<int> chosen_of(problem.sites.size(), 0);
-  for (int k : result.chosen) chosen_of[k] = 1;
+  for (int k : chosen) chosen_of[k] = 1;
   for (int g = 0; g < int(plan.components.size()); ++g) {
     InterfaceComponent& ic = plan.components[g];
     const Cut& cut = in.tree.cuts[ic.cut];

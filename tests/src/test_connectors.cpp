@@ -108,6 +108,29 @@ TEST_CASE("connectors: annealing covers every component without interference", "
   CHECK(anneal_connectors(p, a).interfering_pairs == 0);
 }
 
+TEST_CASE("connectors: a component the annealer left bare gets a site when one can be freed",
+          "[connectors]") {
+  // Component 0 (one cut) has two chosen sites, A at x = 0 and B at x = 50; component 1 (another
+  // cut) has one site, C, that interferes with A only: the annealer's answer {A, B} leaves it
+  // bare. Dropping A keeps component 0 covered by B and lets C in.
+  AnnealProblem p;
+  p.sites = {site(0, 0, 0), site(50, 0, 0), site(1, 0, 1)};
+  p.component_area = {2000, 50};
+  p.coverage_radius = {coverage_radius(3, 2000), coverage_radius(3, 50)};
+  REQUIRE(sites_interfere(p.sites[0], p.sites[2]));
+  REQUIRE_FALSE(sites_interfere(p.sites[1], p.sites[2]));
+  CHECK(cover_bare_components(p, {0, 1}) == std::vector<int>{1, 2});
+  // A free site is taken as it is; nothing is dropped.
+  p.sites.push_back(site(200, 0, 1));
+  CHECK(cover_bare_components(p, {0, 1}) == std::vector<int>{0, 1, 3});
+  // When the only conflicting site is its component's last, it moves to another of its sites
+  // clear of the rest (B); with none such, the component stays bare.
+  p.sites.pop_back();
+  CHECK(cover_bare_components(p, {0}) == std::vector<int>{1, 2});
+  p.sites[1] = site(2, 0, 0);  // B now interferes with C too
+  CHECK(cover_bare_components(p, {0}) == std::vector<int>{0});
+}
+
 TEST_CASE("connectors: level-set CSG adds and removes exact volumes", "[connectors]") {
   const double h = 0.25;
   const vdbops::SdfGrid cube = block({0, 0, 0}, {30, 30, 30}, h);
