@@ -87,21 +87,24 @@ bool copy_into(const fs::path& from, const fs::path& to) {
   return !ec;
 }
 
-}  // namespace
-
+/// Where three.min.js and OrbitControls.js are read from: the build's libjs-three, or
+/// $CHOPPER_THREE_JS_DIR.
 std::string three_js_dir() {
   if (const char* env = std::getenv("CHOPPER_THREE_JS_DIR")) return env;
   return CHOPPER_THREE_JS_DIR;
 }
 
+}  // namespace
+
 ViewerFiles write_kit_viewer(const RunReport& r, const std::vector<vdbops::TriangleMesh>& assembled,
                              const std::vector<const Part*>& leaves, const Vec3& up,
                              const std::vector<AssemblyStep>& steps, const StagingFolder& out) {
   ViewerFiles files;
-  const fs::path three = fs::path(three_js_dir()) / "build/three.min.js";
-  const fs::path orbit = fs::path(three_js_dir()) / "examples/js/controls/OrbitControls.js";
+  const std::string dir = three_js_dir();
+  const fs::path three = fs::path(dir) / "build/three.min.js";
+  const fs::path orbit = fs::path(dir) / "examples/js/controls/OrbitControls.js";
   if (!fs::exists(three) || !fs::exists(orbit)) {
-    files.problem = "three.js not found in " + three_js_dir() +
+    files.problem = "three.js not found in " + dir +
                     " (Debian's libjs-three; tools/install-deps.sh installs it): assembly.html "
                     "shows pictures only";
     return files;

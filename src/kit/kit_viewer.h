@@ -23,10 +23,6 @@ struct ViewerFiles {
   size_t bytes = 0;      ///< of viewer/ in all
 };
 
-/// Where three.min.js and OrbitControls.js are read from (the build's libjs-three, or
-/// $CHOPPER_THREE_JS_DIR).
-std::string three_js_dir();
-
 /// @param assembled  one mesh per report.parts entry, model coordinates (the light copies: they
 ///                   are decimated further to the viewer's budget)
 /// @param leaves     the leaf of each (its cut planes mark the seams)

@@ -17,19 +17,6 @@ struct DoubleTraits : OpenMesh::DefaultTraits {
 };
 using OMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
 
-/// Quadric collapses with the normal bound, down to the target. @return the collapses made
-size_t decimate(OpenMesh::Decimater::DecimaterT<OMesh>& d, const SimplifyParams& params, OMesh& m) {
-  OpenMesh::Decimater::ModQuadricT<OMesh>::Handle quadric;
-  OpenMesh::Decimater::ModNormalFlippingT<OMesh>::Handle flipping;
-  d.add(quadric);
-  d.add(flipping);
-  d.module(quadric).unset_max_err();
-  d.module(flipping).set_max_normal_deviation(params.max_normal_change_deg);
-  if (!d.initialize()) return 0;
-  m.update_face_normals();
-  return d.decimate_to_faces(0, params.target_triangles);
-}
-
 }  // namespace
 
 vdbops::TriangleMesh simplify_mesh(const vdbops::TriangleMesh& mesh, const SimplifyParams& params) {
@@ -48,8 +35,16 @@ vdbops::TriangleMesh simplify_mesh(const vdbops::TriangleMesh& mesh, const Simpl
   // The heap decimater (the cheapest collapse first): deterministic and safe to run on several
   // meshes at once. (The multiple-choice one is faster on large inputs, but samples with the
   // C library's rand(), shared by every thread: kits came out different with -j 1 and -j 2.)
+  // Quadric collapses, none turning a face further than the bound.
   OpenMesh::Decimater::DecimaterT<OMesh> decimater(m);
-  if (decimate(decimater, params, m) == 0) return mesh;
+  OpenMesh::Decimater::ModQuadricT<OMesh>::Handle quadric;
+  OpenMesh::Decimater::ModNormalFlippingT<OMesh>::Handle flipping;
+  decimater.add(quadric);
+  decimater.add(flipping);
+  decimater.module(quadric).unset_max_err();
+  decimater.module(flipping).set_max_normal_deviation(params.max_normal_change_deg);
+  if (!decimater.initialize() || decimater.decimate_to_faces(0, params.target_triangles) == 0)
+    return mesh;
   m.garbage_collection();
   vdbops::TriangleMesh out;
   out.vertices.reserve(m.n_vertices());
