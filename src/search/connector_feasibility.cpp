@@ -20,7 +20,45 @@ SectionExtent section_extent(const SearchContext& ctx, const Part& part,
     if (std::abs(plane.signed_distance(p)) <= h)
       e.add(vdbops::dot(f.axis[1], p), vdbops::dot(f.axis[2], p));
   }
+  add_cut_faces(e, part, plane, f.axis[1], f.axis[2]);
   return e;
+}
+
+void add_cut_faces(SectionExtent& e, const Part& part, const vdbops::Plane& plane, const Vec3& u,
+                   const Vec3& v) {
+  const Vec3 n = plane.normal;
+  for (const auto& face : part.bounds) {
+    const Vec3 m = face.plane.normal;
+    const Vec3 dir = vdbops::cross(n, m);
+    const double len2 = vdbops::dot(dir, dir);
+    if (len2 < 1e-12) continue;  // parallel: the face does not meet the plane
+    // The point of both planes nearest the origin, then the line through it along dir.
+    const Vec3 p0 =
+        (vdbops::cross(m, dir) * plane.offset + vdbops::cross(dir, n) * face.plane.offset) *
+        (1.0 / len2);
+    double t0 = -1e300, t1 = 1e300;
+    auto clip = [&](double a, double b) {  // keep t with a + b t ≤ 0
+      if (std::abs(b) < 1e-15) {
+        if (a > 0) t1 = -1e300;
+      } else if (b > 0) {
+        t1 = std::min(t1, -a / b);
+      } else {
+        t0 = std::max(t0, -a / b);
+      }
+    };
+    for (int a = 0; a < 3; ++a) {
+      clip(part.world_box.lo[a] - p0[a], -dir[a]);
+      clip(p0[a] - part.world_box.hi[a], dir[a]);
+    }
+    for (const auto& other : part.bounds)
+      if (&other != &face)
+        clip(other.distance(p0), other.side * vdbops::dot(other.plane.normal, dir));
+    if (t0 > t1) continue;
+    for (const double t : {t0, t1}) {
+      const Vec3 q = p0 + dir * t;
+      e.add(vdbops::dot(u, q), vdbops::dot(v, q));
+    }
+  }
 }
 
 ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part& part,

@@ -40,6 +40,12 @@ struct SectionExtent {
 SectionExtent section_extent(const SearchContext& ctx, const Part& part,
                              const vdbops::Plane& plane);
 
+/// Adds to @p e (in the plane's axes @p u, @p v) where the part's cut faces meet @p plane: each
+/// face's line on the plane, clipped to the part's world box and its other faces. A section
+/// can end on cut faces with no surface sample near it (a block inside a big solid model).
+void add_cut_faces(SectionExtent& e, const Part& part, const vdbops::Plane& plane,
+                   const vdbops::Vec3& u, const vdbops::Vec3& v);
+
 /// With the section's extent known (the candidate pass finds it for every offset at once).
 ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part& part,
                                            const vdbops::Plane& plane, const SectionExtent& extent);

@@ -508,6 +508,7 @@ std::vector<CutCandidate> part_cuts(const SearchContext& ctx, const Part& part) 
         c.structure = (load[b - 1] + load[b]) / (count[b - 1] + count[b]);
       c.fragile = running > 0;
       c.section = sections[k];
+      add_cut_faces(*c.section, part, c.plane, frames[2].axis[1], frames[2].axis[2]);
       out.push_back(c);
     }
   });

@@ -1,6 +1,7 @@
 #include "grid_partition.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "connector_feasibility.h"
 #include "cut_evaluation.h"
@@ -14,10 +15,15 @@ constexpr double kShort = 0.05;
 /// How far short of a printer side a cut may slide for better connectors (× the side).
 constexpr double kSlide = 0.25;
 
+/// Where along an axis a grid cuts a part: a printer side from the part's end (a hand cut's
+/// habit, which can leave a sliver slab at the far end), or at the even split of the part into
+/// as many slabs as it needs (never a sliver: every slab is size / n thick).
+enum class GridSpacing { from_end, even };
+
 /// @p tree cut until every part fits, with printer sides @p pitch along the world axes; each
-/// cut as far from the part's end as it can be, or, @p for_connectors, slid for connectors.
+/// cut placed by @p spacing_rule or, @p for_connectors, slid from there for better connectors.
 BspTree grid_partition(const SearchContext& ctx, BspTree tree, const vdbops::Vec3& pitch,
-                       bool for_connectors) {
+                       GridSpacing spacing_rule, bool for_connectors) {
   for (int step = 0; step < ctx.params.max_steps; ++step) {
     auto open = std::find_if(tree.leaves.begin(), tree.leaves.end(),
                              [](const auto& p) { return !p->fits; });
@@ -31,18 +37,35 @@ BspTree grid_partition(const SearchContext& ctx, BspTree tree, const vdbops::Vec
     bool cut = false;
     for (int a : axes) {
       if (size[a] <= pitch[a]) break;
-      // A printer side from the part's end (or a little short: both sides must keep solid, and
-      // a box can reach past every interior sample), or up to a quarter side short where that
+      // The cut's offsets from the part's low end, nearest the rule's first: a printer side
+      // (a little short: both sides must keep solid, and a box can reach past every interior
+      // sample) or the even split; slid up to a quarter side toward the low end where that
       // cut takes connectors better (eq. 4, then the seam: a thin board cut across has no room
-      // for one).
+      // for one), and for the even split as far the other way, as long as the rest still
+      // takes no more slabs.
       const double spacing = std::max(ctx.params.plane_spacing, ctx.grid.voxel_size());
-      const double first = part.world_box.lo[a] + pitch[a] - kShort;
+      const double side = pitch[a] - kShort;
+      const int slabs = int(std::ceil(size[a] / side));
+      const double first = spacing_rule == GridSpacing::even ? size[a] / slabs : side;
+      const double lowest = std::max(first - kSlide * pitch[a], spacing);
+      const double highest =
+          spacing_rule == GridSpacing::even ? std::min(side, first + kSlide * pitch[a]) : first;
+      // The even split keeps its slab count: the rest must take no more than slabs − 1.
+      auto keeps_count = [&](double o) {
+        return spacing_rule == GridSpacing::from_end || size[a] - o <= (slabs - 1) * side;
+      };
+      std::vector<double> offsets{first};
+      for (int k = 1; k * spacing <= kSlide * pitch[a]; ++k) {
+        const double back = first - k * spacing, ahead = first + k * spacing;
+        if (back >= lowest && keeps_count(back)) offsets.push_back(back);
+        if (ahead <= highest && keeps_count(ahead)) offsets.push_back(ahead);
+      }
       CutCandidate best;
       double best_key = 1e300;
-      for (int back = 0; back * spacing <= kSlide * pitch[a]; ++back) {
+      for (double o : offsets) {
         vdbops::Plane plane;
         plane.normal = vdbops::Vec3(a == 0, a == 1, a == 2);
-        plane.offset = first - back * spacing;
+        plane.offset = part.world_box.lo[a] + o;
         if (!plane_splits(ctx, part, plane)) continue;
         CutCandidate c = plane_candidate(ctx, part, plane);
         if (!for_connectors) {
@@ -56,7 +79,7 @@ BspTree grid_partition(const SearchContext& ctx, BspTree tree, const vdbops::Vec
           best_key = key;
           best = c;
         }
-        if (key == 0) break;  // nothing better further in
+        if (key == 0) break;  // nothing better further off
       }
       if (best_key < 1e300) {
         tree = apply_cut(ctx, tree, part, best);
@@ -95,10 +118,11 @@ std::vector<BspTree> grid_partitions(const SearchContext& ctx, const BspTree& st
         std::find(tried.begin(), tried.end(), pitch.size) != tried.end())
       continue;
     tried.push_back(pitch.size);
-    for (bool for_connectors : {false, true}) {
-      out.push_back(grid_partition(ctx, start, pitch.size, for_connectors));
-      out.back().grid = true;
-    }
+    for (GridSpacing rule : {GridSpacing::from_end, GridSpacing::even})
+      for (bool for_connectors : {false, true}) {
+        out.push_back(grid_partition(ctx, start, pitch.size, rule, for_connectors));
+        out.back().grid = true;
+      }
   }
   return out;
 }

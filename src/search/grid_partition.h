@@ -1,6 +1,7 @@
 /// @file grid_partition.h
-/// @brief The partition a user would cut by hand, done well: slabs one printer side thick cut
-/// from each part's own end along the world axes, until every part fits. The beam search's
+/// @brief The partition a user would cut by hand, done well: slabs cut along the world axes from
+/// each part's own end, one printer side thick or the part split evenly into as many slabs as
+/// it needs (no sliver slab at the far end), until every part fits. The beam search's
 /// greedy steps can lose to it on models of dozens of printer boxes (a wedge here, two blobs
 /// to separate there, each a part more), so its trees join the final beam and the objective
 /// chooses.

@@ -279,6 +279,52 @@ TEST_CASE("search: a sliver beside a good section costs the glue penalty, not th
   CHECK(both.value == Approx(std::max(alone, f.ctx->params.glued_penalty)));
 }
 
+TEST_CASE("search: a section that ends only on cut faces is seen whole", "[search]") {
+  // A solid 180 mm cube cut into a 3 x 3 column layout: the middle column's section at mid
+  // height meets no model surface, only its four cut faces. It is a 60 x 60 mm square with
+  // room for connectors, not an empty (infeasible) section.
+  Fixture f(test::box_mesh({0, 0, 0}, {180, 180, 180}), 3.0, "100x100x100");
+  BspTree t = root_tree(*f.ctx);
+  for (const vdbops::Plane& p : {vdbops::Plane{{1, 0, 0}, 60}, vdbops::Plane{{1, 0, 0}, 120},
+                                 vdbops::Plane{{0, 1, 0}, 60}, vdbops::Plane{{0, 1, 0}, 120}})
+    t = with_fixed_cuts(*f.ctx, t, {p});
+  const Part* middle = nullptr;
+  for (const auto& leaf : t.leaves) {
+    const Vec3 c = (leaf->world_box.lo + leaf->world_box.hi) * 0.5;
+    if (std::abs(c.x - 90) < 5 && std::abs(c.y - 90) < 5) middle = leaf.get();
+  }
+  REQUIRE(middle);
+  const vdbops::Plane across{{0, 0, 1}, 90};
+  const SectionExtent e = section_extent(*f.ctx, *middle, across);
+  REQUIRE_FALSE(e.empty());
+  CHECK(e.u1 - e.u0 == Approx(60).margin(1));
+  CHECK(e.v1 - e.v0 == Approx(60).margin(1));
+  const auto c = connector_feasibility(*f.ctx, *middle, across);
+  CHECK(c.components == 1);
+  CHECK(c.area == Approx(3600).epsilon(0.1));
+  CHECK(c.value < kInfeasible);
+}
+
+TEST_CASE("search: an even grid split leaves no sliver slab", "[search]") {
+  // A bar 206 mm long on a 100 mm printer: cut a printer side from its end, the third slab is
+  // 6 mm thin; split evenly, every slab is about 69 mm. Both variants are candidates.
+  Fixture f(test::box_mesh({0, 0, 0}, {206, 60, 60}), 2.0, "100x100x100");
+  const std::vector<BspTree> grids = grid_partitions(*f.ctx, root_tree(*f.ctx));
+  double thinnest_even = 0, thinnest_any = 1e300;
+  for (const BspTree& g : grids) {
+    REQUIRE(g.at_goal());
+    double thinnest = 1e300;
+    for (const auto& p : g.leaves) thinnest = std::min(thinnest, p->world_box.size().x);
+    thinnest_even = std::max(thinnest_even, thinnest);
+    thinnest_any = std::min(thinnest_any, thinnest);
+  }
+  CHECK(thinnest_any < 15);   // the end-first grid's sliver
+  CHECK(thinnest_even > 60);  // the even grid's slabs
+  const SearchResult r = beam_search(*f.ctx);
+  REQUIRE(r.best.at_goal());
+  for (const auto& p : r.best.leaves) CHECK(p->world_box.size().x > 15);
+}
+
 TEST_CASE("search: a section too thin for the connector takes a smaller one", "[search]") {
   // A 10 mm rod between two blocks: no room for a connector of 6 mm footprint in it, room for
   // one of 3 mm. Feasible when the smaller size is on the list, as the placement would use it.
@@ -302,7 +348,7 @@ TEST_CASE("search: a section too thin for the connector takes a smaller one", "[
 
 TEST_CASE("search: the candidate pass finds each section's extent exactly", "[search]") {
   // The extent connector_feasibility starts from, found for every offset of a normal in one
-  // pass: the same numbers as scanning the part's surface samples for each plane.
+  // pass: the same numbers as section_extent finds for each plane.
   vdbops::TriangleMesh m = test::box_mesh({0, 0, 0}, {120, 40, 40});
   vdbops::append(m, test::box_mesh({40, 10, 40}, {70, 30, 90}));
   Fixture f(m, 2.0, "100x100x100");
