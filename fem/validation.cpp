@@ -66,4 +66,45 @@ CantileverCheck cantilever_under_self_weight(double h, double length, double dep
   return c;
 }
 
+void box_surface(const Eigen::Vector3d& size, std::vector<Eigen::Vector3d>& vertices,
+                 std::vector<std::array<int, 3>>& triangles) {
+  vertices.clear();
+  for (int n = 0; n < 8; ++n)
+    vertices.push_back({(n & 1) * size.x(), ((n >> 1) & 1) * size.y(), ((n >> 2) & 1) * size.z()});
+  // Two outward triangles per face (corner n at bit 0: x, bit 1: y, bit 2: z).
+  triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+               {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+}
+
+TetCantileverCheck tet_cantilever_under_self_weight(double length, double depth, double x,
+                                                    double max_volume) {
+  std::vector<Eigen::Vector3d> v;
+  std::vector<std::array<int, 3>> t;
+  box_surface({length, depth, depth}, v, t);
+  FemSettings s;
+  s.fixed_node = [](const Eigen::Vector3d& p) { return p.x() < 1e-9; };
+  const TetSolution sol(tetrahedralize_surface(v, t, max_volume), s);
+  TetCantileverCheck c;
+  c.stats = sol.stats();
+  // σxx on a 9 × 9 lattice of the section, least-squares slope against z.
+  double sz = 0, ss = 0, szz = 0, szs = 0, n = 0;
+  for (int i = 1; i <= 9; ++i)
+    for (int j = 1; j <= 9; ++j) {
+      const double y = depth * i / 10, z = depth * j / 10;
+      const auto st = sol.stress_at({x, y, z});
+      if (!st) continue;
+      const double zc = z - 0.5 * depth, sig = (*st)[0];
+      sz += zc;
+      ss += sig;
+      szz += zc * zc;
+      szs += zc * sig;
+      n += 1;
+    }
+  c.fem = n > 2 ? (n * szs - sz * ss) / (n * szz - sz * sz) * 0.5 * depth : 0;
+  const double q = s.material.density * s.gravity * depth * depth;
+  const double I = depth * depth * depth * depth / 12;
+  c.theory = q * (length - x) * (length - x) / 2 * (0.5 * depth) / I;
+  return c;
+}
+
 }  // namespace fem

@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "tet_fem.h"
 #include "voxel_fem.h"
 
 namespace fem {
@@ -26,5 +27,17 @@ struct CantileverCheck {
 /// A square beam fixed at x = 0, loaded by its weight along −z; the fibre stress at @p x is the
 /// slope of a least-squares line through the section's σxx times half the depth.
 CantileverCheck cantilever_under_self_weight(double h, double length, double depth, double x);
+
+/// The closed surface of the box [0, size] (12 triangles, outward).
+void box_surface(const Eigen::Vector3d& size, std::vector<Eigen::Vector3d>& vertices,
+                 std::vector<std::array<int, 3>>& triangles);
+
+struct TetCantileverCheck {
+  double fem = 0, theory = 0;  ///< as CantileverCheck, from σxx sampled across the section
+  TetFemStats stats;
+};
+/// The same cantilever on TetGen's tetrahedra (volume bound @p max_volume mm³).
+TetCantileverCheck tet_cantilever_under_self_weight(double length, double depth, double x,
+                                                    double max_volume);
 
 }  // namespace fem

@@ -44,6 +44,7 @@ add_library(chopper_core STATIC
   # structure/: the FEM under self-weight on the search grid (Section 3.2.3)
   structure/structure_analysis.cpp
   structure/structure_stage.cpp
+  structure/verify_fem_stage.cpp
   # connectors/, labels/: what goes onto the cut faces (Section 3.3)
   connectors/connector.cpp
   connectors/connector_shapes.cpp

@@ -18,6 +18,7 @@
 #include "src/parts/part_stage.h"
 #include "src/parts/pins.h"
 #include "src/search/seam_penalty_stage.h"
+#include "src/structure/verify_fem_stage.h"
 #include "stage_reports.h"
 #include "stop_request.h"
 
@@ -141,6 +142,15 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     const CutStresses stress =
         stress_on_cuts(tree, grid.samples, structure.analysis, grid.voxel, set.material);
     record_cut_stress(report, stress);
+    if (opt.verify_fem) {
+      const FemVerification check = stage("verify fem", report, progress, [&] {
+        return verify_fem(level_set.sdf, grid.samples, tree,
+                          samples_on_cuts(tree, grid.samples, grid.voxel), structure.analysis,
+                          set.fem_settings, set.material);
+      });
+      warn(progress, check.warnings);
+      record_fem_check(report, check);
+    }
     render_stress_image(grid.samples, structure.analysis.per_sample, stress.on_seam, *opt.up,
                         grid.voxel, out.path("stress.png"));
   }

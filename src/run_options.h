@@ -60,6 +60,7 @@ struct RunOptions {
   bool fem = true;
   fem::Support support = fem::Support::lowest;
   size_t fem_max_voxels = 1000000;  ///< above this the FEM grid is coarsened 2× per axis
+  bool verify_fem = false;          ///< --verify-fem: check the voxel FEM against TetGen's
   double structure_weight = -1;     ///< α_structure; < 0 = 0.25 with FEM, else 0
 };
 

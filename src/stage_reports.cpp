@@ -170,12 +170,35 @@ void record_viewer(RunReport& report, const ViewerFiles& viewer) {
   report.viewer_bytes = viewer.bytes;
 }
 
+namespace {
+
+CutStressReport stress_report(const CutStress& cs) {
+  return {true, cs.tension_mean, cs.tension_p95, cs.shear_mean, cs.shear_p95, cs.safety_factor};
+}
+
+}  // namespace
+
 void record_cut_stress(RunReport& report, const CutStresses& stress) {
-  for (size_t k = 0; k < stress.per_cut.size(); ++k) {
-    const CutStress& cs = stress.per_cut[k];
-    report.cuts[k].stress = {true,          cs.tension_mean, cs.tension_p95,
-                             cs.shear_mean, cs.shear_p95,    cs.safety_factor};
-  }
+  for (size_t k = 0; k < stress.per_cut.size(); ++k)
+    report.cuts[k].stress = stress_report(stress.per_cut[k]);
+}
+
+void record_fem_check(RunReport& report, const FemVerification& v) {
+  FemCheckReport& r = report.structure.check;
+  r.ran = v.ran;
+  r.error = v.error;
+  r.surface_voxel_mm = v.surface_voxel;
+  r.surface_triangles = v.surface_triangles;
+  r.tets = v.stats.tets;
+  r.nodes = v.stats.nodes;
+  r.dofs = v.stats.dofs;
+  r.fixed_nodes = v.stats.fixed_nodes;
+  r.unsupported_pieces = v.stats.unsupported_pieces;
+  r.max_displacement_mm = v.stats.max_displacement;
+  r.solve_seconds = v.stats.seconds;
+  r.seconds = v.seconds;
+  for (const CutCheck& c : v.cuts)
+    r.cuts.push_back({c.points, stress_report(c.voxel), stress_report(c.tet)});
 }
 
 std::vector<std::string> record_connectors(RunReport& report, const ConnectorPlan& plan,

@@ -19,6 +19,7 @@
 #include "src/search/search_stage.h"
 #include "src/search/symmetry.h"
 #include "src/structure/structure_stage.h"
+#include "src/structure/verify_fem_stage.h"
 
 namespace chopper {
 
@@ -35,6 +36,7 @@ void record_structure(RunReport& report, const RunOptions& options,
 void record_root(RunReport& report, const BspTree& root, const PrinterBox& printer, bool rotate);
 void record_search(RunReport& report, const SearchOutcome& outcome, const SearchContext& ctx);
 void record_cut_stress(RunReport& report, const CutStresses& stress);
+void record_fem_check(RunReport& report, const FemVerification& check);
 void record_viewer(RunReport& report, const ViewerFiles& viewer);
 /// The connectors and interfaces of every cut; a warning per interface left without one.
 /// @param number  part id → part number

@@ -24,6 +24,7 @@ add_executable(chopper_tests
   src/test_viewer.cpp
   fem/test_hex_element.cpp
   fem/test_voxel_fem.cpp
+  fem/test_tet_fem.cpp
   e2e/test_cli.cpp
   e2e/test_kit.cpp
 )

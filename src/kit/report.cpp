@@ -32,6 +32,47 @@ nlohmann::json input_json(const RunReport& r) {
           {"repaired_face_records", r.repaired_faces}};
 }
 
+nlohmann::json stress_json(const CutStressReport& s) {
+  if (!s.present) return nullptr;
+  return {{"tension_mean_mpa", s.tension_mean},
+          {"tension_p95_mpa", s.tension_p95},
+          {"shear_mean_mpa", s.shear_mean},
+          {"shear_p95_mpa", s.shear_p95},
+          {"safety_factor", s.safety_factor}};
+}
+
+/// tet / voxel, or null where the voxel value is 0.
+nlohmann::json ratio(double tet, double voxel) {
+  return voxel > 0 ? nlohmann::json(tet / voxel) : nlohmann::json(nullptr);
+}
+
+nlohmann::json fem_check_json(const FemCheckReport& c) {
+  if (!c.ran) return nullptr;
+  nlohmann::json cuts = nlohmann::json::array();
+  for (size_t k = 0; k < c.cuts.size(); ++k) {
+    const auto& x = c.cuts[k];
+    cuts.push_back({{"cut", k},
+                    {"points", x.points},
+                    {"voxel", stress_json(x.voxel)},
+                    {"tetrahedral", stress_json(x.tet)},
+                    {"tension_p95_ratio", ratio(x.tet.tension_p95, x.voxel.tension_p95)},
+                    {"shear_p95_ratio", ratio(x.tet.shear_p95, x.voxel.shear_p95)}});
+  }
+  return {{"error", c.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.error)},
+          {"surface_voxel_mm", c.surface_voxel_mm},
+          {"surface_triangles", c.surface_triangles},
+          {"tetrahedra", c.tets},
+          {"element", "10-node quadratic tetrahedron"},
+          {"nodes", c.nodes},
+          {"dofs", c.dofs},
+          {"fixed_nodes", c.fixed_nodes},
+          {"unsupported_pieces", c.unsupported_pieces},
+          {"max_displacement_mm", c.max_displacement_mm},
+          {"solve_seconds", c.solve_seconds},
+          {"seconds", c.seconds},
+          {"cuts", cuts}};
+}
+
 }  // namespace
 
 std::string input_report_json(const RunReport& report) {
@@ -174,26 +215,20 @@ std::string report_json(const RunReport& r) {
            {"area_mm2", g.area_mm2},
            {"connectors", g.connectors},
            {"problem", g.problem.empty() ? nlohmann::json(nullptr) : nlohmann::json(g.problem)}});
-    cuts.push_back(
-        {{"parent", c.parent},
-         {"negative_child", c.negative_child},
-         {"positive_child", c.positive_child},
-         {"normal", vec(c.normal)},
-         {"offset_mm", c.offset},
-         {"area_mm2", c.area_mm2},
-         {"components", c.components},
-         {"seam", c.seam},
-         {"connector", c.connector},
-         {"structure", c.structure},
-         {"stress", c.stress.present ? nlohmann::json{{"tension_mean_mpa", c.stress.tension_mean},
-                                                      {"tension_p95_mpa", c.stress.tension_p95},
-                                                      {"shear_mean_mpa", c.stress.shear_mean},
-                                                      {"shear_p95_mpa", c.stress.shear_p95},
-                                                      {"safety_factor", c.stress.safety_factor}}
-                                     : nlohmann::json(nullptr)},
-         {"fixed", c.fixed},
-         {"interfaces", comps},
-         {"connectors", conns}});
+    cuts.push_back({{"parent", c.parent},
+                    {"negative_child", c.negative_child},
+                    {"positive_child", c.positive_child},
+                    {"normal", vec(c.normal)},
+                    {"offset_mm", c.offset},
+                    {"area_mm2", c.area_mm2},
+                    {"components", c.components},
+                    {"seam", c.seam},
+                    {"connector", c.connector},
+                    {"structure", c.structure},
+                    {"stress", stress_json(c.stress)},
+                    {"fixed", c.fixed},
+                    {"interfaces", comps},
+                    {"connectors", conns}});
   }
   nlohmann::json pins = nlohmann::json::array();
   for (const auto& p : r.pins)
@@ -221,7 +256,8 @@ std::string report_json(const RunReport& r) {
                                            {"unsupported_pieces", st.unsupported_pieces},
                                            {"max_displacement_mm", st.max_displacement_mm},
                                            {"load_p95", st.load_p95},
-                                           {"image", "stress.png"}}
+                                           {"image", "stress.png"},
+                                           {"verify_fem", fem_check_json(st.check)}}
                           : nlohmann::json(nullptr);
   j["connectors"] = {{"type", r.connector_type},
                      {"material", r.material},

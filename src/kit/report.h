@@ -86,8 +86,23 @@ struct PlateReport {
   std::vector<PlateItemReport> items;
 };
 
+/// --verify-fem: the voxel FEM against TetGen's quadratic tetrahedra, cut by cut.
+struct FemCheckReport {
+  bool ran = false;
+  std::string error;
+  double surface_voxel_mm = 0, seconds = 0, solve_seconds = 0, max_displacement_mm = 0;
+  size_t surface_triangles = 0, tets = 0, nodes = 0, dofs = 0, fixed_nodes = 0;
+  int unsupported_pieces = 0;
+  struct Cut {
+    size_t points = 0;
+    CutStressReport voxel, tet;
+  };
+  std::vector<Cut> cuts;  ///< one per cut
+};
+
 struct StructureReport {
   bool ran = false;
+  FemCheckReport check;
   vdbops::Vec3 up;
   std::string support;
   double voxel_mm = 0, load_p95 = 0, seconds = 0, residual = 0, max_displacement_mm = 0;

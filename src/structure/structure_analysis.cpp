@@ -64,17 +64,26 @@ StructureAnalysis analyse_structure(const vdbops::SolidSamples& samples, double 
 CutStress cut_stress(const std::vector<fem::Stress>& per_sample,
                      const std::vector<uint32_t>& on_cut, const vdbops::Vec3& n,
                      const MaterialPreset& material) {
+  if (per_sample.empty()) return {};
+  std::vector<fem::Stress> at;
+  at.reserve(on_cut.size());
+  for (uint32_t i : on_cut) at.push_back(per_sample[i]);
+  return cut_stress(at, n, material);
+}
+
+CutStress cut_stress(const std::vector<fem::Stress>& at_points, const vdbops::Vec3& n,
+                     const MaterialPreset& material) {
   CutStress c;
-  if (on_cut.empty() || per_sample.empty()) return c;
+  if (at_points.empty()) return c;
   std::vector<double> t, s;
-  for (uint32_t i : on_cut) {
-    const fem::PlaneLoad l = fem::plane_load(per_sample[i], Eigen::Vector3d(n.x, n.y, n.z));
+  for (const fem::Stress& st : at_points) {
+    const fem::PlaneLoad l = fem::plane_load(st, Eigen::Vector3d(n.x, n.y, n.z));
     t.push_back(l.tension);
     s.push_back(l.shear);
     c.tension_mean += l.tension;
     c.shear_mean += l.shear;
   }
-  c.samples = on_cut.size();
+  c.samples = at_points.size();
   c.tension_mean /= double(c.samples);
   c.shear_mean /= double(c.samples);
   c.tension_p95 = percentile(t, 0.95);

@@ -37,5 +37,8 @@ struct CutStress {
 CutStress cut_stress(const std::vector<fem::Stress>& per_sample,
                      const std::vector<uint32_t>& on_cut, const vdbops::Vec3& normal,
                      const MaterialPreset& material);
+/// The same statistics over stresses @p at_points of the plane.
+CutStress cut_stress(const std::vector<fem::Stress>& at_points, const vdbops::Vec3& normal,
+                     const MaterialPreset& material);
 
 }  // namespace chopper

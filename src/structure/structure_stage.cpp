@@ -28,21 +28,31 @@ void attach_stress(SearchContext& ctx, const StructureAnalysis& a, const Materia
   ctx.alpha_shear = 1.0 / (material.shear_mpa * a.load_p95);
 }
 
+std::vector<std::vector<uint32_t>> samples_on_cuts(const BspTree& tree,
+                                                   const vdbops::SolidSamples& samples,
+                                                   double voxel) {
+  std::vector<std::vector<uint32_t>> out(tree.cuts.size());
+  for (size_t k = 0; k < tree.cuts.size(); ++k) {
+    const Cut& c = tree.cuts[k];
+    for (const auto& leaf : tree.leaves) {
+      if (tree.cut_above(leaf->id, c.plane) != int(k)) continue;
+      for (uint32_t i : leaf->interior)
+        if (std::abs(c.plane.signed_distance(samples.interior[i].d())) < voxel) out[k].push_back(i);
+    }
+  }
+  return out;
+}
+
 CutStresses stress_on_cuts(const BspTree& tree, const vdbops::SolidSamples& samples,
                            const StructureAnalysis& analysis, double voxel,
                            const MaterialPreset& material) {
   CutStresses out;
   out.on_seam.assign(samples.interior.size(), 0);
+  const auto on_cuts = samples_on_cuts(tree, samples, voxel);
   for (size_t k = 0; k < tree.cuts.size(); ++k) {
-    const Cut& c = tree.cuts[k];
-    std::vector<uint32_t> on_cut;
-    for (const auto& leaf : tree.leaves) {
-      if (tree.cut_above(leaf->id, c.plane) != int(k)) continue;
-      for (uint32_t i : leaf->interior)
-        if (std::abs(c.plane.signed_distance(samples.interior[i].d())) < voxel) on_cut.push_back(i);
-    }
-    for (uint32_t i : on_cut) out.on_seam[i] = 1;
-    out.per_cut.push_back(cut_stress(analysis.per_sample, on_cut, c.plane.normal, material));
+    for (uint32_t i : on_cuts[k]) out.on_seam[i] = 1;
+    out.per_cut.push_back(
+        cut_stress(analysis.per_sample, on_cuts[k], tree.cuts[k].plane.normal, material));
   }
   return out;
 }

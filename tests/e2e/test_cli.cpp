@@ -401,6 +401,53 @@ TEST_CASE("cli: with --up the FEM moves the cut off a thin, bent leg", "[e2e]") 
   }
 }
 
+TEST_CASE("cli: --verify-fem checks the voxel FEM with TetGen on a tower with an arm", "[e2e]") {
+  // A 40 mm square tower 300 mm tall standing on its base, with a 300 mm arm at its top. Cut
+  // across the arm 60 mm from the tower and across the tower at 100 mm, the tension at the 95th
+  // percentile of each section follows from beam theory: the arm carries its own weight as a
+  // cantilever, the tower the arm's moment less the compression of everything above.
+  test::TempDir dir;
+  vdbops::TriangleMesh m = test::box_mesh({0, 0, 0}, {40, 40, 300});
+  vdbops::append(m, test::box_mesh({40, 0, 260}, {340, 40, 300}));
+  chopper::write_stl(dir / "gamma.stl", m);
+  const std::string out = dir / "o";
+  const auto r = test::run_chopper((dir / "gamma.stl") +
+                                   " --printer 200x200x200 -q --up 0,0,1 --verify-fem"
+                                   " --cut 1,0,0,100 --cut 0,0,1,100 -o " +
+                                   out);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto report = read_json(out + "/report.json");
+  const auto& check = report["structure"]["verify_fem"];
+  REQUIRE(check["error"].is_null());
+  CHECK(check["tetrahedra"].get<int>() > 1000);
+  CHECK(check["unsupported_pieces"] == 0);
+  const double rho_g = 1.24e-6 * 9.81, d = 40, area = d * d, inertia = d * d * d * d / 12;
+  const double arm_weight = rho_g * area * 300;
+  const double arm = 0.9 * 3 * rho_g * 240 * 240 / d;  // 0.9 σmax: a linear profile's p95
+  const double tower =
+      0.9 * arm_weight * 170 * (d / 2) / inertia - (arm_weight + rho_g * area * 200) / area;
+  int checked = 0;
+  const auto& cuts = report["tree"]["cuts"];
+  for (size_t k = 0; k < cuts.size(); ++k) {
+    const bool across_arm = cuts[k]["normal"][0] == 1.0 && cuts[k]["offset_mm"] == 100.0;
+    const bool across_tower = cuts[k]["normal"][2] == 1.0 && cuts[k]["offset_mm"] == 100.0;
+    if (!across_arm && !across_tower) continue;
+    const auto& c = check["cuts"][k];
+    CHECK(c["points"].get<int>() > 100);
+    const double tet = c["tetrahedral"]["tension_p95_mpa"];
+    INFO("cut " << k << " tetrahedral " << tet << " voxel " << c["voxel"]["tension_p95_mpa"]);
+    CHECK(tet == Approx(across_arm ? arm : tower).epsilon(0.10));
+    ++checked;
+  }
+  CHECK(checked == 2);
+  // It checks the FEM, which runs only with --up.
+  const auto refused = test::run_chopper((dir / "gamma.stl") +
+                                         " --printer 200x200x200 -q --verify-fem -o " + out + "2");
+  CHECK(refused.exit_code == 2);
+  CHECK_THAT(refused.output, Catch::Contains("--up"));
+}
+
 TEST_CASE("cli: the same run with 1 and 2 threads gives the same report and files", "[e2e]") {
   test::TempDir dir;
   vdbops::TriangleMesh m = test::box_mesh({0, 0, 0}, {150, 40, 40});

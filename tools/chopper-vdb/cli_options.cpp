@@ -166,6 +166,9 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
        "FEM supports: lowest (lowest 5% of surface nodes, >= 20) or plane (all nodes at the lowest level)")
     ("fem-max-voxels", po::value(&opt.fem_max_voxels)->default_value(1000000),
        "FEM voxel budget; beyond it the FEM grid is coarsened 2x per axis")
+    ("verify-fem", po::bool_switch(&opt.verify_fem),
+       "check the voxel FEM: solve the same problem on TetGen's quadratic tetrahedra of the "
+       "model and report both stresses on every cut (with --up)")
     ("time-limit", po::value(&opt.time_limit_s)->default_value(0.0),
        "seconds: stop the search there and write its best finished partition, or exit 3 if it "
        "has none (0 = no limit)")
@@ -221,6 +224,8 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
       opt.support = fem::Support::plane;
     else
       throw chopper::InputError("--support '" + support + "': expected lowest or plane");
+    if (opt.verify_fem && (!opt.up || !opt.fem))
+      throw chopper::InputError("--verify-fem checks the FEM, which runs with --up (and without --no-fem)");
     if (opt.fem_max_voxels < 1000)
       throw chopper::InputError("--fem-max-voxels must be at least 1000");
     chopper::material_preset(opt.material);  // validates the name before any work
