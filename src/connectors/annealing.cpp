@@ -58,8 +58,11 @@ double overlap(const AnnealSite& x, const AnnealSite& y, double rc) {
   return d < 2 * rc ? 2 * M_PI * (rc - 0.5 * d) * (rc - 0.5 * d) : 0.0;
 }
 
+/// C_i / (ε + covered) with the coverage counted up to the component's area: beyond full
+/// coverage another connector gains nothing (in eq. 10 as printed it always gains, so large
+/// sections filled up with a dozen pegs).
 double component_term(double area, double covered, double eps) {
-  double e = area / (eps + std::max(0.0, covered));
+  double e = area / (eps + std::clamp(covered, 0.0, area));
   if (covered < 0) e += -covered / area;
   return e;
 }
@@ -71,6 +74,7 @@ class State {
       : p_(p),
         eps_(params.epsilon),
         wi_(params.w_interference),
+        cost_(params.connector_cost),
         present_(p.sites.size(), 0),
         where_(p.sites.size(), -1),
         covered_(p.component_area.size(), 0.0),
@@ -82,7 +86,7 @@ class State {
     }
     set_up_cells();
   }
-  double energy() const { return wi_ * interfering_ + sum_terms_; }
+  double energy() const { return wi_ * interfering_ + sum_terms_ + cost_ * double(all_.size()); }
   bool present(int k) const { return present_[k]; }
   size_t count() const { return all_.size(); }
   int chosen_at(size_t i) const { return all_[i]; }
@@ -163,7 +167,7 @@ class State {
   }
 
   const AnnealProblem& p_;
-  double eps_, wi_;
+  double eps_, wi_, cost_;
   std::vector<char> present_;
   std::vector<int> where_, all_;
   std::vector<double> covered_, term_;

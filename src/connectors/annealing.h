@@ -1,7 +1,9 @@
 /// @file annealing.h
 /// @brief Connector placement by simulated annealing (Section 3.3, eq. 10): choose a subset of
 /// candidate sites that covers every cross-section component, with connectors spread about r_C
-/// apart and no two interfering. Pure: sites in, chosen indices out; seeded and deterministic.
+/// apart and no two interfering; coverage counts up to a component's area and each connector
+/// costs AnnealParams::connector_cost, so none is kept that covers nothing new. Pure: sites in,
+/// chosen indices out; seeded and deterministic.
 #pragma once
 
 #include <cstdint>
@@ -30,6 +32,9 @@ struct AnnealParams {
   uint64_t seed = 1;
   double w_interference = 1e10;  ///< w_I
   double epsilon = 1e-5;         ///< ε
+  /// Added per chosen connector: with coverage counted up to each component's area, no
+  /// connector is kept that does not add coverage (fewer pockets to print and clean).
+  double connector_cost = 0.01;
 };
 
 struct AnnealResult {

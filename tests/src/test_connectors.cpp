@@ -72,16 +72,21 @@ TEST_CASE("connectors: eq. 10 by hand", "[connectors]") {
   p.coverage_radius = {coverage_radius(5, 10000)};
   CHECK(p.coverage_radius[0] == Approx(50));  // min(20 × 5, 0.5 √10000)
   p.sites = {site(0, 0, 0), site(60, 0, 0), site(3, 0, 0)};
-  const AnnealParams a;
-  const double one = 10000 / (M_PI * 2500);
+  AnnealParams a;
+  const double one = 10000 / (M_PI * 2500) + a.connector_cost;
   CHECK(placement_energy(p, {0}, a) == Approx(one));
-  // Two at 60 mm: each covers π 50², they share 2π (50 − 30)².
+  // Two at 60 mm: each covers π 50², they share 2π (50 − 30)²: 13,195 mm², more than the
+  // section, which counts as covered once.
   const double covered = 2 * M_PI * 2500 - 2 * M_PI * 400;
-  CHECK(placement_energy(p, {0, 1}, a) == Approx(10000 / covered));
+  REQUIRE(covered > 10000);
+  CHECK(placement_energy(p, {0, 1}, a) == Approx(1 + 2 * a.connector_cost));
+  a.connector_cost = 0;
+  p.component_area = {20000};  // a section larger than both disks: both count in full
+  CHECK(placement_energy(p, {0, 1}, a) == Approx(20000 / covered));
   // Sites 3 mm apart with 4 mm footprints interfere: w_I dominates.
   CHECK(placement_energy(p, {0, 2}, a) > 1e9);
   // No connector: C / ε.
-  CHECK(placement_energy(p, {}, a) == Approx(10000 / 1e-5));
+  CHECK(placement_energy(p, {}, a) == Approx(20000 / 1e-5));
 }
 
 TEST_CASE("connectors: annealing covers every component without interference", "[connectors]") {
@@ -99,7 +104,8 @@ TEST_CASE("connectors: annealing covers every component without interference", "
   CHECK(r.interfering_pairs == 0);
   int in0 = 0, in1 = 0;
   for (int k : r.chosen) (p.sites[k].component == 0 ? in0 : in1)++;
-  CHECK(in0 >= 2);  // a large section gets several, spread out
+  CHECK(in0 >= 2);  // a large section gets several, spread out,
+  CHECK(in0 <= 3);  // but none past full coverage (two disks of r_C = 50 mm cover 10,000 mm²)
   CHECK(in1 == 1);  // the two small sites interfere: exactly one
   CHECK(r.energy == Approx(placement_energy(p, r.chosen, a)));
   // Seeded: the same answer again; another seed still valid.

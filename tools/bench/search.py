@@ -66,6 +66,11 @@ def row(name, tris, rep, wall, rss, err):
     vol = (rep["search"]["parts_volume_mm3"] - c["pegs_volume_mm3"] + c["pockets_volume_mm3"]) \
         / model
     missing = f", {c['interfaces_without_connector']} bare" if c["interfaces_without_connector"] else ""
+    # Connectors per interface that has any: the median (fewer, larger where they fit).
+    per = sorted(i["connectors"] for cut in rep["tree"]["cuts"] for i in cut["interfaces"]
+                 if i["connectors"] > 0)
+    if per:
+        missing += f", median {per[len(per) // 2]}"
     won = f" {s['chosen']} (beam {s['beam_parts']}, grid {s['grid_parts']})"
     return (f"| {name} | {tris} | {len(rep['parts'])}{'' if fits else ' (NOT ALL FIT)'}{won} | "
             f"{s['theta0']:.0f} | {s['occupied_grid_cells']} | {s['objective']['total']:.3f} | "
@@ -78,7 +83,7 @@ def main():
     ap.add_argument("--exe", default=os.path.join(ROOT, "build", "chopper-vdb"))
     ap.add_argument("--quick", action="store_true", help="fewer models, no beam study")
     a = ap.parse_args()
-    print("| model | triangles | parts: chosen (beam, grid) | Θ0 | occupied grid cells | objective | connectors | "
+    print("| model | triangles | parts: chosen (beam, grid) | Θ0 | occupied grid cells | objective | connectors (bare, median per interface) | "
           "s: level set / search grid / search / connectors / parts | total s | peak RSS MB | "
           "(Σ parts − pegs + pockets) / model volume |")
     print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: |")
