@@ -36,6 +36,7 @@ add_library(chopper_core STATIC
   search/cut_evaluation.cpp
   search/fragility_rays.cpp
   search/beam_search.cpp
+  search/independent_search.cpp
   search/grid_partition.cpp
   search/symmetry.cpp
   search/search_grid_stage.cpp

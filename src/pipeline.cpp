@@ -131,9 +131,9 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   normalise_by_root(ctx, root, model.box.diagonal());
   record_root(report, root, opt.printer, opt.rotate);
   const SearchOutcome search = stage("search", report, progress, [&] {
-    return run_search(
-        ctx, root,
-        {opt.input, opt.cuts, set.mm_per_unit, report.model_volume_mm3, opt.time_limit_s, cut});
+    return run_search(ctx, root,
+                      {opt.input, opt.cuts, set.mm_per_unit, report.model_volume_mm3,
+                       opt.time_limit_s, cut, opt.search_mode});
   });
   warn(progress, search.warnings);
   record_search(report, search, ctx);

@@ -14,6 +14,7 @@
 #include "src/input/printer.h"
 #include "src/search/beam_search.h"
 #include "src/search/objectives.h"
+#include "src/search/search_stage.h"
 
 namespace chopper {
 
@@ -35,8 +36,9 @@ struct RunOptions {
   double time_limit_s = 0;  ///< 0 = none; see stop_request.h and the README
   // search (Section 3 of the paper)
   int beam_width = 4;
-  double plane_spacing = 5.0;  ///< mm
-  double diversity = 0.1;      ///< × printer diagonal
+  IndependentMode search_mode = IndependentMode::automatic;  ///< --search-mode
+  double plane_spacing = 5.0;                                ///< mm
+  double diversity = 0.1;                                    ///< × printer diagonal
   double search_voxels = 160;  ///< search-grid voxels along the model's longest side
   Weights weights;
   // connectors (Section 3.3); radius 0 = from the printer, clearance < 0 = from the material

@@ -127,9 +127,22 @@ void record_search(RunReport& report, const SearchOutcome& outcome, const Search
   report.structure.weight = ctx.params.weights.structure;
   report.search_timed_out = found.timed_out;
   report.search_steps = found.stats.steps;
-  report.chosen = found.best.grid ? "grid" : "beam";
+  const IndependentSummary& ind = outcome.independent;
+  report.chosen = ind.chosen ? "independent" : found.best.grid ? "grid" : "beam";
   report.beam_parts = found.beam_parts;
   report.grid_parts = found.grid_parts;
+  report.independent_ran = ind.ran;
+  report.independent_parts = ind.parts;
+  report.independent_subproblems = ind.subproblems;
+  report.independent_splits = ind.splits;
+  report.independent_objective = ind.score;
+  report.independent_split_s = ind.split_seconds;
+  report.independent_sub_s = ind.sub_seconds;
+  for (const BspTree& t : found.beam)
+    if (t.grid && t.at_goal()) {  // the beam is sorted: the first is the best
+      report.grid_objective = tree_terms(t, ctx);
+      break;
+    }
   report.candidates = found.stats.candidates;
   report.parts_enumerated = found.stats.parts_enumerated;
   report.connector_evaluations = found.stats.connector_evaluations;

@@ -284,6 +284,16 @@ std::string report_json(const RunReport& r) {
       {"chosen", r.chosen},
       {"beam_parts", r.beam_parts},
       {"grid_parts", r.grid_parts},
+      {"grid_objective", r.grid_objective ? terms(*r.grid_objective) : nlohmann::json(nullptr)},
+      {"independent", r.independent_ran
+                          ? nlohmann::json{{"parts", r.independent_parts},
+                                           {"subproblems", r.independent_subproblems},
+                                           {"first_stage_trees", r.independent_splits},
+                                           {"objective", r.independent_objective},
+                                           {"seconds",
+                                            {{"first_stage", r.independent_split_s},
+                                             {"subproblems", r.independent_sub_s}}}}
+                          : nlohmann::json(nullptr)},
       {"timed_out", r.search_timed_out},
       {"candidates", r.candidates},
       {"parts_enumerated", r.parts_enumerated},

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -169,9 +170,15 @@ struct RunReport {
   int beam_width = 0;
   std::string theta_frame = "part";  ///< Θ in each part's frames, or the model's (SearchParams)
   int search_steps = 0;
-  std::string chosen = "beam";         ///< the tree chosen: the beam's or a grid partition
+  std::string chosen = "beam";  ///< the tree chosen: the beam's, a grid partition, "independent"
   int beam_parts = 0, grid_parts = 0;  ///< parts of the best of each at goal (0: none)
-  bool search_timed_out = false;       ///< --time-limit stopped the search (the result is its best)
+  /// The independent search (large models): ran, its parts (0: none at goal), sub-problems,
+  /// first-stage trees, objective, seconds of its two stages.
+  bool independent_ran = false;
+  int independent_parts = 0, independent_subproblems = 0, independent_splits = 0;
+  double independent_objective = 0, independent_split_s = 0, independent_sub_s = 0;
+  std::optional<TreeTerms> grid_objective;  ///< the best grid partition's terms, for comparison
+  bool search_timed_out = false;  ///< --time-limit stopped the search (the result is its best)
   size_t candidates = 0, connector_evaluations = 0;
   int parts_enumerated = 0;  ///< parts whose candidate cuts were enumerated
   int trees_bounded = 0;     ///< beam trees not grown: they could not beat the best grid partition

@@ -14,20 +14,11 @@
 
 namespace chopper {
 
-BspTree root_tree(const SearchContext& ctx) {
-  std::vector<uint32_t> interior(ctx.samples.interior.size()),
-      surface(ctx.samples.surface.points.size());
-  std::iota(interior.begin(), interior.end(), 0u);
-  std::iota(surface.begin(), surface.end(), 0u);
+BspTree single_part_tree(const SearchContext& ctx, std::shared_ptr<const Part> part, int next_id) {
   BspTree t;
-  std::shared_ptr<Part> whole = make_part(ctx, 0, {}, std::move(interior), std::move(surface), {});
-  if (ctx.params.whole_fits) {
-    whole->fits = true;
-    whole->theta = 1;
-  }
-  t.leaves.push_back(std::move(whole));
-  t.next_id = 1;
-  std::vector<PartSummary> parts{{t.leaves[0]->theta, t.leaves[0]->volume, 0}};
+  std::vector<PartSummary> parts{{part->theta, part->volume, part->last_seam}};
+  t.leaves.push_back(std::move(part));
+  t.next_id = next_id;
   t.terms.part = objective_part(parts, ctx.theta0);
   t.terms.util = objective_util(
       parts, ctx.params.printer.size.x * ctx.params.printer.size.y * ctx.params.printer.size.z);
@@ -35,12 +26,37 @@ BspTree root_tree(const SearchContext& ctx) {
   return t;
 }
 
+BspTree root_tree(const SearchContext& ctx) {
+  std::vector<uint32_t> interior(ctx.samples.interior.size()),
+      surface(ctx.samples.surface.points.size());
+  std::iota(interior.begin(), interior.end(), 0u);
+  std::iota(surface.begin(), surface.end(), 0u);
+  std::shared_ptr<Part> whole = make_part(ctx, 0, {}, std::move(interior), std::move(surface), {});
+  if (ctx.params.whole_fits) {
+    whole->fits = true;
+    whole->theta = 1;
+  }
+  return single_part_tree(ctx, std::move(whole), 1);
+}
+
+bool better_tree(const BspTree& a, const BspTree& b) {
+  if (a.at_goal() != b.at_goal()) return a.at_goal();
+  if (a.score != b.score) return a.score < b.score;
+  return a.cuts.size() < b.cuts.size();
+}
+
 namespace {
 
-const std::shared_ptr<const Part>& largest_part(const BspTree& t) {
+bool by_score(const BspTree& a, const BspTree& b) {
+  if (a.score != b.score) return a.score < b.score;
+  return a.cuts.size() < b.cuts.size();
+}
+
+/// The part a step cuts: the largest not done (not fitting, and above @p split_theta).
+const std::shared_ptr<const Part>& largest_part(const BspTree& t, double split_theta) {
   const std::shared_ptr<const Part>* best = nullptr;
   for (const auto& p : t.leaves) {
-    if (p->fits) continue;
+    if (p->fits || p->theta <= split_theta) continue;
     if (!best || p->theta > (*best)->theta ||
         (p->theta == (*best)->theta && p->volume > (*best)->volume))
       best = &p;
@@ -94,11 +110,6 @@ class PhaseTimer {
   std::chrono::steady_clock::time_point t0_;
 };
 
-bool by_score(const BspTree& a, const BspTree& b) {
-  if (a.score != b.score) return a.score < b.score;
-  return a.cuts.size() < b.cuts.size();
-}
-
 /// A lower bound on the score of every tree at goal that @p t can grow into, for weights that
 /// are all non-negative (−∞ otherwise: nothing is bounded). It never falls as a tree grows. Cutting
 /// never removes a cut's terms and each leaf at goal has Θ = 1: f_part ≥ (leaves + 1) / Θ0 for a
@@ -140,11 +151,13 @@ BspTree with_cut_of_node(const SearchContext& ctx, BspTree tree, const vdbops::P
   return tree;
 }
 
-SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
+SearchResult beam_search(const SearchContext& ctx, const BspTree& start,
+                         const BeamOptions& options) {
   SearchResult result;
   std::vector<BspTree> current{start};
   const size_t max_parts = ctx.params.max_parts > 0 ? size_t(ctx.params.max_parts) : SIZE_MAX;
-  const size_t b = size_t(std::max(1, ctx.params.beam_width));
+  const size_t b =
+      size_t(std::max(1, options.beam_width > 0 ? options.beam_width : ctx.params.beam_width));
   const double theta0 = std::max(1.0, ctx.theta0);
   // The grid partitions first: a tree of the beam that cannot end better than the best of them
   // is not grown further (neither it nor any tree it grows into could be chosen), and its slot
@@ -153,7 +166,7 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
   std::vector<BspTree> grids;
   {
     PhaseTimer timer(result.stats.grid_seconds);
-    grids = grid_partitions(ctx, start);
+    if (options.grids) grids = grid_partitions(ctx, start);
   }
   grids.erase(std::remove_if(grids.begin(), grids.end(),
                              [&](const BspTree& g) { return g.leaves.size() > max_parts; }),
@@ -164,10 +177,15 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
   auto hopeless = [&](const BspTree& t) {
     return ctx.params.bound_by_grid && !t.at_goal() && final_score_bound(ctx, t) > grid_best;
   };
+  auto done = [&](const BspTree& t) {
+    for (const auto& p : t.leaves)
+      if (!p->fits && p->theta > options.split_theta) return false;
+    return true;
+  };
   CandidateCache cache;
   while (result.stats.steps < ctx.params.max_steps) {
     bool all_goal = true;
-    for (const auto& t : current) all_goal &= t.at_goal();
+    for (const auto& t : current) all_goal &= done(t);
     if (all_goal) break;
     if (ctx.params.stop_at_deadline && past_deadline()) {
       result.timed_out = true;
@@ -184,11 +202,11 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
     };
     std::vector<Extension> jobs;
     for (const BspTree& t : current) {
-      if (t.at_goal()) {
+      if (done(t)) {
         next.push_back(t);
         continue;
       }
-      const std::shared_ptr<const Part> largest = largest_part(t);
+      const std::shared_ptr<const Part> largest = largest_part(t, options.split_theta);
       const Part& part = *largest;
       std::vector<CutCandidate> cands;
       CandidateCache::Entry* entry;
@@ -232,7 +250,7 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start) {
     std::stable_sort(next.begin(), next.end(), by_score);
     current = std::move(next);
     cache.keep_only(current);
-    if (ctx.params.progress) {
+    if (ctx.params.progress && options.progress) {
       // Progress: the best tree's remaining Θ against the start.
       double remaining = 0;
       for (const auto& p : current.front().leaves) remaining += p->fits ? 0 : p->theta;

@@ -53,15 +53,31 @@ BspTree with_cut_of_node(const SearchContext& ctx, BspTree tree, const vdbops::P
 BspTree with_fixed_cuts(const SearchContext& ctx, BspTree tree,
                         const std::vector<vdbops::Plane>& planes);
 
+/// How a beam search runs: the independent search's first stage stops where its parts are
+/// small enough to be searched apart, without grid partitions and without its own progress.
+struct BeamOptions {
+  double split_theta = 0;  ///< > 0: a part of at most this Θ counts as done (is not cut further)
+  bool grids = true;       ///< the grid partitions compete (and bound the beam)
+  bool progress = true;    ///< report through SearchParams::progress
+  int beam_width = 0;      ///< 0: SearchParams::beam_width
+};
+
+/// A tree of the one part @p part (ids from @p next_id on), with its terms.
+BspTree single_part_tree(const SearchContext& ctx, std::shared_ptr<const Part> part, int next_id);
+
 /// Beam search from @p start (the root tree, or one with fixed cuts); the final beam competes
 /// with the grid partitions of @p start (grid_partition.h) for `best`. A tree that cannot end
 /// better than the best grid partition (final_score_bound) is not extended (its slot goes to the
 /// next extension), so the beam can end with no tree at goal when a grid partition wins. Trees with
 /// more than SearchParams::max_parts leaves are dropped; if none reaches the goal, `best` is not at
 /// goal.
-SearchResult beam_search(const SearchContext& ctx, const BspTree& start);
+SearchResult beam_search(const SearchContext& ctx, const BspTree& start,
+                         const BeamOptions& options = {});
 inline SearchResult beam_search(const SearchContext& ctx) {
   return beam_search(ctx, root_tree(ctx));
 }
+
+/// Trees first at goal, then by score (fewer cuts on a tie): the order every search ranks by.
+bool better_tree(const BspTree& a, const BspTree& b);
 
 }  // namespace chopper

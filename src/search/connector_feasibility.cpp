@@ -73,6 +73,8 @@ ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part&
   const double h = ctx.grid.voxel_size();
   const Frame f = frame_on_normal(plane.normal);
   const Vec3 u = f.axis[1], v = f.axis[2];
+  // No section: the plane runs between pieces the part holds apart, and joins nothing.
+  out.value = 0;
   if (extent.empty()) return out;
   const double u0 = extent.u0, u1 = extent.u1, v0 = extent.v0, v1 = extent.v1;
   const int nu = int((u1 - u0) / h) + 3, nv = int((v1 - v0) / h) + 3;
@@ -178,7 +180,7 @@ ConnectorFeasibility connector_feasibility(const SearchContext& ctx, const Part&
   }
   out.area = 0;
   double worst = 0;
-  bool all_feasible = out.components > 0, glued = false;
+  bool all_feasible = true, glued = false;
   for (int g = 0; g < out.components; ++g) {
     out.area += out.component_areas[g];
     if (comp_sites[g].empty()) {

@@ -16,7 +16,8 @@ namespace chopper {
 
 struct ConnectorFeasibility {
   /// max(max_G A_G/a_G − T_c, 0), at least SearchParams::glued_penalty when a G of at most
-  /// glue_area has no site; kInfeasible if a larger G has none
+  /// glue_area has no site; kInfeasible if a larger G has none; 0 for no section at all (the
+  /// plane separates pieces that do not touch there)
   double value = kInfeasible;
   double area = 0;  ///< mm² of the cross-section
   int components = 0;

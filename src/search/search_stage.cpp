@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "cut_evaluation.h"
+#include "independent_search.h"
 #include "src/errors.h"
 #include "src/stop_request.h"
 
@@ -51,7 +52,36 @@ SearchOutcome run_search(SearchContext& ctx, const BspTree& root, const SearchRe
   // From here the run finishes what it found: the search itself stops at the deadline.
   suspend_deadline();
   if (r.cut) ctx.fragility_rays = cast_fragility_rays(ctx);
+  double theta = 0;
+  for (const auto& p : start.leaves) theta = std::max(theta, p->fits ? 0.0 : p->theta);
+  const bool independent = r.independent == IndependentMode::always  ? theta > kSplitTheta
+                           : r.independent == IndependentMode::never ? false
+                                                                     : theta > kIndependentTheta;
+  const std::function<void(double)> progress = ctx.params.progress;
+  // With both searches the bar's first half is the whole-tree beam's, the rest the parts'.
+  if (independent && progress) ctx.params.progress = [&](double f) { progress(0.5 * f); };
   out.found = beam_search(ctx, start);
+  ctx.params.progress = progress;
+  if (independent) {
+    const IndependentSearch ind = independent_search(ctx, start, kSplitTheta, [&](double f) {
+      if (progress) progress(0.5 + 0.49 * f);
+    });
+    IndependentSummary& s = out.independent;
+    s.ran = true;
+    s.parts = ind.result.beam_parts;
+    s.subproblems = ind.subproblems;
+    s.splits = ind.splits;
+    s.score = ind.result.best.score;
+    s.split_seconds = ind.split_seconds;
+    s.sub_seconds = ind.sub_seconds;
+    s.chosen = !ind.result.beam.empty() && better_tree(ind.result.best, out.found.best);
+    SearchResult& found = out.found;
+    found.timed_out |= ind.result.timed_out;
+    // It joins the final trees: first when it wins, else right after the winner.
+    found.beam.insert(found.beam.begin() + (s.chosen ? 0 : std::min<size_t>(1, found.beam.size())),
+                      ind.result.best);
+    if (s.chosen) found.best = ind.result.best;
+  }
   const SearchResult& found = out.found;
   char text[200];
   if (found.timed_out) {

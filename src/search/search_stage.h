@@ -1,6 +1,7 @@
 /// @file search_stage.h
 /// @brief Stage "search": the user's fixed cuts applied to the root, then the beam search
-/// (with the grid partitions competing) under the part limit and the time limit.
+/// (with the grid partitions competing) and, on large models, the independent search, under the
+/// part limit and the time limit.
 #pragma once
 
 #include <string>
@@ -10,6 +11,10 @@
 
 namespace chopper {
 
+/// --search-mode: run the independent sub-searches above kIndependentTheta printer volumes
+/// (automatic), whenever the model takes more than kSplitTheta (always), or never (never).
+enum class IndependentMode { automatic, always, never };
+
 struct SearchRequest {
   std::string input;                 ///< for messages
   std::vector<FixedCut> fixed_cuts;  ///< --cut, INPUT's units
@@ -17,10 +22,25 @@ struct SearchRequest {
   double model_volume_mm3 = 0;  ///< bounds the parts from below (--max-parts)
   double time_limit_s = 0;      ///< for messages; the search stops at the deadline itself
   bool cut = true;              ///< the model will be cut: cast the fragility rays
+  IndependentMode independent = IndependentMode::automatic;
+};
+
+/// Models whose root takes more printer volumes than this are also searched part by part
+/// (independent_search.h) after a first stage that cuts them to at most kSplitTheta each.
+constexpr double kIndependentTheta = 32;
+constexpr double kSplitTheta = 8;
+
+struct IndependentSummary {
+  bool ran = false, chosen = false;
+  int parts = 0;  ///< of its best tree at goal (0: none)
+  int subproblems = 0, splits = 0;
+  double score = 0, split_seconds = 0, sub_seconds = 0;
 };
 
 struct SearchOutcome {
-  SearchResult found;
+  SearchResult
+      found;  ///< best: the chosen tree (the beam's, a grid partition or the independent's)
+  IndependentSummary independent;
   size_t fixed_cuts = 0;  ///< the first cuts of found.best
   std::vector<std::string> warnings;
 };

@@ -4,6 +4,8 @@
 
 #include <unistd.h>
 
+#include <cmath>
+
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -399,6 +401,43 @@ TEST_CASE("cli: with --up the FEM moves the cut off a thin, bent leg", "[e2e]") 
       CHECK(fs::file_size(out + "/stress.png") > 2000);
     }
   }
+}
+
+TEST_CASE("cli: the search part by part beats the grid on three diagonal bars", "[e2e]") {
+  // Three 420 mm bars along the xy diagonal, 250 mm apart, on a 150 mm printer: an axis grid
+  // crosses each bar in more cells than the three cuts across it that the search finds.
+  test::TempDir dir;
+  vdbops::TriangleMesh m;
+  const double c = std::cos(M_PI / 4), s = std::sin(M_PI / 4);
+  for (int i = 0; i < 3; ++i) {
+    vdbops::TriangleMesh bar = test::box_mesh({-210, -20, 0}, {210, 20, 40});
+    for (vdbops::Vec3& p : bar.vertices)
+      p = vdbops::Vec3(c * p.x - s * p.y - 250 * i * c, s * p.x + c * p.y + 250 * i * s, p.z);
+    vdbops::append(m, bar);
+  }
+  chopper::write_stl(dir / "bars.stl", m);
+  const std::string out = dir / "o";
+  const auto r = test::run_chopper((dir / "bars.stl") +
+                                   " --printer 150x150x150 -q --search-mode always -o " + out);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto report = read_json(out + "/report.json");
+  const auto& search = report["search"];
+  REQUIRE(search["independent"].is_object());
+  const int independent = search["independent"]["parts"], grid = search["grid_parts"];
+  CHECK(independent > 0);
+  CHECK(independent < grid);
+  CHECK(independent == 9);  // three a bar
+  CHECK(report["parts"].size() <= size_t(independent));
+  CHECK(search["grid_objective"]["parts"] == grid);
+  // Never: no independent search, and the report says so.
+  const auto never = test::run_chopper(
+      (dir / "bars.stl") + " --printer 150x150x150 -q --search-mode never -o " + out + "2");
+  REQUIRE(never.exit_code == 0);
+  CHECK(read_json(out + "2/report.json")["search"]["independent"].is_null());
+  CHECK(test::run_chopper((dir / "bars.stl") + " --printer 150x150x150 -q --search-mode wide -o " +
+                          out + "3")
+            .exit_code == 2);
 }
 
 TEST_CASE("cli: --verify-fem checks the voxel FEM with TetGen on a tower with an arm", "[e2e]") {

@@ -8,6 +8,7 @@
 #include "src/search/connector_feasibility.h"
 #include "src/search/cut_evaluation.h"
 #include "src/search/grid_partition.h"
+#include "src/search/independent_search.h"
 #include "src/search/obb.h"
 #include "src/search/symmetry.h"
 #include "test_common.h"
@@ -366,6 +367,39 @@ TEST_CASE("search: the candidate pass finds each section's extent exactly", "[se
   }
   CHECK(mismatched == 0);
   CHECK(empty == 0);  // every candidate splits the part, so its section meets the surface
+}
+
+TEST_CASE("search: k copies searched part by part take k times the parts of one", "[search]") {
+  // One L-shaped bar alone, then three copies side by side, further apart than a printer side
+  // (no part can hold pieces of two): the independent search splits them and searches each
+  // piece with its own beam.
+  auto bar = [](double y) {
+    vdbops::TriangleMesh m = test::box_mesh({0, y, 0}, {230, y + 40, 40});
+    vdbops::append(m, test::box_mesh({0, y, 40}, {40, y + 40, 150}));
+    return m;
+  };
+  Fixture one(bar(0), 2.5, "100x100x100");
+  const SearchResult single = beam_search(*one.ctx);
+  REQUIRE(single.best.at_goal());
+  vdbops::TriangleMesh three = bar(0);
+  vdbops::append(three, bar(150));
+  vdbops::append(three, bar(300));
+  Fixture f(three, 2.5, "100x100x100");
+  const IndependentSearch ind = independent_search(*f.ctx, root_tree(*f.ctx), 5);
+  REQUIRE(ind.result.best.at_goal());
+  CHECK(ind.subproblems >= 3);
+  CHECK(ind.result.best.leaves.size() == 3 * single.best.leaves.size());
+  // The combined tree is scored as a whole: the same cuts made from the root give the same
+  // score, bit for bit.
+  BspTree again = root_tree(*f.ctx);
+  for (const Cut& c : ind.result.best.cuts)
+    again = with_cut_of_node(*f.ctx, again, c.plane, c.parent);
+  REQUIRE(again.cuts.size() == ind.result.best.cuts.size());
+  CHECK(again.score == ind.result.best.score);
+  CHECK(again.terms.seam == ind.result.best.terms.seam);
+  CHECK(again.terms.connector == ind.result.best.terms.connector);
+  // Never worse than the whole-tree beam in parts here.
+  CHECK(ind.result.best.leaves.size() <= beam_search(*f.ctx).best.leaves.size());
 }
 
 TEST_CASE("search: deterministic and never worse than greedy", "[search]") {

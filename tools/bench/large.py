@@ -44,8 +44,13 @@ def run(exe, path, size_mm, printer, tmp):
     rep = json.load(open(os.path.join(out, "report.json")))
     row["parts"] = len(rep["parts"])
     row["cells"] = rep["search"]["occupied_grid_cells"]
-    row["won"] = "%s (%d/%d)" % (rep["search"]["chosen"], rep["search"]["beam_parts"],
-                                 rep["search"]["grid_parts"])
+    s = rep["search"]
+    ind = s.get("independent")
+    row["won"] = "%s (%d/%d/%s)" % (s["chosen"], s["beam_parts"], s["grid_parts"],
+                                    ind["parts"] if ind else "-")
+    grid = s.get("grid_objective")
+    row["seam"] = "%.3f / %s" % (s["objective"]["f_seam"],
+                                 "%.3f" % grid["f_seam"] if grid else "-")
     row["closed"] = all(p["closed_manifold"] for p in rep["parts"])
     row["stages"] = {s: rep["timings_s"].get(s, 0.0) for s in STAGES}
     row["voxel"] = rep["settings"]["voxel_size_mm"]
@@ -60,18 +65,20 @@ def run(exe, path, size_mm, printer, tmp):
 
 def table(title, rows):
     print(f"\n### {title}\n")
-    print("| model | triangles | mm | voxel (model) | parts | chosen (beam/grid) | cells | closed | " +
+    print("| model | triangles | mm | voxel (model) | parts | chosen (beam/grid/independent) | "
+          "f_seam (chosen / grid) | cells | closed | " +
           " | ".join(STAGES) + " | wall s | s/part | peak GB | page MB |")
-    print("| --- | ---: | ---: | ---: | ---: | --- | ---: | :---: | " + " | ".join("---:" for _ in STAGES) +
+    print("| --- | ---: | ---: | ---: | ---: | --- | --- | ---: | :---: | " +
+          " | ".join("---:" for _ in STAGES) +
           " | ---: | ---: | ---: | ---: |")
     for r in rows:
         if not r["ok"]:
             print(f"| {r['model']} | {r['triangles']} | {r['size']:.0f} | | | | | FAILED: {r['error']} |" +
-                  " |" * len(STAGES) + f" {r['wall']:.1f} | | {r['rss_gb']:.2f} | |")
+                  " |" * (len(STAGES) + 1) + f" {r['wall']:.1f} | | {r['rss_gb']:.2f} | |")
             continue
         st = " | ".join(f"{r['stages'][s]:.1f}" for s in STAGES)
         print(f"| {r['model']} | {r['triangles']} | {r['size']:.0f} | {r['voxel']:.2f} "
-              f"({r['model_voxel']:.2f}) | {r['parts']} | {r['won']} | {r['cells']} | "
+              f"({r['model_voxel']:.2f}) | {r['parts']} | {r['won']} | {r['seam']} | {r['cells']} | "
               f"{'yes' if r['closed'] else 'NO'} | {st} | {r['wall']:.1f} | "
               f"{r['wall'] / r['parts']:.2f} | {r['rss_gb']:.2f} | {r['page_mb']:.1f} |")
     sys.stdout.flush()

@@ -71,7 +71,9 @@ def row(name, tris, rep, wall, rss, err):
                  if i["connectors"] > 0)
     if per:
         missing += f", median {per[len(per) // 2]}"
-    won = f" {s['chosen']} (beam {s['beam_parts']}, grid {s['grid_parts']})"
+    ind = s.get("independent")
+    won = (f" {s['chosen']} (beam {s['beam_parts']}, grid {s['grid_parts']}" +
+           (f", independent {ind['parts']}" if ind else "") + ")")
     return (f"| {name} | {tris} | {len(rep['parts'])}{'' if fits else ' (NOT ALL FIT)'}{won} | "
             f"{s['theta0']:.0f} | {s['occupied_grid_cells']} | {s['objective']['total']:.3f} | "
             f"{c['count']}{missing} | {stages} | {wall:.1f} | {rss:.0f} | {vol:.4f} "
@@ -83,7 +85,7 @@ def main():
     ap.add_argument("--exe", default=os.path.join(ROOT, "build", "chopper-vdb"))
     ap.add_argument("--quick", action="store_true", help="fewer models, no beam study")
     a = ap.parse_args()
-    print("| model | triangles | parts: chosen (beam, grid) | Θ0 | occupied grid cells | objective | connectors (bare, median per interface) | "
+    print("| model | triangles | parts: chosen (beam, grid, independent) | Θ0 | occupied grid cells | objective | connectors (bare, median per interface) | "
           "s: level set / search grid / search / connectors / parts | total s | peak RSS MB | "
           "(Σ parts − pegs + pockets) / model volume |")
     print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: |")

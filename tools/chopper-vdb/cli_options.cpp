@@ -84,7 +84,7 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
   CliRequest request;
   chopper::RunOptions& opt = request.options;
   CommonOptions common;
-  std::string printer, max_memory, max_file, connector, up, support, labels;
+  std::string printer, max_memory, max_file, connector, up, support, labels, search_mode;
   std::vector<std::string> avoid, prefer, cuts;
   bool no_fem = false, print_config = false;
   bool no_rotate = false;
@@ -112,6 +112,9 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
     ("max-memory", po::value(&max_memory), "memory budget for the level set, e.g. 8G (default: half the RAM)")
     ("max-file-size", po::value(&max_file), "refuse input files larger than this (default 4G)")
     ("beam-width,b", po::value(&opt.beam_width)->default_value(4), "beam width of the search")
+    ("search-mode", po::value(&search_mode)->default_value("auto"),
+       "auto: also search part by part (independent sub-searches) above 32 printer volumes; "
+       "always: above 8; never")
     ("plane-spacing", po::value(&opt.plane_spacing)->default_value(5.0), "mm between candidate cut offsets")
     ("diversity", po::value(&opt.diversity)->default_value(0.1, "0.1"),
        "RMS plane distance (x printer diagonal) that makes two cuts different")
@@ -218,6 +221,15 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
     opt.connector.type = chopper::parse_connector_type(connector);
     if (!up.empty()) opt.up = parse_direction(up, "--up");
     opt.fem = !no_fem;
+    if (search_mode == "auto")
+      opt.search_mode = chopper::IndependentMode::automatic;
+    else if (search_mode == "always")
+      opt.search_mode = chopper::IndependentMode::always;
+    else if (search_mode == "never")
+      opt.search_mode = chopper::IndependentMode::never;
+    else
+      throw chopper::InputError("--search-mode '" + search_mode +
+                                "': expected auto, always or never");
     if (support == "lowest")
       opt.support = fem::Support::lowest;
     else if (support == "plane")
@@ -225,7 +237,8 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
     else
       throw chopper::InputError("--support '" + support + "': expected lowest or plane");
     if (opt.verify_fem && (!opt.up || !opt.fem))
-      throw chopper::InputError("--verify-fem checks the FEM, which runs with --up (and without --no-fem)");
+      throw chopper::InputError(
+          "--verify-fem checks the FEM, which runs with --up (and without --no-fem)");
     if (opt.fem_max_voxels < 1000)
       throw chopper::InputError("--fem-max-voxels must be at least 1000");
     chopper::material_preset(opt.material);  // validates the name before any work

@@ -1,0 +1,28 @@
+/// @file independent_search.h
+/// @brief The search at scale: the objective is (nearly) separable — f_part, f_seam, f_util,
+/// f_connector, f_fragility and f_structure are sums or maxima over parts and cuts — so once a
+/// beam has cut a large model into parts of a few printer volumes each, every such part is
+/// searched on its own, with its own beam and its own grid partitions, the parts in parallel.
+/// A beam of b per part is far wider than a beam of b whole trees for the same work. The
+/// sub-trees are replayed onto the split, so the combined tree is scored as a whole (the
+/// global f_symmetry included); it competes with the whole-tree beam and the grid partitions.
+#pragma once
+
+#include "beam_search.h"
+
+namespace chopper {
+
+struct IndependentSearch {
+  SearchResult result;  ///< best: the best combined tree (not at goal if none reached it)
+  int subproblems = 0;  ///< parts searched on their own
+  int splits = 0;       ///< first-stage trees combined
+  double split_seconds = 0, sub_seconds = 0;
+};
+
+/// @param split_theta  the first stage cuts until every part has Θ at most this
+/// @param progress  called with the fraction of sub-problems done (from one thread at a time)
+IndependentSearch independent_search(const SearchContext& ctx, const BspTree& start,
+                                     double split_theta,
+                                     const std::function<void(double)>& progress = {});
+
+}  // namespace chopper
