@@ -165,7 +165,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     return plan_connectors({grid.grid, grid.samples, tree, opt.printer, opt.rotate}, set.connector,
                            set.anneal);
   });
-  warn(progress, record_connectors(report, plan, set.connector, number));
+  warn(progress, record_connectors(report, plan, set.connector, set.material, number));
   std::vector<PartLabel> labels;
   if (set.labels)
     labels = stage("labels", report, progress, [&] {

@@ -1,8 +1,10 @@
 #include "stage_reports.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "src/connectors/connector_shapes.h"
+#include "src/connectors/joint_capacity.h"
 
 namespace chopper {
 namespace {
@@ -216,15 +218,42 @@ void record_fem_check(RunReport& report, const FemVerification& v) {
 
 std::vector<std::string> record_connectors(RunReport& report, const ConnectorPlan& plan,
                                            const ConnectorSpec& spec,
+                                           const MaterialPreset& material,
                                            const std::map<int, int>& number) {
   std::vector<std::string> warnings;
   report.connector_sites = plan.candidate_sites;
   report.anneal_energy = plan.energy;
   report.interfering_pairs = plan.interfering_pairs;
   report.connector_count = int(plan.connectors.size());
-  for (const InterfaceComponent& g : plan.components) {
-    report.cuts[g.cut].interfaces.push_back(
-        {{g.parts[0], g.parts[1]}, g.area, g.connectors, g.problem});
+  std::vector<ConnectorType> type_of(plan.components.size(), spec.type);
+  for (const Connector& c : plan.connectors) type_of[size_t(c.component)] = c.type;
+  for (size_t k = 0; k < plan.components.size(); ++k) {
+    const InterfaceComponent& g = plan.components[k];
+    ComponentReport r{{g.parts[0], g.parts[1]}, g.area, g.connectors, g.problem};
+    const JointCapacity cap =
+        joint_capacity(g.connectors, g.radius, type_of[k], spec, material.shear_mpa);
+    r.capacity_shear_n = cap.shear_n;
+    r.capacity_pull_n = cap.pull_n;
+    const CutStressReport& stress = report.cuts[g.cut].stress;
+    if (stress.present) {
+      const JointLoad load = joint_load(cap, stress.tension_mean, stress.shear_mean, g.area);
+      r.loaded = true;
+      r.load_tension_n = load.tension_n;
+      r.load_shear_n = load.shear_n;
+      r.safety_factor = load.safety_factor;
+      if (g.connectors > 0 && load.safety_factor < kJointSafetyTarget) {
+        char text[240];
+        std::snprintf(text, sizeof text,
+                      "cut %d, interface of parts %d/%d: its %d connector(s) hold %.0f N shear "
+                      "and %.0f N pull-out against %.0f N and %.0f N of self-weight: safety "
+                      "factor %.1f, below %.0f",
+                      g.cut, number.at(g.parts[0]), number.at(g.parts[1]), g.connectors,
+                      cap.shear_n, cap.pull_n, load.shear_n, load.tension_n, load.safety_factor,
+                      kJointSafetyTarget);
+        warnings.push_back(text);
+      }
+    }
+    report.cuts[g.cut].interfaces.push_back(r);
     if (g.connectors == 0) {
       ++report.components_without_connector;
       if (spec.type != ConnectorType::none)

@@ -42,6 +42,7 @@ void record_viewer(RunReport& report, const ViewerFiles& viewer);
 /// @param number  part id → part number
 std::vector<std::string> record_connectors(RunReport& report, const ConnectorPlan& plan,
                                            const ConnectorSpec& spec,
+                                           const MaterialPreset& material,
                                            const std::map<int, int>& number);
 
 }  // namespace chopper

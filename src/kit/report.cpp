@@ -214,7 +214,13 @@ std::string report_json(const RunReport& r) {
           {{"parts", {g.parts[0], g.parts[1]}},
            {"area_mm2", g.area_mm2},
            {"connectors", g.connectors},
-           {"problem", g.problem.empty() ? nlohmann::json(nullptr) : nlohmann::json(g.problem)}});
+           {"problem", g.problem.empty() ? nlohmann::json(nullptr) : nlohmann::json(g.problem)},
+           {"capacity_n", {{"shear", g.capacity_shear_n}, {"pull_out", g.capacity_pull_n}}},
+           {"load_n", g.loaded
+                          ? nlohmann::json{{"tension", g.load_tension_n}, {"shear", g.load_shear_n}}
+                          : nlohmann::json(nullptr)},
+           {"safety_factor", g.loaded && g.safety_factor < 1e9 ? nlohmann::json(g.safety_factor)
+                                                               : nlohmann::json(nullptr)}});
     cuts.push_back({{"parent", c.parent},
                     {"negative_child", c.negative_child},
                     {"positive_child", c.positive_child},

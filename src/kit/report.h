@@ -48,7 +48,10 @@ struct ComponentReport {
   int parts[2] = {-1, -1};
   double area_mm2 = 0;
   int connectors = 0;
-  std::string problem;  ///< why it has none
+  std::string problem;                               ///< why it has none
+  double capacity_shear_n = 0, capacity_pull_n = 0;  ///< joint_capacity.h
+  bool loaded = false;  ///< the FEM ran: the load and safety factor below are set
+  double load_tension_n = 0, load_shear_n = 0, safety_factor = 0;
 };
 
 struct CutStressReport {

@@ -480,6 +480,21 @@ TEST_CASE("cli: --verify-fem checks the voxel FEM with TetGen on a tower with an
     ++checked;
   }
   CHECK(checked == 2);
+  // Every interface's joint: capacity from its connectors, load from the FEM, safety factor
+  // (PLA under self-weight: far above 2, so no warning).
+  int joints = 0;
+  for (const auto& cut : cuts)
+    for (const auto& i : cut["interfaces"]) {
+      if (i["connectors"].get<int>() == 0) continue;
+      CHECK(i["capacity_n"]["shear"].get<double>() > 100);
+      CHECK(i["capacity_n"]["pull_out"].get<double>() > 100);
+      CHECK(i["load_n"]["tension"].get<double>() > 0);
+      CHECK(i["safety_factor"].get<double>() > 2);
+      ++joints;
+    }
+  CHECK(joints >= 2);
+  for (const auto& w : report["warnings"])
+    CHECK_THAT(w.get<std::string>(), !Catch::Contains("safety factor"));
   // It checks the FEM, which runs only with --up.
   const auto refused = test::run_chopper((dir / "gamma.stl") +
                                          " --printer 200x200x200 -q --verify-fem -o " + out + "2");

@@ -7,6 +7,7 @@
 #include "src/connectors/annealing.h"
 #include "src/connectors/connector_placement.h"
 #include "src/connectors/connector_shapes.h"
+#include "src/connectors/joint_capacity.h"
 #include "src/labels/label_shape.h"
 #include "test_common.h"
 #include "vdb_ops/sdf_from_function.h"
@@ -297,4 +298,26 @@ TEST_CASE("connectors: two cuts on one plane each join only their own parts", "[
   CHECK(per_cut == std::vector<int>{2, 1, 1});  // x = 90 is split in two by the y cuts
   CHECK(tree.cut_above(tree.leaves[0]->id, tree.cuts[1].plane) !=
         tree.cut_above(tree.leaves[3]->id, tree.cuts[1].plane));
+}
+
+TEST_CASE("connectors: a joint's capacity and safety factor by hand", "[connectors]") {
+  ConnectorSpec spec;  // depth 2 × radius
+  // Two pentagonal pegs of circumradius 3 mm in a material of 30 MPa shear strength: each
+  // shears across 2.5 × 9 × sin 72° = 21.40 mm² and pulls out along 10 × 3 × sin 36° =
+  // 17.63 mm of perimeter over 6 mm of depth at the glue's 3 MPa.
+  const JointCapacity c = joint_capacity(2, 3, ConnectorType::prism, spec, 30);
+  CHECK(c.shear_n == Approx(2 * 21.399 * 30).epsilon(1e-3));
+  CHECK(c.pull_n == Approx(2 * 17.634 * 6 * kGlueShearMpa).epsilon(1e-3));
+  // A dowel pin shears across its disc and pulls out of one pocket.
+  const JointCapacity d = joint_capacity(1, 2, ConnectorType::dowel, spec, 30);
+  CHECK(d.shear_n == Approx(M_PI * 4 * 30));
+  CHECK(d.pull_n == Approx(2 * M_PI * 2 * 4 * kGlueShearMpa));
+  // 1,000 mm² under a mean tension of 0.01 MPa and shear of 0.02 MPa: 10 N and 20 N.
+  const JointLoad l = joint_load(c, 0.01, 0.02, 1000);
+  CHECK(l.tension_n == Approx(10));
+  CHECK(l.shear_n == Approx(20));
+  CHECK(l.safety_factor == Approx(std::min(c.pull_n / 10, c.shear_n / 20)));
+  CHECK(joint_load(joint_capacity(0, 3, ConnectorType::prism, spec, 30), 0.01, 0, 1000)
+            .safety_factor == 0);                         // bare: nothing holds it
+  CHECK(joint_load(c, 0, 0, 1000).safety_factor == 1e9);  // no load
 }
