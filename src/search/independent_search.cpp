@@ -59,10 +59,10 @@ IndependentSearch independent_search(const SearchContext& ctx, const BspTree& st
   out.subproblems = int(open.size());
 
   t0 = std::chrono::steady_clock::now();
-  // Each part is ranked by the separable terms alone. f_util is a mean over the parts and
-  // f_symmetry a property of the whole: inside a part of a few printer volumes the mean
-  // utilisation of its own pieces would outweigh a part more (the whole tree's f_part counts a
-  // part as 1/Θ0), and the search trades parts for it. The replay below scores the whole.
+  // Each part is ranked by the separable terms alone: f_util is a mean over all the parts and
+  // f_symmetry a property of the whole, neither a sum over parts (inside a sub-problem the mean
+  // of its few pieces would weigh far more than in the whole tree). The replay below scores
+  // the whole, both included.
   SearchContext separable = ctx;
   separable.params.weights.util = 0;
   separable.params.weights.symmetry = 0;

@@ -1,11 +1,11 @@
 /// @file independent_search.h
-/// @brief The search at scale: the objective is (nearly) separable — f_part, f_seam, f_util,
+/// @brief The search at scale: the objective is nearly separable — f_part, f_seam,
 /// f_connector, f_fragility and f_structure are sums or maxima over parts and cuts — so once a
 /// beam has cut a large model into parts of a few printer volumes each, every such part is
 /// searched on its own, with its own beam and its own grid partitions, the parts in parallel.
 /// A beam of b per part is far wider than a beam of b whole trees for the same work. The
-/// sub-trees are replayed onto the split, so the combined tree is scored as a whole (the
-/// global f_symmetry included); it competes with the whole-tree beam and the grid partitions.
+/// sub-trees are replayed onto the split, so the combined tree is scored as a whole (f_util
+/// and f_symmetry included); it competes with the whole-tree beam and the grid partitions.
 #pragma once
 
 #include "beam_search.h"

@@ -3,6 +3,7 @@
 
     python3 tools/bench/large.py [--exe build/chopper-vdb] [--models ../shared/models]
                                  [--only targets|triangles|size|scaling] [--plot large_scaling.png]
+    python3 tools/bench/large.py --only search --baseline OLD_EXE [--search-plot search_scaling.png]
 
 targets    igea_subdiv_1075k at 1,000 mm and bunny_rangescans_merged at 600 mm, printer
            250 x 210 x 210 (targets: under 180 s end to end, igea under 6 GB and fewer parts
@@ -12,6 +13,8 @@ triangles  the generated sculpture (chopper-make-samples --sculpture) meshed at 
 size       the 67k-triangle sculpture at 2x, 4x, 6x, 8x, 10x a 150 mm printer (3 -> 100+ parts):
            cost against part count (the cost per part should stay near flat)
 scaling    triangles and size (the plot needs both)
+search     the size study at 2x-12x for this executable and --baseline: parts, f_seam, which search
+           won, and a plot of parts against search seconds for both
 
 Prints markdown tables (stage seconds from report.json, wall time and peak RSS from GNU time) and,
 when gnuplot is installed, a PNG plot of the two studies.
@@ -116,14 +119,41 @@ unset multiplot
     print(f"\nplot: {path}")
 
 
+def search_plot(rows_by_exe, path):
+    """Parts against search seconds, one curve per executable (the size study's runs)."""
+    if not shutil.which("gnuplot"):
+        print(f"\n(gnuplot not installed: no plot; apt-get install gnuplot-nox)")
+        return
+    with tempfile.TemporaryDirectory() as tmp:
+        plots = []
+        for k, (label, rows) in enumerate(rows_by_exe):
+            dat = os.path.join(tmp, f"s{k}.dat")
+            with open(dat, "w") as f:
+                for r in rows:
+                    if r["ok"]:
+                        f.write(f"{r['parts']} {r['stages']['search']}\n")
+            plots.append(f"'{dat}' using 1:2 with linespoints lw 2 title '{label}'")
+        script = f"""
+set terminal pngcairo size 800,480 font ',11'
+set output '{path}'
+set title 'Sculpture 67k triangles at 2x-12x a 150 mm printer: search time against parts'
+set xlabel 'parts (chosen partition)'; set ylabel 'search seconds'; set key top left
+plot {', '.join(plots)}
+"""
+        subprocess.run(["gnuplot"], input=script, text=True, check=True)
+    print(f"\nplot: {path}")
+
+
 def main():
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     ap = argparse.ArgumentParser()
     ap.add_argument("--exe", default=os.path.join(root, "build", "chopper-vdb"))
     ap.add_argument("--make-samples", default=os.path.join(root, "build", "chopper-make-samples"))
     ap.add_argument("--models", default=os.path.join(root, "..", "shared", "models"))
-    ap.add_argument("--only", choices=["targets", "triangles", "size", "scaling"])
+    ap.add_argument("--only", choices=["targets", "triangles", "size", "scaling", "search"])
     ap.add_argument("--plot", default="large_scaling.png")
+    ap.add_argument("--baseline", help="with --only search: an older chopper-vdb to compare")
+    ap.add_argument("--search-plot", default="search_scaling.png")
     args = ap.parse_args()
     tri_rows, size_rows = [], []
     with tempfile.TemporaryDirectory() as tmp:
@@ -137,6 +167,20 @@ def main():
                     continue
                 rows.append(run(args.exe, path, size, "250x210x210", tmp))
             table("Targets: printer 250 x 210 x 210 mm", rows)
+        if args.only == "search":
+            # The search at scale: this executable and a baseline on the sculpture at 2x-12x.
+            mesh = os.path.join(tmp, "sculpture_2mm.stl")
+            subprocess.run([args.make_samples, "--sculpture", "2", mesh], check=True,
+                           capture_output=True)
+            curves = []
+            for label, exe in [("baseline", args.baseline), ("this", args.exe)]:
+                if not exe:
+                    continue
+                rows = [run(exe, mesh, 150 * k, "150x150x150", tmp) for k in [2, 4, 6, 8, 10, 12]]
+                table(f"Search at scale ({label}: {exe}): the sculpture, 150 mm printer", rows)
+                curves.append((label, rows))
+            search_plot(curves, args.search_plot)
+            return
         if args.only in (None, "triangles", "size", "scaling"):
             meshes = {}
             for h in ([4, 2, 1, 0.5] if args.only != "size" else [2]):
