@@ -12,3 +12,7 @@ target_link_libraries(chopper-make-samples PRIVATE chopper::core chopper_warning
 # Benchmarks that need C++ (the others are Python drivers of the real executable).
 add_executable(chopper-fem-bench bench/fem_bench.cpp)
 target_link_libraries(chopper-fem-bench PRIVATE chopper::core chopper_warnings)
+
+add_executable(chopper-fidelity bench/fidelity.cpp)
+target_link_libraries(chopper-fidelity PRIVATE chopper::core nlohmann_json::nlohmann_json
+  chopper_warnings)

@@ -4,13 +4,18 @@ scaled to a 375 mm longest side with a 150 mm cube printer, and the other open i
 (pychop3d) examples at its settings. Prints markdown tables: one run per model, then the beam
 width study (b = 1, 2, 4, 8) on one model.
 
-    python3 tools/bench/search.py [--exe build/chopper-vdb] [--quick]
+    python3 tools/bench/search.py [--exe build/chopper-vdb] [--quick] [--no-fidelity]
+
+The fidelity columns (chopper-fidelity, built beside the executable): distances between the
+parts and the input surface, both ways, cut faces and connectors excluded (the input is the
+reference even where it is open or a soup, so scans read high).
 """
 import argparse, json, os, subprocess, sys, tempfile, time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 MODELS = os.path.abspath(os.path.join(ROOT, "..", "shared", "models"))
+FIDELITY = True  # --no-fidelity turns the distance measurement off
 
 
 
@@ -46,6 +51,12 @@ def run(exe, path, printer, scale=1.0, extra=()):
         if not os.path.exists(os.path.join(out, "report.json")):
             return None, wall, rusage.ru_maxrss / 1024, err.strip().splitlines()[-1:]
         rep = json.load(open(os.path.join(out, "report.json")))
+        # Fidelity: the parts against the input surface, away from the cuts (chopper-fidelity).
+        fid = os.path.join(os.path.dirname(os.path.abspath(exe)), "chopper-fidelity")
+        if FIDELITY and os.path.exists(fid):
+            f = subprocess.run([fid, out, "--samples", "100000"], capture_output=True, text=True)
+            if f.returncode == 0:
+                rep["fidelity"] = json.loads(f.stdout)
         return rep, wall, rusage.ru_maxrss / 1024, None
 
 
@@ -77,18 +88,31 @@ def row(name, tris, rep, wall, rss, err):
     return (f"| {name} | {tris} | {len(rep['parts'])}{'' if fits else ' (NOT ALL FIT)'}{won} | "
             f"{s['theta0']:.0f} | {s['occupied_grid_cells']} | {s['objective']['total']:.3f} | "
             f"{c['count']}{missing} | {stages} | {wall:.1f} | {rss:.0f} | {vol:.4f} "
-            f"({'input' if closed else 'level set'}) |")
+            f"({'input' if closed else 'level set'}) | {fidelity(rep, 'input_to_parts')} | "
+            f"{fidelity(rep, 'parts_to_input')} |")
+
+
+def fidelity(rep, way):
+    f = rep.get("fidelity")
+    if not f:
+        return ""
+    d = f[way]
+    return f"{d['mean_mm']:.3f} / {d['p95_mm']:.3f} / {d['max_mm']:.2f}"
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--exe", default=os.path.join(ROOT, "build", "chopper-vdb"))
     ap.add_argument("--quick", action="store_true", help="fewer models, no beam study")
+    ap.add_argument("--no-fidelity", action="store_true", help="skip the distance column")
     a = ap.parse_args()
+    global FIDELITY
+    FIDELITY = not a.no_fidelity
     print("| model | triangles | parts: chosen (beam, grid, independent) | Θ0 | occupied grid cells | objective | connectors (bare, median per interface) | "
           "s: level set / search grid / search / connectors / parts | total s | peak RSS MB | "
-          "(Σ parts − pegs + pockets) / model volume |")
-    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: |")
+          "(Σ parts − pegs + pockets) / model volume | input → parts mm: mean / p95 / max | "
+          "parts → input mm: mean / p95 / max |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: | --- | --- |")
     jobs = [j for j in benchmark_jobs() if os.path.exists(j[1])]
     if not os.path.isdir(MODELS):
         print("(../shared/models absent: samples only)", file=sys.stderr)
