@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian packages chopper-vdb needs to build and test. Idempotent: packages that
+# Installs the Debian packages chopper-vdb needs to build, test and benchmark (gnuplot-nox draws
+# the benchmarks' plots). Idempotent: packages that
 # are already installed are skipped, and apt is not touched at all when nothing is missing.
 set -euo pipefail
 packages=(
@@ -9,6 +10,7 @@ packages=(
   libpng-dev nlohmann-json3-dev lib3mf-dev libzip-dev zlib1g-dev
   libjs-three
   admesh chromium prusa-slicer
+  gnuplot-nox
 )
 missing=()
 for p in "${packages[@]}"; do
