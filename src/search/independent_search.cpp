@@ -7,6 +7,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include "grid_partition.h"
+
 namespace chopper {
 
 namespace {
@@ -15,12 +17,19 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// @p tree with @p sub's cuts made again on it, sub's root being @p tree's leaf of the same id.
-BspTree replay(const SearchContext& ctx, BspTree tree, const BspTree& sub, int root_id) {
+/// @p tree with @p sub's cuts made again on it, sub's root being @p tree's leaf of the same id;
+/// a cut of a part of Θ at most @p keep_theta is left out, and so is all below it.
+BspTree replay(const SearchContext& ctx, BspTree tree, const BspTree& sub, int root_id,
+               double keep_theta = 0) {
   std::map<int, int> id{{root_id, root_id}};  // sub's node id → tree's
   for (const Cut& c : sub.cuts) {
     auto it = id.find(c.parent);
     if (it == id.end()) continue;  // its parent was not made: the plane missed it
+    if (keep_theta > 0) {
+      const auto leaf = std::find_if(tree.leaves.begin(), tree.leaves.end(),
+                                     [&](const auto& p) { return p->id == it->second; });
+      if (leaf == tree.leaves.end() || (*leaf)->theta <= keep_theta) continue;
+    }
     const size_t before = tree.cuts.size();
     tree = with_cut_of_node(ctx, std::move(tree), c.plane, it->second);
     if (tree.cuts.size() == before) continue;
@@ -44,10 +53,18 @@ IndependentSearch independent_search(const SearchContext& ctx, const BspTree& st
   const SearchResult first = beam_search(ctx, start, split);
   out.result.stats = first.stats;
   out.split_seconds = seconds_since(t0);
-  // The best two splits (their parts are mostly shared: each part is searched once).
+  // The best two splits (their parts are mostly shared: each part is searched once), and the
+  // best grid partition's slabs and columns down to the same Θ: a split on the printer's pitch.
   std::vector<const BspTree*> splits;
   for (const BspTree& t : first.beam)
     if (splits.size() < 2) splits.push_back(&t);
+  std::vector<BspTree> grids = grid_partitions(ctx, start);
+  std::stable_sort(grids.begin(), grids.end(), better_tree);
+  BspTree grid_split;
+  if (!grids.empty() && start.leaves.size() == 1) {
+    grid_split = replay(ctx, start, grids.front(), start.leaves[0]->id, split_theta);
+    splits.push_back(&grid_split);
+  }
   std::vector<std::shared_ptr<const Part>> open;
   for (const BspTree* t : splits)
     for (const auto& p : t->leaves)
