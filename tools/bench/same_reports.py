@@ -23,7 +23,7 @@ VARIANTS = [
      ["--cut", "0,0,1,150", "--avoid", "sphere:0,0,300,40"]),
 ]
 
-TIMING_KEYS = {"timings_s", "seconds", "search_phases_s"}
+TIMING_KEYS = {"timings_s", "seconds", "solve_seconds", "search_phases_s"}
 
 
 def strip_timings(value):
@@ -71,9 +71,15 @@ def first_difference(a, b, where="report"):
     return None if a == b else f"{where}: {a!r} vs {b!r}"
 
 
+def load_report(out_dir):
+    """report.json without timings, its own output folder named OUT (the runner-ups' commands
+    name it, and the two runs write to different folders)."""
+    text = open(os.path.join(out_dir, "report.json")).read().replace(out_dir, "OUT")
+    return strip_timings(json.loads(text))
+
+
 def compare(a_dir, b_dir, ignore):
-    ra = strip_timings(json.load(open(os.path.join(a_dir, "report.json"))))
-    rb = strip_timings(json.load(open(os.path.join(b_dir, "report.json"))))
+    ra, rb = load_report(a_dir), load_report(b_dir)
     diff = first_difference(ra, rb)
     if diff:
         return diff
@@ -83,7 +89,12 @@ def compare(a_dir, b_dir, ignore):
     for f in sorted(fa):
         if f == "report.json" or os.path.basename(f) in ignore:
             continue
-        if not filecmp.cmp(os.path.join(a_dir, f), os.path.join(b_dir, f), shallow=False):
+        pa, pb = os.path.join(a_dir, f), os.path.join(b_dir, f)
+        if filecmp.cmp(pa, pb, shallow=False):
+            continue
+        # A page that names its own output folder (the runner-ups' commands) is the same page.
+        ta, tb = open(pa, "rb").read(), open(pb, "rb").read()
+        if ta.replace(a_dir.encode(), b"OUT") != tb.replace(b_dir.encode(), b"OUT"):
             return f"{f} differs"
     return None
 
