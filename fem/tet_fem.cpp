@@ -175,22 +175,9 @@ TetSolution::TetSolution(const TetMesh& mesh, const FemSettings& s) {
   for (const auto& el : elements_) edge_sum += (nodes_[el.nodes[0]] - nodes_[el.nodes[1]]).norm();
   const double mean_edge = edge_sum / double(std::max<size_t>(1, elements_.size()));
   auto fix_lowest = [&](const std::vector<int>& candidates) {
-    if (candidates.empty()) return;
-    std::vector<std::pair<double, int>> by_height;
-    for (int v : candidates) by_height.push_back({nodes_[v].dot(up), v});
-    std::sort(by_height.begin(), by_height.end());
-    double cut;
-    if (s.support == Support::plane) {
-      cut = by_height[0].first + 0.25 * mean_edge;
-    } else {
-      const size_t k = std::min(
-          by_height.size(),
-          std::max<size_t>(size_t(s.min_support_nodes),
-                           size_t(std::ceil(s.support_fraction * double(by_height.size())))));
-      cut = by_height[k - 1].first + 1e-9;
-    }
-    for (const auto& [h, v] : by_height)
-      if (h <= cut) fixed[v] = 1;
+    std::vector<double> heights;
+    for (int v : candidates) heights.push_back(nodes_[v].dot(up));
+    for (size_t i : lowest_supports(heights, s, 0.25 * mean_edge)) fixed[candidates[i]] = 1;
   };
   std::vector<int> exterior;
   for (size_t v = 0; v < n; ++v)

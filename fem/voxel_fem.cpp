@@ -262,22 +262,9 @@ int choose_supports(Level& L, const FemSettings& s) {
   for (const auto& en : L.elem_nodes)
     for (int v : en) ++incident[v];
   auto fix_lowest = [&](const std::vector<int>& candidates) {
-    if (candidates.empty()) return;
-    std::vector<std::pair<double, int>> by_height;
-    for (int v : candidates) by_height.push_back({pos(v).dot(s.up), v});
-    std::sort(by_height.begin(), by_height.end());
-    double cut;
-    if (s.support == Support::plane) {
-      cut = by_height[0].first + 0.5 * L.h;
-    } else {
-      const size_t k = std::min(
-          by_height.size(),
-          std::max<size_t>(size_t(s.min_support_nodes),
-                           size_t(std::ceil(s.support_fraction * double(by_height.size())))));
-      cut = by_height[k - 1].first + 1e-9 * L.h;
-    }
-    for (const auto& [hgt, v] : by_height)
-      if (hgt <= cut) L.fixed[v] = 1;
+    std::vector<double> heights;
+    for (int v : candidates) heights.push_back(pos(v).dot(s.up));
+    for (size_t i : lowest_supports(heights, s, 0.5 * L.h)) L.fixed[candidates[i]] = 1;
   };
   if (s.fixed_node) {
     for (size_t v = 0; v < n; ++v) L.fixed[v] = s.fixed_node(pos(v));
@@ -334,6 +321,27 @@ int choose_supports(Level& L, const FemSettings& s) {
 }
 
 }  // namespace
+
+std::vector<size_t> lowest_supports(const std::vector<double>& heights, const FemSettings& s,
+                                    double plane_band) {
+  std::vector<size_t> out;
+  if (heights.empty()) return out;
+  std::vector<double> sorted = heights;
+  std::sort(sorted.begin(), sorted.end());
+  double cut;
+  if (s.support == Support::plane) {
+    cut = sorted[0] + plane_band;
+  } else {
+    const size_t k =
+        std::min(sorted.size(),
+                 std::max<size_t>(size_t(s.min_support_nodes),
+                                  size_t(std::ceil(s.support_fraction * double(sorted.size())))));
+    cut = sorted[k - 1] + 2e-9 * plane_band;  // the last one's ties too
+  }
+  for (size_t i = 0; i < heights.size(); ++i)
+    if (heights[i] <= cut) out.push_back(i);
+  return out;
+}
 
 PlaneLoad plane_load(const Stress& s, const Eigen::Vector3d& n) {
   Eigen::Matrix3d S;

@@ -48,6 +48,13 @@ struct FemSettings {
   int max_iterations = 400;
 };
 
+/// The support rule on candidate nodes (exterior nodes of a mesh) at heights @p heights along
+/// `up`: which of them are fixed, as indices into @p heights. Support::lowest takes the lowest
+/// support_fraction (at least min_support_nodes, and every node tied with the last); plane
+/// every node within @p plane_band of the lowest. Shared by the voxel and tetrahedral FEMs.
+std::vector<size_t> lowest_supports(const std::vector<double>& heights, const FemSettings& s,
+                                    double plane_band);
+
 /// Stress tensor, MPa (N/mm²), Voigt order xx, yy, zz, yz, xz, xy.
 using Stress = std::array<float, 6>;
 

@@ -144,8 +144,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     record_cut_stress(report, stress);
     if (opt.verify_fem) {
       const FemVerification check = stage("verify fem", report, progress, [&] {
-        return verify_fem(level_set.sdf, grid.samples, tree,
-                          samples_on_cuts(tree, grid.samples, grid.voxel), structure.analysis,
+        return verify_fem(level_set.sdf, grid.samples, tree, stress.on_cut, structure.analysis,
                           set.fem_settings, set.material);
       });
       warn(progress, check.warnings);

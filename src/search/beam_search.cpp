@@ -266,10 +266,7 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start,
   result.beam_parts = best_at_goal(current);
   result.grid_parts = best_at_goal(grids);
   current.insert(current.end(), grids.begin(), grids.end());
-  std::stable_sort(current.begin(), current.end(), by_score);
-  // Prefer trees that reached the goal.
-  std::stable_partition(current.begin(), current.end(),
-                        [](const BspTree& t) { return t.at_goal(); });
+  std::stable_sort(current.begin(), current.end(), better_tree);
   result.best = current.front();
   result.beam = current;
   return result;

@@ -7,8 +7,6 @@
 
 #include <tbb/parallel_for.h>
 
-#include "grid_partition.h"
-
 namespace chopper {
 
 namespace {
@@ -42,7 +40,7 @@ BspTree replay(const SearchContext& ctx, BspTree tree, const BspTree& sub, int r
 }  // namespace
 
 IndependentSearch independent_search(const SearchContext& ctx, const BspTree& start,
-                                     double split_theta,
+                                     double split_theta, const BspTree* grid,
                                      const std::function<void(double)>& progress) {
   IndependentSearch out;
   auto t0 = std::chrono::steady_clock::now();
@@ -58,11 +56,9 @@ IndependentSearch independent_search(const SearchContext& ctx, const BspTree& st
   std::vector<const BspTree*> splits;
   for (const BspTree& t : first.beam)
     if (splits.size() < 2) splits.push_back(&t);
-  std::vector<BspTree> grids = grid_partitions(ctx, start);
-  std::stable_sort(grids.begin(), grids.end(), better_tree);
   BspTree grid_split;
-  if (!grids.empty() && start.leaves.size() == 1) {
-    grid_split = replay(ctx, start, grids.front(), start.leaves[0]->id, split_theta);
+  if (grid && start.leaves.size() == 1) {
+    grid_split = replay(ctx, start, *grid, start.leaves[0]->id, split_theta);
     splits.push_back(&grid_split);
   }
   std::vector<std::shared_ptr<const Part>> open;

@@ -63,7 +63,14 @@ SearchOutcome run_search(SearchContext& ctx, const BspTree& root, const SearchRe
   out.found = beam_search(ctx, start);
   ctx.params.progress = progress;
   if (independent) {
-    const IndependentSearch ind = independent_search(ctx, start, kSplitTheta, [&](double f) {
+    // The whole search's best grid partition (its trees are ranked: the first grid is it).
+    const BspTree* grid = nullptr;
+    for (const BspTree& t : out.found.beam)
+      if (t.grid) {
+        grid = &t;
+        break;
+      }
+    const IndependentSearch ind = independent_search(ctx, start, kSplitTheta, grid, [&](double f) {
       if (progress) progress(0.5 + 0.49 * f);
     });
     IndependentSummary& s = out.independent;

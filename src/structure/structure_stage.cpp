@@ -28,6 +28,10 @@ void attach_stress(SearchContext& ctx, const StructureAnalysis& a, const Materia
   ctx.alpha_shear = 1.0 / (material.shear_mpa * a.load_p95);
 }
 
+namespace {
+
+/// Per cut of @p tree, the interior samples within @p voxel of its plane in the parts that cut
+/// separated.
 std::vector<std::vector<uint32_t>> samples_on_cuts(const BspTree& tree,
                                                    const vdbops::SolidSamples& samples,
                                                    double voxel) {
@@ -43,16 +47,18 @@ std::vector<std::vector<uint32_t>> samples_on_cuts(const BspTree& tree,
   return out;
 }
 
+}  // namespace
+
 CutStresses stress_on_cuts(const BspTree& tree, const vdbops::SolidSamples& samples,
                            const StructureAnalysis& analysis, double voxel,
                            const MaterialPreset& material) {
   CutStresses out;
   out.on_seam.assign(samples.interior.size(), 0);
-  const auto on_cuts = samples_on_cuts(tree, samples, voxel);
+  out.on_cut = samples_on_cuts(tree, samples, voxel);
   for (size_t k = 0; k < tree.cuts.size(); ++k) {
-    for (uint32_t i : on_cuts[k]) out.on_seam[i] = 1;
+    for (uint32_t i : out.on_cut[k]) out.on_seam[i] = 1;
     out.per_cut.push_back(
-        cut_stress(analysis.per_sample, on_cuts[k], tree.cuts[k].plane.normal, material));
+        cut_stress(analysis.per_sample, out.on_cut[k], tree.cuts[k].plane.normal, material));
   }
   return out;
 }

@@ -26,15 +26,12 @@ StructureStage run_structure(const vdbops::SolidSamples& samples, double voxel,
 void attach_stress(SearchContext& ctx, const StructureAnalysis& analysis,
                    const MaterialPreset& material);
 
-/// Per cut of @p tree, the interior samples within @p voxel of its plane in the parts that cut
-/// separated.
-std::vector<std::vector<uint32_t>> samples_on_cuts(const BspTree& tree,
-                                                   const vdbops::SolidSamples& samples,
-                                                   double voxel);
-
 struct CutStresses {
   std::vector<CutStress> per_cut;  ///< one per cut of the tree
-  std::vector<char> on_seam;       ///< per interior sample: within a voxel of a final cut
+  /// Per cut, the interior samples the statistics were taken over (--verify-fem reads the
+  /// tetrahedral stress at the same points).
+  std::vector<std::vector<uint32_t>> on_cut;
+  std::vector<char> on_seam;  ///< per interior sample: within a voxel of a final cut
 };
 
 /// The stress statistics on every cut of @p tree: the interior samples within @p voxel of the

@@ -45,9 +45,10 @@ FemVerification verify_fem(const vdbops::SdfGrid& model, const vdbops::SolidSamp
   double h = std::max({size.x, size.y, size.z}) / 36;
   std::vector<Eigen::Vector3d> vertices;
   std::vector<std::array<int, 3>> triangles;
-  for (int tries = 0; tries < 4; ++tries, h *= 1.5) {
+  for (int tries = 0;; ++tries) {
     coarse_surface(model, h, 0.3, vertices, triangles);
-    if (triangles.size() <= params.max_surface_triangles) break;
+    if (triangles.size() <= params.max_surface_triangles || tries == 3) break;
+    h *= 1.5;
   }
   out.surface_voxel = h;
   out.surface_triangles = triangles.size();

@@ -39,6 +39,7 @@ struct FemVerification {
 };
 
 /// @param on_cuts  per cut, the interior samples the voxel statistics were taken over
+///                 (CutStresses::on_cut)
 FemVerification verify_fem(const vdbops::SdfGrid& model, const vdbops::SolidSamples& samples,
                            const BspTree& tree, const std::vector<std::vector<uint32_t>>& on_cuts,
                            const StructureAnalysis& voxel, const fem::FemSettings& settings,

@@ -385,7 +385,12 @@ TEST_CASE("search: k copies searched part by part take k times the parts of one"
   vdbops::append(three, bar(150));
   vdbops::append(three, bar(300));
   Fixture f(three, 2.5, "100x100x100");
-  const IndependentSearch ind = independent_search(*f.ctx, root_tree(*f.ctx), 5);
+  const SearchResult whole = beam_search(*f.ctx);
+  const BspTree* grid = nullptr;  // the whole search's best grid partition, as run_search passes
+  for (const BspTree& t : whole.beam)
+    if (t.grid && !grid) grid = &t;
+  REQUIRE(grid);
+  const IndependentSearch ind = independent_search(*f.ctx, root_tree(*f.ctx), 5, grid);
   REQUIRE(ind.result.best.at_goal());
   CHECK(ind.subproblems >= 3);
   CHECK(ind.result.best.leaves.size() == 3 * single.best.leaves.size());
@@ -399,7 +404,7 @@ TEST_CASE("search: k copies searched part by part take k times the parts of one"
   CHECK(again.terms.seam == ind.result.best.terms.seam);
   CHECK(again.terms.connector == ind.result.best.terms.connector);
   // Never worse than the whole-tree beam in parts here.
-  CHECK(ind.result.best.leaves.size() <= beam_search(*f.ctx).best.leaves.size());
+  CHECK(ind.result.best.leaves.size() <= whole.best.leaves.size());
 }
 
 TEST_CASE("search: deterministic and never worse than greedy", "[search]") {
