@@ -173,13 +173,16 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     });
 
   const KitMeshes kit = stage("parts", report, progress, [&] {
-    BuiltParts built =
-        build_parts(leaves,
-                    {level_set.sdf, level_set.part_level_sets.get(), grids.resolution.voxel_size,
-                     opt.voxel_size > 0, grids.part_interior_band_mm},
-                    {plan.connectors, set.connector, labels, set.labels ? opt.label_depth : 0,
-                     opt.hollow_wall, opt.adaptivity, kLightAdaptivity, opt.printer, opt.rotate},
-                    fraction);
+    SurfaceRefinement surface =
+        surface_refinement(model.mesh, model.topology, opt.surface_tolerance);
+    record_surface(report, surface);
+    BuiltParts built = build_parts(
+        leaves,
+        {level_set.sdf, level_set.part_level_sets.get(), grids.resolution.voxel_size,
+         opt.voxel_size > 0, grids.part_interior_band_mm},
+        {plan.connectors, set.connector, labels, set.labels ? opt.label_depth : 0, opt.hollow_wall,
+         opt.adaptivity, kLightAdaptivity, opt.printer, opt.rotate, std::move(surface)},
+        fraction);
     warn(progress, built.warnings);
     std::vector<Pin> pins = make_pins(plan.connectors, report.cuts.size(), set.connector,
                                       grids.resolution.voxel_size, opt.printer);

@@ -30,7 +30,10 @@ struct RunOptions {
   double max_file_bytes = 4.0 * (1ULL << 30);
   double interior_band_mm = 0;  ///< mm of true distance inside (0 = 3 voxels)
   double adaptivity = 0.001;    ///< remesh: flat cut faces merge (normals within 2.6°)
-  bool rotate = true;           ///< parts may be turned to fit the printer
+  /// mm: parts' outer surfaces put onto the input's (closed, oriented inputs) and simplified
+  /// within this distance; 0 = the level set's surface as meshed
+  double surface_tolerance = 0.01;
+  bool rotate = true;  ///< parts may be turned to fit the printer
   bool overwrite = false;
   int threads = 0;
   double time_limit_s = 0;  ///< 0 = none; see stop_request.h and the README

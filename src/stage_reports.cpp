@@ -68,6 +68,14 @@ void record_settings(RunReport& report, const RunOptions& opt, const RunSettings
   report.max_parts = opt.max_parts;
 }
 
+void record_surface(RunReport& report, const SurfaceRefinement& surface) {
+  report.surface_tolerance = surface.tolerance;
+  report.surface_source = surface.input
+                              ? "the input's triangles (snapped; cut faces, connectors and labels "
+                                "from the level set)"
+                              : "the level set (" + surface.why_not_snapped + ")";
+}
+
 void record_grids(RunReport& report, const GridPlan& plan, const ModelLevelSet& level_set) {
   report.voxel_size = plan.resolution.voxel_size;
   report.model_voxel_size = plan.model_voxel;

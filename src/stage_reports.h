@@ -13,6 +13,7 @@
 #include "src/input/load_stage.h"
 #include "src/kit/kit_viewer.h"
 #include "src/kit/report.h"
+#include "src/parts/part_stage.h"
 #include "src/run_options.h"
 #include "src/run_settings.h"
 #include "src/search/search_grid_stage.h"
@@ -27,6 +28,7 @@ namespace chopper {
 void record_input(RunReport& report, const RunOptions& options, const LoadedModel& model);
 void record_settings(RunReport& report, const RunOptions& options, const RunSettings& settings);
 void record_grids(RunReport& report, const GridPlan& plan, const ModelLevelSet& level_set);
+void record_surface(RunReport& report, const SurfaceRefinement& surface);
 void record_search_grid(RunReport& report, const SearchGrid& grid, const SearchContext& ctx,
                         const vdbops::Box3& model_box, const PrinterBox& printer);
 void record_guidance(RunReport& report, const RunOptions& options, const GuidanceCounts& counts);

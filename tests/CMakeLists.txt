@@ -16,12 +16,14 @@ add_executable(chopper_tests
   vdb_ops/test_part_level_set.cpp
   vdb_ops/test_clip_by_planes.cpp
   vdb_ops/test_dense_copy.cpp
+  vdb_ops/test_snap_to_surface.cpp
   src/test_readers.cpp
   src/test_printer.cpp
   src/test_search.cpp
   src/test_connectors.cpp
   src/test_plates_guidance.cpp
   src/test_viewer.cpp
+  src/test_part_surface.cpp
   fem/test_hex_element.cpp
   fem/test_voxel_fem.cpp
   fem/test_tet_fem.cpp

@@ -12,6 +12,8 @@ add_library(chopper_vdb_ops STATIC
   shape_csg.cpp
   hollow.cpp
   part_level_set.cpp
+  closest_point.cpp
+  snap_to_surface.cpp
 )
 add_library(chopper::vdb_ops ALIAS chopper_vdb_ops)
 target_include_directories(chopper_vdb_ops PUBLIC ${PROJECT_SOURCE_DIR})

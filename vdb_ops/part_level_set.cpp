@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
+#include "closest_point.h"
 #include "detail/openvdb_grid.h"
 
 namespace vdbops {
@@ -16,29 +17,6 @@ namespace {
 using openvdb::Coord;
 using openvdb::FloatGrid;
 using LeafT = FloatGrid::TreeType::LeafNodeType;
-
-/// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5) and the
-/// feature it lies on: 0 the face, 1 + k corner k, 4 + k the edge from corner k to k + 1.
-Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, int& feature) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-  if (d1 <= 0 && d2 <= 0) return feature = 1, a;
-  const Vec3 bp = p - b;
-  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-  if (d3 >= 0 && d4 <= d3) return feature = 2, b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return feature = 4, a + ab * (d1 / (d1 - d3));
-  const Vec3 cp = p - c;
-  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-  if (d6 >= 0 && d5 <= d6) return feature = 3, c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return feature = 6, a + ac * (d2 / (d2 - d6));
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
-    return feature = 5, b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-  const double s = 1.0 / (va + vb + vc);
-  return feature = 0, a + ab * (vb * s) + ac * (vc * s);
-}
 
 /// a · x ≤ b.
 struct Bound {

@@ -56,6 +56,9 @@ KitMeshes write_part_files(std::vector<BuiltPart>& parts, std::vector<Pin>& pins
         f.place.face_down < 0 ? -1 : tree.cut_above(leaf.id, leaf.bounds[f.place.face_down].plane);
     pr.fits = f.place.fits;
     pr.triangles = f.mesh.triangles.size();
+    pr.meshed_triangles = f.surface.meshed_triangles;
+    pr.on_input = f.surface.snapped;
+    pr.trimmed_mm = f.trimmed_mm;
     pr.area_mm2 = vdbops::surface_area(f.mesh);
     const PrintEstimate est =
         estimate_print(pr.volume_mm3, pr.area_mm2, f.place.print_size.z, material.density_g_cm3);

@@ -110,6 +110,7 @@ std::string report_json(const RunReport& r) {
       {"volume_mm3", r.model_volume_mm3},
       {"area_mm2", r.model_area_mm2},
       {"active_voxels", r.active_voxels}};
+  j["surface"] = {{"tolerance_mm", r.surface_tolerance}, {"outer_surface", r.surface_source}};
   nlohmann::json timings = nlohmann::json::object();
   double total = 0;
   for (const auto& [stage, secs] : r.timings) {
@@ -151,6 +152,10 @@ std::string report_json(const RunReport& r) {
          {"face_down_cut", p.face_down_cut},
          {"fits_printer", p.fits},
          {"triangles", p.triangles},
+         {"surface",
+          {{"meshed_triangles", p.meshed_triangles},
+           {"on_input", p.on_input},
+           {"trimmed_to_fit_mm", p.trimmed_mm}}},
          {"closed_manifold", p.closed_manifold}});
   }
   j["parts"] = parts;

@@ -31,6 +31,9 @@ struct PartReport {
   vdbops::Vec3 translation;
   int face_down_cut = -1;  ///< index into cuts, or −1
   size_t triangles = 0;
+  size_t meshed_triangles = 0;  ///< before the surface refinement (0: none ran)
+  bool on_input = false;        ///< outer surface snapped onto the input's
+  double trimmed_mm = 0;        ///< missed the printer by this much, trimmed to fit
   bool closed_manifold = false;
   bool fits = false;
 };
@@ -157,8 +160,10 @@ struct RunReport {
   bool voxel_size_auto = true;
   double exterior_band_mm = 0, interior_band_mm = 0;
   std::string sdf_method;
-  double model_voxel_size = 0;  ///< the model-wide level set's (search, connectors)
-  bool part_grids = false;      ///< parts rebuilt from the triangles at their own voxel
+  double model_voxel_size = 0;   ///< the model-wide level set's (search, connectors)
+  bool part_grids = false;       ///< parts rebuilt from the triangles at their own voxel
+  double surface_tolerance = 0;  ///< mm, --surface-tolerance
+  std::string surface_source;    ///< where the parts' outer surfaces come from, and why
   int threads = 0;
   // results
   double model_volume_mm3 = 0;

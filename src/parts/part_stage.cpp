@@ -1,17 +1,20 @@
 #include "part_stage.h"
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <optional>
 #include <stdexcept>
 
 #include <tbb/parallel_for.h>
 
+#include "simplify_mesh.h"
 #include "src/connectors/connector_shapes.h"
 #include "src/labels/label_shape.h"
 #include "vdb_ops/clip_by_planes.h"
 #include "vdb_ops/hollow.h"
 #include "vdb_ops/sdf_to_mesh.h"
+#include "vdb_ops/snap_to_surface.h"
 
 namespace chopper {
 namespace {
@@ -37,7 +40,78 @@ struct RemeshedPart {
   vdbops::MeshTopology topo;   ///< of mesh
   double hollowed_mm3 = 0;     ///< the cavity (grid volumes)
   bool unsnapped = false;
+  SurfaceSteps surface;
 };
+
+std::string topology_problem(const vdbops::MeshTopology& topo) {
+  return std::to_string(topo.boundary_edges) + " boundary, " +
+         std::to_string(topo.nonmanifold_edges) + " non-manifold edges, " +
+         std::to_string(topo.nonmanifold_vertices) + " pinched vertices, " +
+         std::to_string(topo.inconsistent_edges) + " flipped edges, " +
+         std::to_string(topo.degenerate_faces) + " degenerate faces";
+}
+
+bool sound(const vdbops::MeshTopology& topo) {
+  return topo.closed_manifold_oriented() && topo.signed_volume > 0;
+}
+
+/// Is @p v on the geometry an edit made (a peg, a pocket, a label's letters)?
+bool on_edit(const std::vector<vdbops::ShapeEdit>& edits, const vdbops::Vec3& v, double h) {
+  for (const vdbops::ShapeEdit& e : edits) {
+    const vdbops::Box3& b = e.box;
+    if (v.x < b.lo.x - 2 * h || v.y < b.lo.y - 2 * h || v.z < b.lo.z - 2 * h ||
+        v.x > b.hi.x + 2 * h || v.y > b.hi.y + 2 * h || v.z > b.hi.z + 2 * h)
+      continue;
+    if (std::abs(e.sdf(v)) < 1.5 * h) return true;
+  }
+  return false;
+}
+
+/// mm: a chord of the snapped surface that misses the input by more is split. A smooth surface
+/// meshed at the output voxel sags less than this, an edge of the input more: the splits go
+/// where the input has edges and corners.
+constexpr double kSplitSag = 0.03;
+
+/// The remeshed part's outer surface put onto the input's and then simplified within the
+/// tolerance; each step kept only if the mesh stays closed, manifold and outward.
+void refine_surface(RemeshedPart& out, const std::vector<vdbops::HalfSpace>& bounds,
+                    const std::vector<vdbops::ShapeEdit>& edits, const SurfaceRefinement& refine,
+                    double h) {
+  out.surface.meshed_triangles = out.mesh.triangles.size();
+  const auto frozen = [&](const vdbops::Vec3& v) { return on_edit(edits, v, h); };
+  const double plane_tol = 1e-3 * h;  // as cut_face_areas: float rounding, not geometry
+  vdbops::SnapParams sp;
+  sp.reach = h;
+  sp.tolerance = std::max(refine.tolerance, kSplitSag);
+  sp.plane_tolerance = plane_tol;
+  sp.input_orientation = refine.input_orientation;
+  sp.frozen = frozen;
+  sp.corners = &refine.input_corners;
+  vdbops::SnapStats stats;
+  vdbops::TriangleMesh snapped =
+      vdbops::snap_to_surface(out.mesh, bounds, *refine.input, sp, &stats);
+  vdbops::TriangleMesh light;
+  if (refine.tolerance > 0) {
+    BoundedSimplifyParams bp;
+    bp.tolerance = refine.tolerance;
+    bp.plane_tolerance = plane_tol;
+    bp.frozen = frozen;
+    light = simplify_within(snapped, bounds, bp);
+  }
+  // The first of simplified, snapped that is closed, manifold and outward (one check when all
+  // went well); else the surface as meshed.
+  for (vdbops::TriangleMesh* m : {&light, &snapped}) {
+    if (m->triangles.empty()) continue;
+    const vdbops::MeshTopology topo = settle_to_float(*m);
+    if (!sound(topo)) continue;
+    out.surface.snapped = true;
+    out.surface.split_edges = stats.split_edges;
+    out.mesh = std::move(*m);
+    out.topo = topo;
+    break;
+  }
+  out.surface.triangles = out.mesh.triangles.size();
+}
 
 /// A leaf on the fine grid: clipped, hollowed (when @p hollow), connectors grown and carved,
 /// remeshed, cut faces snapped flat, slivers collapsed; with the topology census the output
@@ -46,7 +120,7 @@ struct RemeshedPart {
 RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops::HalfSpace>& bounds,
                          const vdbops::HollowSpec* hollow,
                          const std::vector<vdbops::ShapeEdit>& connectors, double adaptivity,
-                         double light_adaptivity) {
+                         double light_adaptivity, const SurfaceRefinement& refine) {
   if (model.empty()) return {};
   vdbops::SdfGrid part = vdbops::clip_by_planes(model, bounds);
   if (part.empty()) return {};
@@ -55,7 +129,7 @@ RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops:
   if (!connectors.empty()) part = vdbops::apply_shapes(part, connectors);
   vdbops::SdfToMeshParams mp;
   mp.adaptivity = adaptivity;
-  RemeshedPart out{vdbops::sdf_to_mesh(part, mp), {}, {}, hollowed};
+  RemeshedPart out{vdbops::sdf_to_mesh(part, mp), {}, {}, hollowed, false, {}};
   if (out.mesh.triangles.empty()) return out;  // a sliver below the output resolution
   if (light_adaptivity > 0) {
     mp.adaptivity = light_adaptivity;
@@ -68,19 +142,20 @@ RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops:
   vdbops::TriangleMesh snapped = out.mesh;
   if (vdbops::snap_to_planes(snapped, model, bounds, 0.5 * h) == 0) {
     out.topo = settle_to_float(out.mesh);
-    return out;
-  }
-  vdbops::TriangleMesh collapsed = vdbops::collapse_short_edges(snapped, 1e-4 * h);
-  for (vdbops::TriangleMesh* m : {&collapsed, &snapped, &out.mesh}) {
-    const vdbops::MeshTopology topo = settle_to_float(*m);
-    const bool good = topo.closed_manifold_oriented() && topo.signed_volume > 0;
-    if (good || m == &out.mesh) {
-      out.unsnapped = m == &out.mesh;
-      if (m != &out.mesh) out.mesh = std::move(*m);
-      out.topo = topo;
-      break;
+  } else {
+    vdbops::TriangleMesh collapsed = vdbops::collapse_short_edges(snapped, 1e-4 * h);
+    for (vdbops::TriangleMesh* m : {&collapsed, &snapped, &out.mesh}) {
+      const vdbops::MeshTopology topo = settle_to_float(*m);
+      if (sound(topo) || m == &out.mesh) {
+        out.unsnapped = m == &out.mesh;
+        if (m != &out.mesh) out.mesh = std::move(*m);
+        out.topo = topo;
+        break;
+      }
     }
   }
+  if (refine.input && sound(out.topo) && !out.unsnapped)
+    refine_surface(out, bounds, connectors, refine, h);
   return out;
 }
 
@@ -101,15 +176,24 @@ vdbops::HollowSpec hollow_spec(double wall, double label_depth, const Part& leaf
   return h;
 }
 
-std::string topology_problem(const vdbops::MeshTopology& topo) {
-  return std::to_string(topo.boundary_edges) + " boundary, " +
-         std::to_string(topo.nonmanifold_edges) + " non-manifold edges, " +
-         std::to_string(topo.nonmanifold_vertices) + " pinched vertices, " +
-         std::to_string(topo.inconsistent_edges) + " flipped edges, " +
-         std::to_string(topo.degenerate_faces) + " degenerate faces";
-}
-
 }  // namespace
+
+SurfaceRefinement surface_refinement(const vdbops::TriangleMesh& input,
+                                     const vdbops::MeshTopology& topology, double tolerance) {
+  SurfaceRefinement r;
+  r.tolerance = tolerance;
+  if (tolerance <= 0) {
+    r.why_not_snapped = "--surface-tolerance 0";
+  } else if (!vdbops::PartLevelSets::signable(topology)) {
+    // Holes, inner faces and flipped shells: no surface to trust more than the level set's.
+    r.why_not_snapped = "the input is not closed, manifold and consistently oriented";
+  } else {
+    r.input = std::make_shared<const vdbops::TriangleIndex>(input);
+    r.input_corners = vdbops::sharp_corners(input);
+    r.input_orientation = topology.signed_volume < 0 ? -1 : 1;
+  }
+  return r;
+}
 
 BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
                        const PartSources& src, const PartRecipe& recipe,
@@ -137,22 +221,55 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
     const vdbops::SdfGrid near =
         src.part_grids ? src.part_grids->around(leaf.bounds, f.voxel, src.interior_band_mm)
                        : src.model;
-    RemeshedPart r = remesh_part(near, leaf.bounds, shell ? &*shell : nullptr, edits,
-                                 recipe.adaptivity, recipe.light_adaptivity);
-    f.mesh = std::move(r.mesh);
-    f.light = std::move(r.light);
-    f.topo = r.topo;
-    f.hollowed_mm3 = r.hollowed_mm3;
-    f.unsnapped = r.unsnapped;
+    const SurfaceRefinement as_meshed;
+    const SurfaceRefinement* refine = &recipe.surface;
+    auto build = [&](const std::vector<vdbops::HalfSpace>& bounds) {
+      RemeshedPart r = remesh_part(near, bounds, shell ? &*shell : nullptr, edits,
+                                   recipe.adaptivity, recipe.light_adaptivity, *refine);
+      f.mesh = std::move(r.mesh);
+      f.light = std::move(r.light);
+      f.topo = r.topo;
+      f.hollowed_mm3 = r.hollowed_mm3;
+      f.unsnapped = r.unsnapped;
+      f.surface = r.surface;
+      if (f.mesh.triangles.empty() || !sound(f.topo)) return false;
+      // (A face with pegs, or with anything else beyond its plane, never goes on the bed.)
+      const std::vector<double> areas = cut_face_areas(f.mesh, bounds, 1e-3 * f.voxel);
+      f.place = place_for_print(f.mesh, bounds, areas, recipe.printer, recipe.rotate,
+                                &leaf.obb.frame.axis);
+      if (f.place.face_down >= int(leaf.bounds.size())) f.place.face_down = -1;  // a trim
+      return true;
+    };
+    bool built = build(leaf.bounds);
+    // The exact fit test, on the final surface: a near miss is trimmed to the printer in the
+    // pose that misses least and built again.
+    if (built && !f.place.fits) {
+      const Placement miss = f.place;
+      std::vector<vdbops::HalfSpace> bounds = leaf.bounds;
+      for (const vdbops::HalfSpace& t : trim_to_printer(miss, recipe.printer, 2 * f.voxel))
+        bounds.push_back(t);
+      if (bounds.size() > leaf.bounds.size()) {
+        if (build(bounds) && f.place.fits) {
+          f.trimmed_mm = vdbops::norm(
+              vdbops::cwise_max(miss.print_size - recipe.printer.size, vdbops::Vec3()));
+        } else {
+          build(leaf.bounds);
+        }
+      }
+    }
     progress(double(++finished) / double(leaves.size()));
-    if (f.mesh.triangles.empty()) return;
-    if (!f.topo.closed_manifold_oriented() || f.topo.signed_volume <= 0) return;
-    // (A face with pegs, or with anything else beyond its plane, never goes on the bed.)
-    const std::vector<double> areas = cut_face_areas(f.mesh, leaf.bounds, 1e-3 * f.voxel);
-    f.place = place_for_print(f.mesh, leaf.bounds, areas, recipe.printer, recipe.rotate,
-                              &leaf.obb.frame.axis);
+    if (!built) return;
     f.printable = transformed(f.mesh, f.place);
-    const vdbops::MeshTopology placed = settle_to_float(f.printable);
+    vdbops::MeshTopology placed = settle_to_float(f.printable);
+    if (!placed.closed_manifold_oriented() && f.surface.meshed_triangles > 0) {
+      // A sliver of the refined surface that the rotation to the bed rounds flat: the level
+      // set's own surface instead (its faces are a voxel across).
+      refine = &as_meshed;
+      built = build(leaf.bounds);
+      if (!built) return;
+      f.printable = transformed(f.mesh, f.place);
+      placed = settle_to_float(f.printable);
+    }
     if (!placed.closed_manifold_oriented()) f.topo = placed;  // reported below
   });
   for (size_t k = 0; k < leaves.size(); ++k) {
@@ -170,6 +287,20 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
       throw std::runtime_error("internal error: part " + std::to_string(k) +
                                " is not closed, manifold and outward-oriented (" +
                                topology_problem(f.topo) + ")");
+    char text[220];
+    if (f.trimmed_mm > 0) {
+      std::snprintf(text, sizeof text,
+                    "part %zu: its final surface missed the printer by %.2f mm in every pose; "
+                    "trimmed flat by half of that at both ends",
+                    k, f.trimmed_mm);
+      out.warnings.push_back(text);
+    }
+    if (!f.place.fits) {
+      std::snprintf(text, sizeof text,
+                    "part %zu does not fit the printer: %.1f x %.1f x %.1f mm in its best pose", k,
+                    f.place.print_size.x, f.place.print_size.y, f.place.print_size.z);
+      out.warnings.push_back(text);
+    }
     if (f.unsnapped)
       out.warnings.push_back("part " + std::to_string(k) +
                              ": cut faces left as meshed (within half a voxel of their planes): "

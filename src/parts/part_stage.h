@@ -14,6 +14,7 @@
 #include "src/connectors/connector.h"
 #include "src/labels/label_placement.h"
 #include "src/search/bsp_tree.h"
+#include "vdb_ops/closest_point.h"
 #include "vdb_ops/mesh_topology.h"
 #include "vdb_ops/part_level_set.h"
 #include "vdb_ops/sdf_grid.h"
@@ -28,6 +29,29 @@ struct PartSources {
   double interior_band_mm = 0;              ///< of each part's own grid
 };
 
+/// How the remeshed surface is refined (none of it when both are off).
+struct SurfaceRefinement {
+  /// The input's triangles, where they can be trusted (closed, oriented): the outer surface
+  /// is put onto them. Null: the level set's surface stays.
+  std::shared_ptr<const vdbops::TriangleIndex> input;
+  std::vector<vdbops::Vec3> input_corners;  ///< vdbops::sharp_corners of the input
+  double input_orientation = 1;             ///< −1: the input winds inward
+  double tolerance = 0;         ///< mm: snapping's refinement and the decimation; 0 = neither
+  std::string why_not_snapped;  ///< when input is null
+};
+
+/// The refinement for an input mesh of this topology (mm) at @p tolerance (0: none).
+SurfaceRefinement surface_refinement(const vdbops::TriangleMesh& input,
+                                     const vdbops::MeshTopology& topology, double tolerance);
+
+/// What refinement did to one part.
+struct SurfaceSteps {
+  size_t meshed_triangles = 0;  ///< as marching cubes left them (0: not refined)
+  size_t triangles = 0;         ///< written
+  size_t split_edges = 0;       ///< by the snapping's refinement
+  bool snapped = false;         ///< the outer surface lies on the input's
+};
+
 struct PartRecipe {
   const std::vector<Connector>& connectors;
   ConnectorSpec spec;
@@ -40,6 +64,7 @@ struct PartRecipe {
   double light_adaptivity = 0;
   PrinterBox printer;
   bool rotate = true;
+  SurfaceRefinement surface;
 };
 
 struct BuiltPart {
@@ -51,6 +76,8 @@ struct BuiltPart {
   Placement place;
   double hollowed_mm3 = 0, voxel = 0;
   bool unsnapped = false;  ///< cut faces left as meshed: snapping broke the topology
+  SurfaceSteps surface;
+  double trimmed_mm = 0;  ///< > 0: missed the printer by this much and was trimmed to fit
 };
 
 struct BuiltParts {

@@ -54,6 +54,12 @@ Placement finish(const std::vector<vdbops::Vec3f>& pts, const std::array<Vec3, 3
   return p;
 }
 
+/// How far the placed part reaches past the printer on its worst axis (mm; ≤ 0 fits).
+double overshoot(const Placement& p, const PrinterBox& printer) {
+  return std::max({p.print_size.x - printer.size.x, p.print_size.y - printer.size.y,
+                   p.print_size.z - printer.size.z});
+}
+
 /// Area (mm², projected on the bed) of the triangles lying within the first layers once placed:
 /// what holds the part down. A pose that touches the bed at a point prints nothing there.
 double bed_contact(const vdbops::TriangleMesh& mesh, const Placement& p) {
@@ -152,8 +158,9 @@ Placement place_for_print(const vdbops::TriangleMesh& mesh,
   if (hint) frames.push_back(*hint);
   frames.push_back(minimum_obb(pts, all).frame.axis);
   const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  // The fallback when nothing fits: the pose that misses the printer by the least.
   Placement fallback, best;
-  bool have_fallback = false;
+  double least_miss = 1e300;
   double best_contact = -1;
   for (const auto& axes : frames)
     for (const auto& pm : perms)
@@ -166,9 +173,9 @@ Placement place_for_print(const vdbops::TriangleMesh& mesh,
             best_contact = contact;
             best = p;
           }
-        } else if (!have_fallback) {
+        } else if (const double miss = overshoot(p, printer); miss < least_miss) {
           fallback = p;
-          have_fallback = true;
+          least_miss = miss;
         }
       }
   if (best_contact >= 0) return best;
@@ -182,6 +189,27 @@ Placement place_for_print(const vdbops::TriangleMesh& mesh,
             p.fits)
           return p;
   return fallback;
+}
+
+std::vector<vdbops::HalfSpace> trim_to_printer(const Placement& p, const PrinterBox& printer,
+                                               double max_trim) {
+  std::vector<vdbops::HalfSpace> out;
+  if (p.fits || overshoot(p, printer) > max_trim) return out;
+  constexpr double kMargin = 0.01;  // mm inside the printer: the float rounding of the files
+  for (int a = 0; a < 3; ++a) {
+    const double over = p.print_size[a] - printer.size[a];
+    if (over <= 0) continue;
+    // Printer coordinate a of x is rows[a]·x + translation[a], from 0 to print_size[a].
+    const double cut = 0.5 * over + kMargin;
+    vdbops::HalfSpace hi, lo;
+    hi.plane = {p.rows[a], p.print_size[a] - cut - p.translation[a]};
+    hi.side = 1;
+    lo.plane = {p.rows[a], cut - p.translation[a]};
+    lo.side = -1;
+    out.push_back(hi);
+    out.push_back(lo);
+  }
+  return out;
 }
 
 vdbops::TriangleMesh transformed(const vdbops::TriangleMesh& mesh, const Placement& p) {

@@ -33,12 +33,19 @@ std::vector<double> cut_face_areas(const vdbops::TriangleMesh& mesh,
 /// Choose a placement: among the cut faces (largest first, none with anything beyond its plane)
 /// one whose face-down pose fits; else the box pose (the search's box or the minimum oriented
 /// box, any axis order and side) that fits with the most area on the bed; with @p rotate false,
-/// the model orientation.
+/// the model orientation. When nothing fits, the pose that misses by the least (fits false).
 /// @param hint  axes known to fit (the search's box of this part), tried before the mesh's own
 Placement place_for_print(const vdbops::TriangleMesh& mesh,
                           const std::vector<vdbops::HalfSpace>& cuts,
                           const std::vector<double>& face_areas, const PrinterBox& printer,
                           bool rotate, const std::array<vdbops::Vec3, 3>* hint = nullptr);
+
+/// A part whose final surface misses the printer in every pose by a little (the search tests
+/// boxes measured on its own grid): the half-spaces, model frame, that take half the overshoot
+/// off each end of every axis of its placement @p p that is too long. Empty when @p p fits or
+/// misses by more than @p max_trim mm.
+std::vector<vdbops::HalfSpace> trim_to_printer(const Placement& p, const PrinterBox& printer,
+                                               double max_trim);
 
 vdbops::TriangleMesh transformed(const vdbops::TriangleMesh& mesh, const Placement& p);
 

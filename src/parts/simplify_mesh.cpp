@@ -8,6 +8,11 @@
 #include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 
+#include <algorithm>
+#include <cmath>
+
+#include "vdb_ops/closest_point.h"
+
 namespace chopper {
 namespace {
 
@@ -17,34 +22,123 @@ struct DoubleTraits : OpenMesh::DefaultTraits {
 };
 using OMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
 
-}  // namespace
+vdbops::Vec3 vec(const OMesh::Point& p) {
+  return {p[0], p[1], p[2]};
+}
 
-vdbops::TriangleMesh simplify_mesh(const vdbops::TriangleMesh& mesh, const SimplifyParams& params) {
-  if (mesh.triangles.size() <= params.target_triangles) return mesh;
-  OMesh m;
+/// The print meshes' decimation criterion, in one pass over the removed vertex's fan.
+/// A bound on how far the simplified surface has drifted from the mesh it started as, kept per
+/// face: a collapse moves the removed vertex's fan onto the remaining vertex, so the fan's new
+/// faces are within (the largest bound of the old fan) + (the removed vertex's distance to the
+/// new fan) of the original. That bound is the priority (the least drift first) and no collapse
+/// may take it past the tolerance, turn a face further than the normal bound, leave a sliver
+/// or grow a fan past kMaxValence. (OpenMesh's ModHausdorffT keeps every removed point on the
+/// face it falls on and measures them all again at each collapse: on a flat face they pile up,
+/// and an 18,800-triangle box took 30 s.)
+template <typename MeshT>
+class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
+ public:
+  DECIMATING_MODULE(ModDriftT, MeshT, Drift);
+
+  explicit ModDriftT(MeshT& mesh) : Base(mesh, false) { mesh.add_property(drift_); }
+  ~ModDriftT() override { Base::mesh().remove_property(drift_); }
+
+  void set_tolerance(double t) { tolerance_ = t; }
+  void set_max_normal_change_deg(double deg) { min_cos_ = std::cos(deg * M_PI / 180); }
+
+  void initialize() override {
+    for (const auto f : Base::mesh().faces()) Base::mesh().property(drift_, f) = 0;
+  }
+
+  float collapse_priority(const CollapseInfo& ci) override {
+    // Halfedge collapses on a flat region pile its faces into fans around a few vertices, and
+    // every later collapse there re-weighs a whole fan: a box face of 10,000 triangles took
+    // seconds.
+    const MeshT& m = Base::mesh();
+    if (m.valence(ci.v0) + m.valence(ci.v1) > kMaxValence + 4) return float(Base::ILLEGAL_COLLAPSE);
+    const double d = drift_after(ci);
+    return d <= tolerance_ ? float(d) : float(Base::ILLEGAL_COLLAPSE);
+  }
+
+  void preprocess_collapse(const CollapseInfo& ci) override {
+    pending_ = drift_after(ci);
+    fan_.clear();
+    for (const auto f : Base::mesh().vf_range(ci.v0))
+      if (f != ci.fl && f != ci.fr) fan_.push_back(f);
+  }
+
+  void postprocess_collapse(const CollapseInfo&) override {
+    for (const auto f : fan_) Base::mesh().property(drift_, f) = float(pending_);
+  }
+
+ private:
+  /// The new fan's drift bound, or infinity when the collapse is not allowed.
+  double drift_after(const CollapseInfo& ci) {
+    const MeshT& m = Base::mesh();
+    double bound = 0, nearest = 1e300;
+    const vdbops::Vec3 p0 = vec(ci.p0), p1 = vec(ci.p1);
+    for (const auto f : m.vf_range(ci.v0)) {
+      bound = std::max(bound, double(m.property(drift_, f)));
+      if (f == ci.fl || f == ci.fr) continue;
+      vdbops::Vec3 c[3];
+      int k = 0, moved = 0;
+      for (const auto v : m.fv_range(f)) {
+        if (v == ci.v0) moved = k;
+        c[k++] = vec(m.point(v));
+      }
+      const vdbops::Vec3 before = vdbops::cross(c[1] - c[0], c[2] - c[0]);
+      c[moved] = p1;
+      const vdbops::Vec3 after = vdbops::cross(c[1] - c[0], c[2] - c[0]);
+      // No face turned past the bound, and no sliver (height under a thousandth of its longest
+      // edge: single precision and the rotation onto the bed would round it flat).
+      const double na = vdbops::norm(after);
+      if (vdbops::dot(after, before) < min_cos_ * na * vdbops::norm(before)) return 1e300;
+      double longest = 0;
+      for (int e = 0; e < 3; ++e) longest = std::max(longest, vdbops::norm(c[(e + 1) % 3] - c[e]));
+      if (na < 1e-3 * longest * longest) return 1e300;
+      int feature = 0;
+      const vdbops::Vec3 q = vdbops::closest_on_triangle(p0, c[0], c[1], c[2], feature);
+      nearest = std::min(nearest, vdbops::norm(q - p0));
+    }
+    return bound + nearest;
+  }
+
+  static constexpr size_t kMaxValence = 24;
+  OpenMesh::FPropHandleT<float> drift_;
+  double tolerance_ = 0;
+  double min_cos_ = 0.5;
+  double pending_ = 0;
+  std::vector<typename MeshT::FaceHandle> fan_;
+};
+
+/// How far @p v stands off the mean of its neighbours along its normal: removing it moves the
+/// surface there by about that much, so a vertex higher than the tolerance can never go (and
+/// locking it up front spares the decimater weighing its collapses: most of its cost on a
+/// curved part).
+double height_above_ring(const OMesh& m, OMesh::VertexHandle v) {
+  OMesh::Point mean(0, 0, 0), normal(0, 0, 0);
+  int n = 0;
+  for (const auto w : m.vv_range(v)) mean += m.point(w), ++n;
+  for (const auto f : m.vf_range(v)) normal += m.normal(f) * m.calc_face_area(f);
+  const double len = normal.norm();
+  if (n == 0 || len <= 0) return 0;
+  return std::abs(OpenMesh::dot(normal / len, m.point(v) - mean / double(n)));
+}
+
+/// Our triangles as an OpenMesh mesh (vertex i is handle i); false when OpenMesh refuses a face
+/// (a non-manifold configuration would leave a hole in the copy).
+bool to_openmesh(const vdbops::TriangleMesh& mesh, OMesh& m) {
   std::vector<OMesh::VertexHandle> handles;
   handles.reserve(mesh.vertices.size());
   for (const vdbops::Vec3& v : mesh.vertices) handles.push_back(m.add_vertex({v.x, v.y, v.z}));
-  size_t refused = 0;
   for (const auto& t : mesh.triangles)
-    if (!m.add_face(handles[t[0]], handles[t[1]], handles[t[2]]).is_valid()) ++refused;
-  // A face OpenMesh cannot take (a non-manifold configuration) would leave a hole in the copy.
-  if (refused > 0) return mesh;
+    if (!m.add_face(handles[t[0]], handles[t[1]], handles[t[2]]).is_valid()) return false;
   m.request_face_normals();
   m.update_face_normals();
-  // The heap decimater (the cheapest collapse first): deterministic and safe to run on several
-  // meshes at once. (The multiple-choice one is faster on large inputs, but samples with the
-  // C library's rand(), shared by every thread: kits came out different with -j 1 and -j 2.)
-  // Quadric collapses, none turning a face further than the bound.
-  OpenMesh::Decimater::DecimaterT<OMesh> decimater(m);
-  OpenMesh::Decimater::ModQuadricT<OMesh>::Handle quadric;
-  OpenMesh::Decimater::ModNormalFlippingT<OMesh>::Handle flipping;
-  decimater.add(quadric);
-  decimater.add(flipping);
-  decimater.module(quadric).unset_max_err();
-  decimater.module(flipping).set_max_normal_deviation(params.max_normal_change_deg);
-  if (!decimater.initialize() || decimater.decimate_to_faces(0, params.target_triangles) == 0)
-    return mesh;
+  return true;
+}
+
+vdbops::TriangleMesh from_openmesh(OMesh& m) {
   m.garbage_collection();
   vdbops::TriangleMesh out;
   out.vertices.reserve(m.n_vertices());
@@ -60,6 +154,86 @@ vdbops::TriangleMesh simplify_mesh(const vdbops::TriangleMesh& mesh, const Simpl
     out.triangles.push_back(tri);
   }
   return out;
+}
+
+}  // namespace
+
+vdbops::TriangleMesh simplify_mesh(const vdbops::TriangleMesh& mesh, const SimplifyParams& params) {
+  if (mesh.triangles.size() <= params.target_triangles) return mesh;
+  OMesh m;
+  if (!to_openmesh(mesh, m)) return mesh;
+  // The heap decimater (the cheapest collapse first): deterministic and safe to run on several
+  // meshes at once. (The multiple-choice one is faster on large inputs, but samples with the
+  // C library's rand(), shared by every thread: kits came out different with -j 1 and -j 2.)
+  // Quadric collapses, none turning a face further than the bound.
+  OpenMesh::Decimater::DecimaterT<OMesh> decimater(m);
+  OpenMesh::Decimater::ModQuadricT<OMesh>::Handle quadric;
+  OpenMesh::Decimater::ModNormalFlippingT<OMesh>::Handle flipping;
+  decimater.add(quadric);
+  decimater.add(flipping);
+  decimater.module(quadric).unset_max_err();
+  decimater.module(flipping).set_max_normal_deviation(params.max_normal_change_deg);
+  if (!decimater.initialize() || decimater.decimate_to_faces(0, params.target_triangles) == 0)
+    return mesh;
+  return from_openmesh(m);
+}
+
+vdbops::TriangleMesh simplify_within(const vdbops::TriangleMesh& mesh,
+                                     const std::vector<vdbops::HalfSpace>& cell,
+                                     const BoundedSimplifyParams& params) {
+  if (cell.size() > 64 || mesh.triangles.empty()) return mesh;
+  OMesh m;
+  if (!to_openmesh(mesh, m)) return mesh;
+  // Which cut planes each vertex and face lies on (bit k: cell[k]).
+  const double eps = params.plane_tolerance;
+  std::vector<uint64_t> vmask(mesh.vertices.size(), 0);
+  for (size_t v = 0; v < mesh.vertices.size(); ++v)
+    for (size_t k = 0; k < cell.size(); ++k)
+      if (std::abs(cell[k].distance(mesh.vertices[v])) <= eps) vmask[v] |= uint64_t(1) << k;
+  std::vector<uint64_t> fmask(mesh.triangles.size());
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    fmask[t] = vmask[tri[0]] & vmask[tri[1]] & vmask[tri[2]];
+  }
+  // OpenMesh's own constraints do the rest: a locked vertex is never removed, a feature vertex
+  // moves only along a feature edge. Locked: connector and label geometry, and where two cut
+  // faces meet. Feature: a cut face's rim (its edges between a face on the plane and one off
+  // it), so every cut face keeps its outline on its plane, and a vertex inside a cut face can
+  // only merge with another on the same plane.
+  m.request_vertex_status();
+  m.request_edge_status();
+  m.request_face_status();
+  for (const auto v : m.vertices()) {
+    uint64_t planes = 0;
+    bool off_plane = false;
+    for (const auto f : m.vf_range(v)) {
+      planes |= fmask[size_t(f.idx())];
+      off_plane |= fmask[size_t(f.idx())] == 0;
+    }
+    const size_t i = size_t(v.idx());
+    const bool corner = (planes & (planes - 1)) != 0;
+    if (corner || (params.frozen && params.frozen(mesh.vertices[i])))
+      m.status(v).set_locked(true);
+    else if (planes != 0 && off_plane)
+      m.status(v).set_feature(true);
+    else if (planes == 0 && height_above_ring(m, v) > params.tolerance)
+      m.status(v).set_locked(true);  // no collapse can take it within the tolerance
+  }
+  for (const auto e : m.edges()) {
+    const auto h = m.halfedge_handle(e, 0);
+    const uint64_t a = fmask[size_t(m.face_handle(h).idx())];
+    const uint64_t b = fmask[size_t(m.face_handle(m.opposite_halfedge_handle(h)).idx())];
+    if ((a == 0) != (b == 0)) m.status(e).set_feature(true);
+  }
+  // Halfedge collapses, the least drift first (no new positions: every vertex kept stays where
+  // it was, on the input).
+  OpenMesh::Decimater::DecimaterT<OMesh> decimater(m);
+  ModDriftT<OMesh>::Handle drift;
+  decimater.add(drift);
+  decimater.module(drift).set_tolerance(params.tolerance);
+  decimater.module(drift).set_max_normal_change_deg(params.max_normal_change_deg);
+  if (!decimater.initialize() || decimater.decimate(0) == 0) return mesh;
+  return from_openmesh(m);
 }
 
 }  // namespace chopper

@@ -1,10 +1,13 @@
 /// @file simplify_mesh.h
 /// @brief Quadric edge-collapse simplification with OpenMesh's decimater (no collapse that
 /// flips a face's normal by more than a set angle or breaks the manifold): lighter copies of
-/// the parts for the kit's 3D viewer. The print files are never simplified here.
+/// the parts for the kit's 3D viewer, and the print meshes within a distance tolerance with
+/// their cut faces, connectors and labels kept exactly.
 #pragma once
 
 #include <cstddef>
+#include <functional>
+#include <vector>
 
 #include "vdb_ops/triangle_mesh.h"
 
@@ -18,5 +21,20 @@ struct SimplifyParams {
 /// @p mesh (closed and manifold) with about params.target_triangles triangles, or fewer
 /// collapses where the normal bound stops them; the mesh itself when it is already as small.
 vdbops::TriangleMesh simplify_mesh(const vdbops::TriangleMesh& mesh, const SimplifyParams& params);
+
+struct BoundedSimplifyParams {
+  double tolerance = 0.01;            ///< mm: no removed vertex farther than this from the result
+  double plane_tolerance = 1e-5;      ///< mm: a vertex this close to a cut plane is on it
+  double max_normal_change_deg = 60;  ///< a collapse may not turn any face further
+  std::function<bool(const vdbops::Vec3&)> frozen;  ///< vertices never removed
+};
+
+/// @p mesh (closed and manifold; a part of @p cell) with every collapse the bounds allow:
+/// vertices are removed, never moved, so those kept stay where they were; cut faces stay on
+/// their planes with their outlines; vertices on two planes and those @p frozen stay. The mesh
+/// itself when OpenMesh cannot take it or nothing collapses.
+vdbops::TriangleMesh simplify_within(const vdbops::TriangleMesh& mesh,
+                                     const std::vector<vdbops::HalfSpace>& cell,
+                                     const BoundedSimplifyParams& params);
 
 }  // namespace chopper

@@ -12,6 +12,7 @@
 #include "src/kit/mesh_writer.h"
 #include "src/kit/write_3mf.h"
 #include "test_common.h"
+#include "vdb_ops/closest_point.h"
 #include "vdb_ops/winding_number.h"
 
 namespace fs = std::filesystem;
@@ -539,4 +540,84 @@ TEST_CASE("kit: a runner-up's command line makes that partition", "[e2e]") {
   CHECK(again["search"]["objective"]["total"].get<double>() ==
         Approx(r["total"].get<double>()).epsilon(1e-6));
   CHECK(again["tree"]["cuts"].size() == r["cuts"].size());
+}
+
+TEST_CASE("kit: a sharp-edged bar comes out with its edges and corners, in smaller files",
+          "[e2e]") {
+  test::TempDir dir;
+  // A bar of three printer lengths, off the voxel lattice.
+  const vdbops::Vec3 lo(0.37, 0.21, 0.13), hi(230.37, 40.21, 40.13);
+  chopper::write_stl(dir / "l.stl", test::box_mesh(lo, hi));
+  auto run = [&](const std::string& out, const std::string& extra) {
+    const auto r =
+        test::run_chopper((dir / "l.stl") + " --printer 100x100x100 -q -o " + (dir / out) + extra);
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    std::ifstream in(dir / (out + "/report.json"));
+    return nlohmann::json::parse(in);
+  };
+  const nlohmann::json snapped = run("snap", ""), meshed = run("meshed", " --surface-tolerance 0");
+  // Points along the input's 12 edges, clear of the cut planes by a voxel and a millimetre;
+  // those within 1 mm of a corner apart (the corners themselves are exact, the last few
+  // tenths of a millimetre of the edges into them not always).
+  std::vector<vdbops::Vec3> edge, corner;
+  auto along = [&](vdbops::Vec3 a, vdbops::Vec3 b) {
+    for (double t = 0; t <= 1; t += 0.002) {
+      const vdbops::Vec3 p = a + (b - a) * t;
+      (std::min(vdbops::norm(p - a), vdbops::norm(p - b)) < 1.0 ? corner : edge).push_back(p);
+    }
+  };
+  for (double y : {lo.y, hi.y})
+    for (double z : {lo.z, hi.z}) along({lo.x, y, z}, {hi.x, y, z});
+  for (double x : {lo.x, hi.x})
+    for (double z : {lo.z, hi.z}) along({x, lo.y, z}, {x, hi.y, z});
+  for (double x : {lo.x, hi.x})
+    for (double y : {lo.y, hi.y}) along({x, y, lo.z}, {x, y, hi.z});
+  auto worst = [&](const nlohmann::json& report, const std::string& out, size_t& bytes,
+                   double& at_corners) {
+    vdbops::TriangleMesh parts;
+    bytes = 0;
+    for (const auto& p : report["parts"]) {
+      const auto mesh =
+          chopper::read_mesh(dir / (out + "/" + p["assembled_file"].get<std::string>())).mesh;
+      CHECK(vdbops::analyze_topology(mesh).closed_manifold_oriented());
+      CHECK(p["fits_printer"].get<bool>());
+      vdbops::append(parts, mesh);
+      bytes += fs::file_size(dir / (out + "/" + p["file"].get<std::string>()));
+    }
+    const double band = report["settings"]["voxel_size_mm"].get<double>() + 1.0;
+    const vdbops::TriangleIndex index(parts);
+    auto farthest = [&](const std::vector<vdbops::Vec3>& points) {
+      double w = 0;
+      size_t used = 0;
+      for (const vdbops::Vec3& p : points) {
+        bool near_cut = false;
+        for (const auto& c : report["tree"]["cuts"]) {
+          const vdbops::Vec3 n(c["normal"][0], c["normal"][1], c["normal"][2]);
+          near_cut |= std::abs(vdbops::dot(n, p) - c["offset_mm"].get<double>()) < band;
+        }
+        if (near_cut) continue;
+        ++used;
+        w = std::max(w, index.closest(p).distance);
+      }
+      CHECK(used > 50);
+      return w;
+    };
+    at_corners = farthest(corner);
+    return farthest(edge);
+  };
+  size_t bytes_snapped = 0, bytes_meshed = 0;
+  double c_snapped = 0, c_meshed = 0;
+  const double w_snapped = worst(snapped, "snap", bytes_snapped, c_snapped);
+  const double w_meshed = worst(meshed, "meshed", bytes_meshed, c_meshed);
+  INFO("edge deviation: level set "
+       << w_meshed << " mm, snapped " << w_snapped << " mm; near the corners " << c_meshed << " -> "
+       << c_snapped << " mm; STL " << bytes_meshed << " -> " << bytes_snapped << " bytes");
+  CHECK(w_meshed > 0.2);
+  CHECK(w_snapped < 0.02);
+  CHECK(c_meshed > 0.4);
+  CHECK(c_snapped < 0.1);
+  CHECK(bytes_snapped < bytes_meshed);
+  CHECK(snapped["surface"]["outer_surface"].get<std::string>().rfind("the input's", 0) == 0);
+  for (const auto& p : snapped["parts"]) CHECK(p["surface"]["on_input"].get<bool>());
 }

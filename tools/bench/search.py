@@ -92,12 +92,13 @@ def row(name, tris, rep, wall, rss, err):
             f"{fidelity(rep, 'parts_to_input')} |")
 
 
-def fidelity(rep, way):
+def fidelity(rep, way, digits=3):
+    """mean / p95 / max mm of rep["fidelity"] (chopper-fidelity's JSON) one way, or ""."""
     f = rep.get("fidelity")
     if not f:
         return ""
     d = f[way]
-    return f"{d['mean_mm']:.3f} / {d['p95_mm']:.3f} / {d['max_mm']:.2f}"
+    return f"{d['mean_mm']:.{digits}f} / {d['p95_mm']:.{digits}f} / {d['max_mm']:.{digits - 1}f}"
 
 
 def main():

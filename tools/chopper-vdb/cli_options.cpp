@@ -103,6 +103,9 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
     ("voxel-size", po::value(&opt.voxel_size)->default_value(0.0),
        "level-set voxel size in mm (0 = automatic: max(0.3, min(longest side / 400, smallest "
        "printer side / 150)))")
+    ("surface-tolerance", po::value(&opt.surface_tolerance)->default_value(0.01, "0.01"),
+       "mm: each part's outer surface is put onto the input's (closed, oriented inputs) and "
+       "simplified within this distance (0 = the level set's surface as meshed)")
     ("interior-band", po::value(&opt.interior_band_mm)->default_value(0.0),
        "mm of true distance kept inside the surface (0 = 3 voxels)")
     ("adaptivity", po::value(&opt.adaptivity)->default_value(0.001),
@@ -256,6 +259,8 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
     if (opt.voxel_size < 0 || !std::isfinite(opt.voxel_size))
       throw chopper::InputError("--voxel-size must be positive (or 0 for automatic)");
     if (opt.threads < 0) throw chopper::InputError("--threads must be 0 or more");
+    if (!(opt.surface_tolerance >= 0 && opt.surface_tolerance <= 1))
+      throw chopper::InputError("--surface-tolerance must be 0 (off) to 1 mm");
     if (!(opt.time_limit_s >= 0 && opt.time_limit_s < 1e7))
       throw chopper::InputError("--time-limit must be 0 (none) or a number of seconds");
     if (opt.beam_width < 1 || opt.beam_width > 64)

@@ -1,0 +1,82 @@
+#!/usr/bin/env python3
+"""Surface benchmark (the print-resolution issue): every benchmark model through two
+executables (a baseline and this build) at default options, one row per model and executable:
+parts, the input -> parts and parts -> input distances (chopper-fidelity beside each executable:
+mean / p95 / max mm, cut faces and connectors excluded), STL bytes and triangles of the print
+files, the parts stage and total seconds, peak memory, and where the outer surface came from.
+
+    python3 tools/bench/surface.py --baseline OLD/chopper-vdb [--exe build/chopper-vdb]
+                                   [--quick] [--only NAME_SUBSTRING]
+
+Scans and soups read high by construction: the input itself has holes and inner faces.
+"""
+import argparse, json, os, subprocess, sys, tempfile, time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+from search import benchmark_jobs, fidelity, longest_side  # noqa: E402
+
+QUICK = ("sculpture", "bunny", "rocker", "max-planck", "scan_holes")
+
+
+def measure(exe, path, printer, scale):
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "o")
+        cmd = [exe, path, "--printer", printer, "--scale", repr(scale), "-q", "-o", out]
+        t0 = time.time()
+        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        _, _, rusage = os.wait4(p.pid, 0)
+        wall = time.time() - t0
+        err = p.stderr.read().strip().splitlines()
+        if not os.path.exists(os.path.join(out, "report.json")):
+            return {"error": err[-1:] or ["no report"]}
+        rep = json.load(open(os.path.join(out, "report.json")))
+        fid = os.path.join(os.path.dirname(os.path.abspath(exe)), "chopper-fidelity")
+        f = subprocess.run([fid, out, "--samples", "100000"], capture_output=True, text=True)
+        measured = json.loads(f.stdout) if f.returncode == 0 else None
+        stl = [os.path.join(out, p["file"]) for p in rep["parts"]]
+        return {
+            "parts": len(rep["parts"]),
+            "fits": all(p["fits_printer"] for p in rep["parts"]),
+            "bytes": sum(os.path.getsize(s) for s in stl),
+            "triangles": sum(p["triangles"] for p in rep["parts"]),
+            "parts_s": rep["timings_s"].get("parts", 0),
+            "total_s": wall,
+            "rss_mb": rusage.ru_maxrss / 1024,
+            "fidelity": measured,
+            "surface": rep.get("surface", {}).get("outer_surface", "the level set"),
+        }
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--exe", default=os.path.join(HERE, "..", "..", "build", "chopper-vdb"))
+    ap.add_argument("--baseline", required=True, help="the executable to compare against")
+    ap.add_argument("--quick", action="store_true", help=f"only {', '.join(QUICK)}")
+    ap.add_argument("--only", default=None)
+    a = ap.parse_args()
+    jobs = [j for j in benchmark_jobs() if os.path.exists(j[1])]
+    if a.quick:
+        jobs = [j for j in jobs if any(q in j[0] for q in QUICK)]
+    if a.only:
+        jobs = [j for j in jobs if a.only in j[0]]
+    print("| model | run | parts | input → parts mm (mean / p95 / max) | parts → input mm | "
+          "STL MB | triangles | parts s | total s | peak MB | outer surface |")
+    print("| --- | --- | ---: | --- | --- | ---: | ---: | ---: | ---: | ---: | --- |")
+    for name, path, printer, size in jobs:
+        longest, _ = longest_side(a.exe, path)
+        scale = size / longest if size else 1.0
+        for label, exe in (("before", a.baseline), ("after", a.exe)):
+            r = measure(exe, path, printer, scale)
+            if "error" in r:
+                print(f"| {name} | {label} | FAILED: {r['error']} |||||||||")
+                continue
+            surface = r["surface"].split(" (")[0]
+            print(f"| {name} | {label} | {r['parts']}{'' if r['fits'] else ' (a part misses)'} | "
+                  f"{fidelity(r, 'input_to_parts', 4) or '-'} | {fidelity(r, 'parts_to_input', 4) or '-'} | "
+                  f"{r['bytes'] / 1e6:.1f} | {r['triangles']} | {r['parts_s']:.1f} | "
+                  f"{r['total_s']:.1f} | {r['rss_mb']:.0f} | {surface} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()

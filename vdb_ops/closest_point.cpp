@@ -1,0 +1,124 @@
+#include "closest_point.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vdbops {
+
+Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, int& feature) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return feature = 1, a;
+  const Vec3 bp = p - b;
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return feature = 2, b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return feature = 4, a + ab * (d1 / (d1 - d3));
+  const Vec3 cp = p - c;
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return feature = 3, c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return feature = 6, a + ac * (d2 / (d2 - d6));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+    return feature = 5, b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const double s = 1.0 / (va + vb + vc);
+  return feature = 0, a + ab * (vb * s) + ac * (vc * s);
+}
+
+TriangleIndex::TriangleIndex(TriangleMesh mesh, double cell_hint) : mesh_(std::move(mesh)) {
+  const size_t nt = mesh_.triangles.size();
+  normals_.resize(nt);
+  for (size_t t = 0; t < nt; ++t) {
+    const auto& tri = mesh_.triangles[t];
+    const Vec3 &a = mesh_.vertices[tri[0]], &b = mesh_.vertices[tri[1]],
+               &c = mesh_.vertices[tri[2]];
+    normals_[t] = normalized(cross(b - a, c - a));
+  }
+  const Box3 b = bounds(mesh_);
+  if (b.empty()) return;
+  lo_ = b.lo;
+  const Vec3 size = b.hi - b.lo;
+  const double side = std::max({size.x, size.y, size.z, 1e-9});
+  if (cell_hint > 0) {
+    cell_ = std::max(cell_hint, side / 1024);
+  } else {
+    // About two mean triangle edges (a triangle in few cells, few triangles in a cell).
+    cell_ = std::max(2 * std::sqrt(2 * surface_area(mesh_) / double(std::max<size_t>(1, nt))),
+                     side / 512);
+  }
+  for (int a = 0; a < 3; ++a) n_[a] = std::max(1, int(std::ceil(size[a] / cell_)));
+  // Two passes (count, fill): one flat array instead of a vector per cell.
+  const size_t cells = size_t(n_[0]) * n_[1] * n_[2];
+  start_.assign(cells + 1, 0);
+  auto for_cells = [&](size_t t, auto&& f) {
+    Box3 tb;
+    for (uint32_t v : mesh_.triangles[t]) tb.add(mesh_.vertices[v]);
+    int c0[3], c1[3];
+    for (int a = 0; a < 3; ++a) {
+      c0[a] = clamp_cell(int((tb.lo[a] - lo_[a]) / cell_), a);
+      c1[a] = clamp_cell(int((tb.hi[a] - lo_[a]) / cell_), a);
+    }
+    for (int k = c0[2]; k <= c1[2]; ++k)
+      for (int j = c0[1]; j <= c1[1]; ++j)
+        for (int i = c0[0]; i <= c1[0]; ++i) f(index(i, j, k));
+  };
+  for (size_t t = 0; t < nt; ++t) for_cells(t, [&](size_t c) { ++start_[c + 1]; });
+  for (size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+  items_.resize(start_[cells]);
+  std::vector<uint32_t> fill(start_.begin(), start_.end() - 1);
+  for (size_t t = 0; t < nt; ++t) for_cells(t, [&](size_t c) { items_[fill[c]++] = uint32_t(t); });
+}
+
+int TriangleIndex::clamp_cell(int c, int a) const {
+  return std::clamp(c, 0, n_[a] - 1);
+}
+
+TriangleIndex::Hit TriangleIndex::closest(const Vec3& p, double reach) const {
+  Hit best;
+  if (items_.empty()) return best;
+  int c[3];
+  for (int a = 0; a < 3; ++a) c[a] = clamp_cell(int(std::floor((p[a] - lo_[a]) / cell_)), a);
+  // Distance from p to the grid's box: shells nearer than that hold nothing reachable sooner.
+  const Vec3 hi = lo_ + Vec3(n_[0], n_[1], n_[2]) * cell_;
+  const Vec3 out = cwise_max(cwise_max(lo_ - p, p - hi), Vec3());
+  const double outside = norm(out);
+  if (outside > reach) return best;
+  const int rmax = std::max({n_[0], n_[1], n_[2]});
+  for (int r = 0; r <= rmax; ++r) {
+    // Every triangle first met in shell r is at least (r − 1) cells away (p may sit anywhere in
+    // its cell, or beyond the grid's box in the clamped one).
+    const double bound = std::min(best.distance, reach);
+    if (std::max(0.0, (r - 1) * cell_) > bound) break;
+    for (int k = c[2] - r; k <= c[2] + r; ++k) {
+      if (k < 0 || k >= n_[2]) continue;
+      for (int j = c[1] - r; j <= c[1] + r; ++j) {
+        if (j < 0 || j >= n_[1]) continue;
+        const bool face = std::abs(k - c[2]) == r || std::abs(j - c[1]) == r;
+        for (int i = c[0] - r; i <= c[0] + r; i += (face ? 1 : std::max(1, 2 * r))) {
+          if (i < 0 || i >= n_[0]) continue;
+          // A cell whose box is farther than the best so far holds nothing closer.
+          const Vec3 cell_lo = lo_ + Vec3(i, j, k) * cell_;
+          const Vec3 gap =
+              cwise_max(cwise_max(cell_lo - p, p - (cell_lo + Vec3(cell_, cell_, cell_))), Vec3());
+          if (dot(gap, gap) > std::min(best.distance, reach) * std::min(best.distance, reach))
+            continue;
+          const size_t cell = index(i, j, k);
+          for (uint32_t s = start_[cell]; s < start_[cell + 1]; ++s) {
+            const uint32_t t = items_[s];
+            const auto& tri = mesh_.triangles[t];
+            int feature = 0;
+            const Vec3 q = closest_on_triangle(p, mesh_.vertices[tri[0]], mesh_.vertices[tri[1]],
+                                               mesh_.vertices[tri[2]], feature);
+            const double d = norm(q - p);
+            if (d < best.distance) best = {q, t, feature, d};
+          }
+        }
+      }
+    }
+  }
+  if (best.distance > reach) return Hit();
+  return best;
+}
+
+}  // namespace vdbops

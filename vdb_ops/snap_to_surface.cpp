@@ -1,0 +1,520 @@
+#include "snap_to_surface.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include "mesh_topology.h"
+
+namespace vdbops {
+namespace {
+
+using Mask = uint64_t;  ///< bit k: on the plane of cell[k]
+
+struct Edges {
+  std::vector<std::array<uint32_t, 2>> ends;
+  std::vector<std::array<uint32_t, 2>> faces;    ///< the two faces (closed, manifold mesh)
+  std::vector<std::array<uint32_t, 3>> of_face;  ///< edge k of a face runs from corner k to k + 1
+};
+
+Edges edges_of(const TriangleMesh& m) {
+  struct Half {
+    uint64_t key;
+    uint32_t slot;  // 3 face + corner
+  };
+  std::vector<Half> half(3 * m.triangles.size());
+  for (size_t t = 0; t < m.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const uint64_t u = m.triangles[t][k], v = m.triangles[t][(k + 1) % 3];
+      half[3 * t + k] = {std::min(u, v) << 32 | std::max(u, v), uint32_t(3 * t + k)};
+    }
+  tbb::parallel_sort(half.begin(), half.end(), [](const Half& a, const Half& b) {
+    return a.key != b.key ? a.key < b.key : a.slot < b.slot;
+  });
+  Edges e;
+  e.of_face.resize(m.triangles.size());
+  for (size_t i = 0; i < half.size();) {
+    size_t j = i;
+    while (j < half.size() && half[j].key == half[i].key) ++j;
+    const uint32_t id = uint32_t(e.ends.size());
+    e.ends.push_back({uint32_t(half[i].key >> 32), uint32_t(half[i].key & 0xffffffffu)});
+    e.faces.push_back({half[i].slot / 3, half[j - 1].slot / 3});
+    for (size_t k = i; k < j; ++k) e.of_face[half[k].slot / 3][half[k].slot % 3] = id;
+    i = j;
+  }
+  return e;
+}
+
+Vec3 face_cross(const TriangleMesh& m, const std::array<uint32_t, 3>& t) {
+  const Vec3& a = m.vertices[t[0]];
+  return cross(m.vertices[t[1]] - a, m.vertices[t[2]] - a);
+}
+
+/// Did face @p t of @p m turn over against its normal @p before (its cross product), or
+/// collapse to a sliver (height under a thousandth of its longest edge: single precision and
+/// the rotation onto the bed could round it flat)?
+bool spoiled(const TriangleMesh& m, const std::array<uint32_t, 3>& t, const Vec3& before) {
+  const Vec3 after = face_cross(m, t);
+  if (dot(after, before) <= 0) return true;
+  double longest = 0;
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 e = m.vertices[t[(k + 1) % 3]] - m.vertices[t[k]];
+    longest = std::max(longest, dot(e, e));
+  }
+  return norm(after) <= 1e-3 * longest;
+}
+
+class Snapper {
+ public:
+  Snapper(const TriangleMesh& mesh, const std::vector<HalfSpace>& cell, const TriangleIndex& input,
+          const SnapParams& p)
+      : m_(mesh), cell_(cell), input_(input), p_(p) {
+    eps_ = p.plane_tolerance;
+  }
+
+  TriangleMesh run(SnapStats& stats) {
+    const size_t nv = m_.vertices.size();
+    mask_.resize(nv);
+    frozen_.resize(nv);
+    tbb::parallel_for(size_t(0), nv, [&](size_t v) {
+      mask_[v] = mask_of(m_.vertices[v]);
+      frozen_[v] = p_.frozen && p_.frozen(m_.vertices[v]);
+    });
+    snap_vertices(stats);
+    dirty_.assign(nv, 1);
+    for (int round = 0; round < p_.refine_rounds; ++round)
+      if (refine(stats) == 0) break;
+    return m_;
+  }
+
+ private:
+  Mask mask_of(const Vec3& v) const {
+    Mask m = 0;
+    for (size_t k = 0; k < cell_.size(); ++k)
+      if (std::abs(cell_[k].distance(v)) <= eps_) m |= Mask(1) << k;
+    return m;
+  }
+
+  bool in_cell(const Vec3& p) const {
+    return std::all_of(cell_.begin(), cell_.end(),
+                       [&](const HalfSpace& h) { return h.distance(p) <= eps_; });
+  }
+
+  /// The input's closest point to @p p whose face agrees with @p normal (not the far side of a
+  /// thin wall), in the cell; false when none is within reach.
+  bool on_surface(const Vec3& p, const Vec3& normal, Vec3& out) const {
+    const TriangleIndex::Hit h = input_.closest(p, p_.reach);
+    if (!std::isfinite(h.distance)) return false;
+    if (dot(input_.face_normal(h.triangle), normal) * p_.input_orientation <= 0) return false;
+    if (!in_cell(h.point)) return false;
+    out = h.point;
+    return true;
+  }
+
+  /// The point of the input's line across plane @p k nearest @p p (alternating projections).
+  bool on_rim(const Vec3& p, size_t k, const Vec3& normal, Vec3& out) const {
+    const Plane& plane = cell_[k].plane;
+    Vec3 q = p;
+    for (int it = 0; it < 8; ++it) {
+      const TriangleIndex::Hit h = input_.closest(q, p_.reach);
+      if (!std::isfinite(h.distance)) return false;
+      if (dot(input_.face_normal(h.triangle), normal) * p_.input_orientation <= 0) return false;
+      const Vec3 next = h.point - plane.normal * plane.signed_distance(h.point);
+      const bool still = norm(next - q) < 1e-3 * p_.tolerance;
+      q = next;
+      if (still) break;
+    }
+    if (norm(q - p) > p_.reach || input_.closest(q, p_.reach).distance > p_.tolerance) return false;
+    if (!in_cell(q)) return false;
+    out = q;
+    return true;
+  }
+
+  /// An edge whose ends lie on two faces of the input meeting at a crease (more than 20°
+  /// apart) crosses that crease: @p out is the point of the two planes' line nearest its
+  /// midpoint, when that point is on the input. One split then puts the chord on the crease,
+  /// where midpoints would only halve its sag.
+  bool on_crease(const Vec3& pa, const Vec3& pb, Vec3& out) const {
+    // The faces under the chord just inside its ends: an end on a corner or a crease is on
+    // several faces, and its own closest one may be any of them.
+    const TriangleIndex::Hit ha = input_.closest(pa + (pb - pa) * 0.05, p_.reach);
+    const TriangleIndex::Hit hb = input_.closest(pb + (pa - pb) * 0.05, p_.reach);
+    if (!std::isfinite(ha.distance) || !std::isfinite(hb.distance)) return false;
+    const Vec3 &na = input_.face_normal(ha.triangle), &nb = input_.face_normal(hb.triangle);
+    const Vec3 dir = cross(na, nb);
+    const double s2 = dot(dir, dir);
+    if (s2 < 0.117) return false;  // sin² 20°
+    // The line n_a·x = n_a·a, n_b·x = n_b·b: its point nearest the origin, then the midpoint's
+    // projection onto it.
+    const double da = dot(na, ha.point), db = dot(nb, hb.point);
+    const Vec3 base = (cross(nb, dir) * da + cross(dir, na) * db) * (1.0 / s2);
+    const Vec3 mid = (pa + pb) * 0.5;
+    const Vec3 q = base + dir * (dot(mid - base, dir) / s2);
+    // The crease sees the chord at its own angle: at 90° it lies on the circle over the chord,
+    // half a chord from the midpoint; sharper creases farther.
+    if (norm(q - mid) > norm(pb - pa)) return false;
+    if (input_.closest(q, p_.reach).distance > 0.1 * p_.tolerance) return false;
+    if (!in_cell(q)) return false;
+    out = q;
+    return true;
+  }
+
+  /// Where vertex @p v (or an edge's midpoint with its ends' masks) goes: false to stay.
+  bool target(const Vec3& p, Mask mask, const Vec3& normal, Vec3& out) const {
+    if (mask == 0) return on_surface(p, normal, out);
+    if ((mask & (mask - 1)) != 0) return false;  // on two planes: a corner of the cut faces
+    size_t k = 0;
+    while (!(mask >> k & 1)) ++k;
+    return on_rim(p, k, normal, out);
+  }
+
+  std::vector<Vec3> vertex_normals() const {
+    std::vector<Vec3> n(m_.vertices.size());
+    for (const auto& t : m_.triangles) {
+      const Vec3 c = face_cross(m_, t);
+      for (uint32_t v : t) n[v] += c;
+    }
+    return n;
+  }
+
+  /// A vertex on a cut face only (every face around it on one plane) belongs to the face.
+  std::vector<bool> outer_vertices() const {
+    std::vector<bool> outer(m_.vertices.size(), false);
+    for (const auto& t : m_.triangles)
+      if ((mask_[t[0]] & mask_[t[1]] & mask_[t[2]]) == 0)
+        for (uint32_t v : t) outer[v] = true;
+    return outer;
+  }
+
+  void snap_vertices(SnapStats& stats) {
+    const std::vector<Vec3> normal = vertex_normals();
+    const std::vector<bool> outer = outer_vertices();
+    const std::vector<Vec3> before = m_.vertices;
+    std::atomic<size_t> moved{0}, rim{0};
+    tbb::parallel_for(size_t(0), before.size(), [&](size_t v) {
+      if (frozen_[v] || !outer[v]) return;
+      Vec3 q;
+      if (!target(before[v], mask_[v], normal[v], q)) return;
+      m_.vertices[v] = q;
+      ++moved;
+      if (mask_[v] != 0) ++rim;
+    });
+    if (p_.corners) snap_corners(normal, outer, stats);
+    // Several vertices can land on one point (a corner, a crease: the closest point of a whole
+    // neighbourhood); in single precision, as written, they would be one vertex with too many
+    // faces. The one that moved least keeps it.
+    {
+      std::vector<uint32_t> order(before.size());
+      for (uint32_t v = 0; v < order.size(); ++v) order[v] = v;
+      const auto key = [&](uint32_t v) {
+        const Vec3& p = m_.vertices[v];
+        return std::array<float, 3>{float(p.x), float(p.y), float(p.z)};
+      };
+      tbb::parallel_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+        const auto ka = key(a), kb = key(b);
+        if (ka != kb) return ka < kb;
+        const double da = norm(m_.vertices[a] - before[a]), db = norm(m_.vertices[b] - before[b]);
+        return da != db ? da < db : a < b;  // (a total order: the same with any thread count)
+      });
+      for (size_t i = 1; i < order.size(); ++i)
+        if (key(order[i]) == key(order[i - 1]) && !(before[order[i]] == m_.vertices[order[i]]))
+          m_.vertices[order[i]] = before[order[i]];
+    }
+    // A face that would turn over or vanish (a thin fold, three vertices landing on one edge
+    // of the input) gets back the original position of its vertex that moved farthest.
+    std::vector<Vec3> cross_before(m_.triangles.size());
+    for (size_t t = 0; t < m_.triangles.size(); ++t) {
+      const auto& tri = m_.triangles[t];
+      cross_before[t] = cross(before[tri[1]] - before[tri[0]], before[tri[2]] - before[tri[0]]);
+    }
+    size_t reverted = 0;
+    for (int pass = 0; pass < 20; ++pass) {
+      size_t undone = 0;
+      for (size_t t = 0; t < m_.triangles.size(); ++t) {
+        const auto& tri = m_.triangles[t];
+        if (!spoiled(m_, tri, cross_before[t])) continue;
+        uint32_t far = tri[0];
+        double dmax = -1;
+        for (uint32_t v : tri) {
+          const double d = norm(m_.vertices[v] - before[v]);
+          if (d > dmax) dmax = d, far = v;
+        }
+        if (dmax <= 0) continue;  // spoiled as meshed: not this step's doing
+        m_.vertices[far] = before[far];
+        ++undone;
+      }
+      reverted += undone;
+      if (undone == 0) break;
+    }
+    stats.moved += moved - std::min<size_t>(moved, reverted);
+    stats.rim_moved += rim;
+    stats.reverted += reverted;
+  }
+
+  /// Each sharp corner of the input within reach gets its nearest outer vertex (not on a cut
+  /// face, not frozen).
+  void snap_corners(const std::vector<Vec3>& normal, const std::vector<bool>& outer,
+                    SnapStats& stats) {
+    Box3 box = bounds(m_);
+    const Vec3 r(p_.reach, p_.reach, p_.reach);
+    for (const Vec3& c : *p_.corners) {
+      if (c.x < box.lo.x - r.x || c.y < box.lo.y - r.y || c.z < box.lo.z - r.z ||
+          c.x > box.hi.x + r.x || c.y > box.hi.y + r.y || c.z > box.hi.z + r.z || !in_cell(c))
+        continue;
+      size_t best = SIZE_MAX;
+      double best_d = 2 * p_.reach;  // the vertex may have moved off toward a face already
+      for (size_t v = 0; v < m_.vertices.size(); ++v) {
+        if (frozen_[v] || !outer[v] || mask_[v] != 0) continue;
+        const double d = norm(m_.vertices[v] - c);
+        if (d < best_d) best_d = d, best = v;
+      }
+      if (best == SIZE_MAX || dot(normal[best], normal[best]) <= 0) continue;
+      m_.vertices[best] = c;
+      ++stats.corners;
+    }
+  }
+
+  /// One round: split every edge whose midpoint misses the input by more than the tolerance.
+  /// @return edges split
+  size_t refine(SnapStats& stats) {
+    const Edges e = edges_of(m_);
+    const size_t ne = e.ends.size();
+    std::vector<Mask> face_mask(m_.triangles.size());
+    for (size_t t = 0; t < m_.triangles.size(); ++t) {
+      const auto& tri = m_.triangles[t];
+      face_mask[t] = mask_[tri[0]] & mask_[tri[1]] & mask_[tri[2]];
+    }
+    const std::vector<Vec3> normal = vertex_normals();
+    std::vector<Vec3> at(ne);
+    std::vector<char> split(ne, 0);
+    tbb::parallel_for(size_t(0), ne, [&](size_t k) {
+      const uint32_t a = e.ends[k][0], b = e.ends[k][1];
+      if (frozen_[a] || frozen_[b]) return;
+      if (!dirty_[a] && !dirty_[b]) return;  // weighed in the last round already
+      const Mask f0 = face_mask[e.faces[k][0]], f1 = face_mask[e.faces[k][1]];
+      if (f0 & f1) return;  // inside a cut face
+      const Vec3 &pa = m_.vertices[a], &pb = m_.vertices[b];
+      const double len = norm(pb - pa);
+      if (len < 4 * p_.tolerance) return;
+      const Vec3 mid = (pa + pb) * 0.5;
+      Vec3 q;
+      // Ends whose normals differ may lie on two faces of a crease: the chord misses the input
+      // most where it passes the crease, not at its midpoint.
+      const Vec3 na = normalized(normal[a]), nb = normalized(normal[b]);
+      if (!(f0 | f1) && dot(na, nb) < 0.985 && on_crease(pa, pb, q)) {
+        const double t = std::clamp(dot(q - pa, pb - pa) / (len * len), 0.0, 1.0);
+        if (norm(pa + (pb - pa) * t - q) <= p_.tolerance) return;
+      } else {
+        // A chord between nearly parallel normals sags about len · angle / 8 (a circular arc):
+        // well under the tolerance, no need to measure it.
+        if (len * std::acos(std::min(1.0, dot(na, nb))) < 2 * p_.tolerance) return;
+        if (input_.closest(mid, p_.reach).distance <= p_.tolerance) return;
+        // (Farther than half the chord: a jump across, not the chord's sag.)
+        if (!target(mid, f0 | f1, normal[a] + normal[b], q) || norm(q - mid) > 0.5 * len) return;
+      }
+      at[k] = q;
+      split[k] = 1;
+    });
+    // A face none of whose edges is split can still miss the input inside: three vertices on
+    // three creases around a corner make a cap over it whose edges all lie on faces. Its
+    // centroid goes to the input; the creases then split towards the corner.
+    const size_t nt = m_.triangles.size();
+    std::vector<Vec3> cap_at(nt);
+    std::vector<char> cap(nt, 0);
+    tbb::parallel_for(size_t(0), nt, [&](size_t t) {
+      const auto& tri = m_.triangles[t];
+      const auto& eid = e.of_face[t];
+      if (face_mask[t] != 0 || split[eid[0]] || split[eid[1]] || split[eid[2]]) return;
+      if (frozen_[tri[0]] || frozen_[tri[1]] || frozen_[tri[2]]) return;
+      if (!dirty_[tri[0]] && !dirty_[tri[1]] && !dirty_[tri[2]]) return;
+      const Vec3 n0 = normalized(normal[tri[0]]), n1 = normalized(normal[tri[1]]),
+                 n2 = normalized(normal[tri[2]]);
+      if (std::min({dot(n0, n1), dot(n1, n2), dot(n2, n0)}) >= 0.985) return;
+      const Vec3 &a = m_.vertices[tri[0]], &b = m_.vertices[tri[1]], &c = m_.vertices[tri[2]];
+      const Vec3 mid = (a + b + c) * (1.0 / 3);
+      if (input_.closest(mid, p_.reach).distance <= p_.tolerance) return;
+      Vec3 q;
+      const double span = std::max({norm(b - a), norm(c - b), norm(a - c)});
+      if (!target(mid, 0, face_cross(m_, tri), q) || norm(q - mid) > 0.5 * span) return;
+      cap_at[t] = q;
+      cap[t] = 1;
+    });
+    // Faces with a split edge are cut into two, three or four, capped ones into three; a child
+    // that turns over against its parent cancels the splits of the parent, and the round is
+    // redone.
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      TriangleMesh out;
+      out.vertices = m_.vertices;
+      std::vector<uint32_t> vid(ne, 0);
+      std::vector<Mask> masks = mask_;
+      std::vector<char> frozen = frozen_;
+      size_t n_split = 0;
+      const auto add_vertex = [&](const Vec3& p) {
+        out.vertices.push_back(p);
+        masks.push_back(mask_of(p));
+        frozen.push_back(0);
+        ++n_split;
+        return uint32_t(out.vertices.size() - 1);
+      };
+      for (size_t k = 0; k < ne; ++k)
+        if (split[k]) vid[k] = add_vertex(at[k]);
+      std::vector<uint32_t> cap_vid(nt, 0);
+      for (size_t t = 0; t < nt; ++t)
+        if (cap[t]) cap_vid[t] = add_vertex(cap_at[t]);
+      if (n_split == 0) return 0;
+      bool cancelled = false;
+      // A new vertex on the spot of another (in single precision) would weld to it.
+      {
+        std::vector<std::array<float, 3>> keys;
+        keys.reserve(out.vertices.size());
+        for (const Vec3& p : out.vertices) keys.push_back({float(p.x), float(p.y), float(p.z)});
+        std::vector<uint32_t> order(keys.size());
+        for (uint32_t v = 0; v < order.size(); ++v) order[v] = v;
+        tbb::parallel_sort(order.begin(), order.end(),
+                           [&](uint32_t a, uint32_t b) { return keys[a] < keys[b]; });
+        std::vector<size_t> edge_of(out.vertices.size(), SIZE_MAX), face_of = edge_of;
+        for (size_t k = 0; k < ne; ++k)
+          if (split[k]) edge_of[vid[k]] = k;
+        for (size_t t = 0; t < nt; ++t)
+          if (cap[t]) face_of[cap_vid[t]] = t;
+        for (size_t i = 1; i < order.size(); ++i)
+          if (keys[order[i]] == keys[order[i - 1]])
+            for (uint32_t v : {order[i], order[i - 1]}) {
+              if (edge_of[v] != SIZE_MAX) split[edge_of[v]] = 0, cancelled = true;
+              if (face_of[v] != SIZE_MAX) cap[face_of[v]] = 0, cancelled = true;
+            }
+        if (cancelled) continue;
+      }
+      for (size_t t = 0; t < m_.triangles.size(); ++t) {
+        const auto& tri = m_.triangles[t];
+        const auto& eid = e.of_face[t];
+        const size_t first = out.triangles.size();
+        if (cap[t]) {
+          const uint32_t m = cap_vid[t];
+          out.triangles.push_back({tri[0], tri[1], m});
+          out.triangles.push_back({tri[1], tri[2], m});
+          out.triangles.push_back({tri[2], tri[0], m});
+        } else {
+          subdivide(
+              tri,
+              {split[eid[0]] ? vid[eid[0]] : UINT32_MAX, split[eid[1]] ? vid[eid[1]] : UINT32_MAX,
+               split[eid[2]] ? vid[eid[2]] : UINT32_MAX},
+              out);
+        }
+        const Vec3 parent = face_cross(m_, tri);
+        for (size_t c = first; c < out.triangles.size(); ++c)
+          if (out.triangles.size() - first > 1 && spoiled(out, out.triangles[c], parent)) {
+            for (uint32_t k : eid) split[k] = 0;
+            cap[t] = 0;
+            cancelled = true;
+            break;
+          }
+      }
+      if (cancelled) continue;
+      dirty_.assign(out.vertices.size(), 0);
+      std::fill(dirty_.begin() + long(m_.vertices.size()), dirty_.end(), 1);
+      m_ = std::move(out);
+      mask_ = std::move(masks);
+      frozen_ = std::move(frozen);
+      stats.split_edges += n_split;
+      return n_split;
+    }
+    return 0;
+  }
+
+  /// Triangle @p t with new vertices @p mid on its edges (UINT32_MAX: edge not split), same
+  /// winding; two split edges make a quad cut along its shorter diagonal.
+  static void subdivide(const std::array<uint32_t, 3>& t, const std::array<uint32_t, 3>& mid,
+                        TriangleMesh& out) {
+    const int n = (mid[0] != UINT32_MAX) + (mid[1] != UINT32_MAX) + (mid[2] != UINT32_MAX);
+    if (n == 0) {
+      out.triangles.push_back(t);
+      return;
+    }
+    if (n == 3) {
+      out.triangles.push_back({t[0], mid[0], mid[2]});
+      out.triangles.push_back({mid[0], t[1], mid[1]});
+      out.triangles.push_back({mid[2], mid[1], t[2]});
+      out.triangles.push_back({mid[0], mid[1], mid[2]});
+      return;
+    }
+    // Rotate so that edge 0 (corner 0 → 1) is split and, with two, edge 1 is the other.
+    int r = 0;
+    if (n == 1) {
+      while (mid[r] == UINT32_MAX) ++r;
+    } else {
+      while (mid[r] == UINT32_MAX || mid[(r + 1) % 3] == UINT32_MAX) ++r;
+    }
+    const uint32_t a = t[r], b = t[(r + 1) % 3], c = t[(r + 2) % 3];
+    const uint32_t m0 = mid[r];
+    if (n == 1) {
+      out.triangles.push_back({a, m0, c});
+      out.triangles.push_back({m0, b, c});
+      return;
+    }
+    const uint32_t m1 = mid[(r + 1) % 3];
+    out.triangles.push_back({m0, b, m1});
+    // The quad a, m0, m1, c: along the shorter diagonal.
+    const double d0 = norm(out.vertices[a] - out.vertices[m1]);
+    const double d1 = norm(out.vertices[m0] - out.vertices[c]);
+    if (d0 <= d1) {
+      out.triangles.push_back({a, m0, m1});
+      out.triangles.push_back({a, m1, c});
+    } else {
+      out.triangles.push_back({a, m0, c});
+      out.triangles.push_back({m0, m1, c});
+    }
+  }
+
+  TriangleMesh m_;
+  const std::vector<HalfSpace>& cell_;
+  const TriangleIndex& input_;
+  const SnapParams& p_;
+  double eps_ = 0;
+  std::vector<Mask> mask_;
+  std::vector<char> frozen_;
+  std::vector<char> dirty_;  ///< new in the last round: its edges are weighed in the next
+};
+
+}  // namespace
+
+std::vector<Vec3> sharp_corners(const TriangleMesh& input) {
+  const TriangleMesh mesh = weld_exact(input);
+  std::vector<std::vector<Vec3>> normals(mesh.vertices.size());
+  for (const auto& t : mesh.triangles) {
+    const Vec3 n = normalized(face_cross(mesh, t));
+    if (!is_finite(n) || norm(n) == 0) continue;
+    for (uint32_t v : t) normals[v].push_back(n);
+  }
+  std::vector<Vec3> out;
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const std::vector<Vec3>& ns = normals[v];
+    if (ns.size() < 3) continue;
+    // Greedy: the normal farthest from the first, then the one farthest off their plane.
+    const Vec3& a = ns[0];
+    const Vec3* b = &ns[0];
+    for (const Vec3& n : ns)
+      if (norm(cross(a, n)) > norm(cross(a, *b))) b = &n;
+    const Vec3 ab = cross(a, *b);
+    double det = 0;
+    for (const Vec3& n : ns) det = std::max(det, std::abs(dot(ab, n)));
+    if (det > 0.25) out.push_back(mesh.vertices[v]);
+  }
+  return out;
+}
+
+TriangleMesh snap_to_surface(const TriangleMesh& mesh, const std::vector<HalfSpace>& cell,
+                             const TriangleIndex& input, const SnapParams& params,
+                             SnapStats* stats) {
+  SnapStats local;
+  if (cell.size() > 64 || mesh.triangles.empty()) return mesh;
+  TriangleMesh out = Snapper(mesh, cell, input, params).run(stats ? *stats : local);
+  return out;
+}
+
+}  // namespace vdbops

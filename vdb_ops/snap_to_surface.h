@@ -1,0 +1,54 @@
+/// @file snap_to_surface.h
+/// @brief A remeshed part put back onto the input's own surface: marching cubes places its
+/// vertices by interpolating a sampled distance, which rounds sharp edges by up to a voxel and
+/// misses curved surfaces by a fraction of one. Every outer vertex moves to its closest point on
+/// the input (those on a cut face's rim to the closest point on the input's line across that
+/// plane), then edges whose midpoint still misses the input by more than a tolerance are split
+/// there, a few rounds, which walks the chords across an edge of the input onto it. Cut faces
+/// stay on their planes and whatever a predicate marks (connectors, labels) stays as meshed.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "closest_point.h"
+#include "geometry.h"
+#include "triangle_mesh.h"
+
+namespace vdbops {
+
+struct SnapParams {
+  double reach = 1;         ///< mm: a vertex farther than this from the input stays (a voxel)
+  double tolerance = 0.01;  ///< mm: an edge whose midpoint misses the input by more is split
+  int refine_rounds = 4;
+  /// −1 when the input's triangles wind inward (its normals are flipped for the tests).
+  double plane_tolerance = 1e-5;  ///< mm: a vertex this close to a cell's plane is on it
+  double input_orientation = 1;
+  /// Vertices this returns true for are never moved, nor their edges split.
+  std::function<bool(const Vec3&)> frozen;
+  /// The input's sharp corners (sharp_corners): the nearest outer vertex of each goes there.
+  const std::vector<Vec3>* corners = nullptr;
+};
+
+/// The vertices of @p mesh (welded here by position) where three of its faces meet at
+/// independent normals (|det| > 0.25, e.g. a box's corners, a cone's apex): snapping moves the
+/// nearest vertex of a part onto each, which chords and creases alone never reach.
+std::vector<Vec3> sharp_corners(const TriangleMesh& mesh);
+
+struct SnapStats {
+  size_t moved = 0;        ///< vertices put onto the input
+  size_t corners = 0;      ///< of them, onto a sharp corner
+  size_t rim_moved = 0;    ///< of them, on a cut face's rim
+  size_t split_edges = 0;  ///< refinement
+  size_t reverted = 0;     ///< moves undone because a face would have turned over
+};
+
+/// @p mesh (closed, manifold, outward; its cut-face vertices exactly on the planes of @p cell)
+/// with its outer surface on @p input. Topology is unchanged except by the splits, which keep
+/// the mesh closed and manifold.
+TriangleMesh snap_to_surface(const TriangleMesh& mesh, const std::vector<HalfSpace>& cell,
+                             const TriangleIndex& input, const SnapParams& params,
+                             SnapStats* stats = nullptr);
+
+}  // namespace vdbops
