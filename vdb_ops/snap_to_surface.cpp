@@ -221,8 +221,12 @@ class Snapper {
         const double da = norm(m_.vertices[a] - before[a]), db = norm(m_.vertices[b] - before[b]);
         return da != db ? da < db : a < b;  // (a total order: the same with any thread count)
       });
+      // (Keys taken first: a vertex sent back has a new one, and the third of three on one
+      // spot must still see the first.)
+      std::vector<std::array<float, 3>> keys(order.size());
+      for (size_t i = 0; i < order.size(); ++i) keys[i] = key(order[i]);
       for (size_t i = 1; i < order.size(); ++i)
-        if (key(order[i]) == key(order[i - 1]) && !(before[order[i]] == m_.vertices[order[i]]))
+        if (keys[i] == keys[i - 1] && !(before[order[i]] == m_.vertices[order[i]]))
           m_.vertices[order[i]] = before[order[i]];
     }
     // A face that would turn over or vanish (a thin fold, three vertices landing on one edge

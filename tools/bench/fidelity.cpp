@@ -4,7 +4,10 @@
 // evenly by area (seeded) on the parts and on the input and takes each one's exact distance to
 // the other surface (vdbops::TriangleIndex). Excluded: points within
 // `band` of a cut plane (cut faces, labels, and the input where the seams run) and points on or
-// near a connector (its peg, pocket or pin hole). Prints one JSON object.
+// near a connector (its peg, pocket or pin hole). Input samples of a closed, oriented input on a
+// feature thinner than two output voxels (a point one voxel in along the inward normal is
+// nearer the surface than that) are counted, and the maximum over the others reported too.
+// Prints one JSON object.
 //   build/chopper-fidelity OUTDIR [--samples N] [--band MM]
 #include <algorithm>
 #include <cmath>
@@ -21,13 +24,18 @@
 #include "src/input/model_input.h"
 #include "src/input/printer.h"
 #include "vdb_ops/closest_point.h"
+#include "vdb_ops/mesh_topology.h"
 #include "vdb_ops/triangle_mesh.h"
 
 namespace {
 
 using vdbops::Vec3;
 
-std::vector<Vec3> sample_surface(const vdbops::TriangleMesh& m, size_t n, uint64_t seed) {
+struct Sample {
+  Vec3 p, normal;  ///< normal: unit, as the triangle winds
+};
+
+std::vector<Sample> sample_surface(const vdbops::TriangleMesh& m, size_t n, uint64_t seed) {
   std::vector<double> cumulative;
   double total = 0;
   for (const auto& t : m.triangles) {
@@ -37,7 +45,7 @@ std::vector<Vec3> sample_surface(const vdbops::TriangleMesh& m, size_t n, uint64
   }
   std::mt19937_64 rng(seed);
   auto unit = [&] { return double(rng() >> 11) * (1.0 / 9007199254740992.0); };
-  std::vector<Vec3> out;
+  std::vector<Sample> out;
   if (total <= 0) return out;
   for (size_t s = 0; s < n; ++s) {
     const size_t t = size_t(std::lower_bound(cumulative.begin(), cumulative.end(), unit() * total) -
@@ -45,7 +53,8 @@ std::vector<Vec3> sample_surface(const vdbops::TriangleMesh& m, size_t n, uint64
     const auto& tri = m.triangles[std::min(t, m.triangles.size() - 1)];
     const double r1 = std::sqrt(unit()), r2 = unit();
     const Vec3 a = m.vertices[tri[0]], b = m.vertices[tri[1]], c = m.vertices[tri[2]];
-    out.push_back(a * (1 - r1) + b * (r1 * (1 - r2)) + c * (r1 * r2));
+    out.push_back({a * (1 - r1) + b * (r1 * (1 - r2)) + c * (r1 * r2),
+                   vdbops::normalized(vdbops::cross(b - a, c - a))});
   }
   return out;
 }
@@ -54,12 +63,17 @@ struct Stats {
   size_t points = 0, excluded = 0;
   double mean = 0, p95 = 0, max = 0;
   Vec3 worst;  ///< where the maximum is
+  /// Input samples on features thinner than two output voxels (the exception), and the
+  /// maximum over the others; −1 when not classified (parts → input, or an open input).
+  long thin = -1;
+  double max_thick = -1;
 };
 
 nlohmann::json to_json(const Stats& s) {
-  return {{"points", s.points}, {"excluded", s.excluded},
-          {"mean_mm", s.mean},  {"p95_mm", s.p95},
-          {"max_mm", s.max},    {"worst_mm", {s.worst.x, s.worst.y, s.worst.z}}};
+  return {{"points", s.points},    {"excluded", s.excluded},
+          {"mean_mm", s.mean},     {"p95_mm", s.p95},
+          {"max_mm", s.max},       {"worst_mm", {s.worst.x, s.worst.y, s.worst.z}},
+          {"thin_points", s.thin}, {"max_thick_mm", s.max_thick}};
 }
 
 }  // namespace
@@ -118,18 +132,32 @@ int main(int argc, char** argv) {
       }
       return false;
     };
+    // A closed, oriented input's samples are classified: one voxel in along the inward
+    // normal, a point nearer the surface than that voxel lies in a feature thinner than two.
+    const vdbops::MeshTopology input_topo = vdbops::analyze_topology(input);
+    const double outward = input_topo.signed_volume < 0 ? -1 : 1;
+    const bool classify = input_topo.closed_manifold_oriented();
+    const vdbops::TriangleIndex input_index(input);
     auto measure = [&](const vdbops::TriangleMesh& from, const vdbops::TriangleMesh& to,
-                       uint64_t seed) {
+                       uint64_t seed, bool thin_test) {
       const vdbops::TriangleIndex dist(to);
       Stats s;
+      if (thin_test) s.thin = 0, s.max_thick = 0;
       std::vector<double> d;
-      for (const Vec3& p : sample_surface(from, samples, seed)) {
+      for (const Sample& sample : sample_surface(from, samples, seed)) {
+        const Vec3& p = sample.p;
         if (excluded(p)) {
           ++s.excluded;
           continue;
         }
         d.push_back(dist.closest(p).distance);
         if (d.back() >= s.max) s.max = d.back(), s.worst = p;
+        if (!thin_test) continue;
+        const Vec3 in = p - sample.normal * (outward * voxel);
+        if (input_index.closest(in, voxel).distance < 0.99 * voxel)
+          ++s.thin;
+        else
+          s.max_thick = std::max(s.max_thick, d.back());
       }
       s.points = d.size();
       if (d.empty()) return s;
@@ -141,8 +169,8 @@ int main(int argc, char** argv) {
       return s;
     };
     const nlohmann::json out = {{"band_mm", band},
-                                {"parts_to_input", to_json(measure(parts, input, 1))},
-                                {"input_to_parts", to_json(measure(input, parts, 2))}};
+                                {"parts_to_input", to_json(measure(parts, input, 1, false))},
+                                {"input_to_parts", to_json(measure(input, parts, 2, classify))}};
     std::printf("%s\n", out.dump(1).c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "chopper-fidelity: %s: %s\n", argv[1], e.what());

@@ -48,6 +48,14 @@ def measure(exe, path, printer, scale):
         }
 
 
+def thick(r):
+    """The input -> parts maximum away from features thinner than two voxels, and their count."""
+    f = (r.get("fidelity") or {}).get("input_to_parts", {})
+    if f.get("thin_points", -1) < 0:
+        return "-"
+    return f"{f['max_thick_mm']:.3f} ({f['thin_points']})"
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--exe", default=os.path.join(HERE, "..", "..", "build", "chopper-vdb"))
@@ -60,9 +68,10 @@ def main():
         jobs = [j for j in jobs if any(q in j[0] for q in QUICK)]
     if a.only:
         jobs = [j for j in jobs if a.only in j[0]]
-    print("| model | run | parts | input → parts mm (mean / p95 / max) | parts → input mm | "
-          "STL MB | triangles | parts s | total s | peak MB | outer surface |")
-    print("| --- | --- | ---: | --- | --- | ---: | ---: | ---: | ---: | ---: | --- |")
+    print("| model | run | parts | input → parts mm (mean / p95 / max) | max where ≥ 2 voxels "
+          "thick mm (thin samples) | parts → input mm | STL MB | triangles | parts s | total s | "
+          "peak MB | outer surface |")
+    print("| --- | --- | ---: | --- | --- | --- | ---: | ---: | ---: | ---: | ---: | --- |")
     for name, path, printer, size in jobs:
         longest, _ = longest_side(a.exe, path)
         scale = size / longest if size else 1.0
@@ -73,7 +82,8 @@ def main():
                 continue
             surface = r["surface"].split(" (")[0]
             print(f"| {name} | {label} | {r['parts']}{'' if r['fits'] else ' (a part misses)'} | "
-                  f"{fidelity(r, 'input_to_parts', 4) or '-'} | {fidelity(r, 'parts_to_input', 4) or '-'} | "
+                  f"{fidelity(r, 'input_to_parts', 4) or '-'} | {thick(r)} | "
+                  f"{fidelity(r, 'parts_to_input', 4) or '-'} | "
                   f"{r['bytes'] / 1e6:.1f} | {r['triangles']} | {r['parts_s']:.1f} | "
                   f"{r['total_s']:.1f} | {r['rss_mb']:.0f} | {surface} |", flush=True)
 
