@@ -94,6 +94,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   // seam to weigh and no cut to mirror, and its search grid needs no distances deep inside.
   sp.whole_fits = fits_printer(model.box.size(), opt.printer, opt.rotate);
   sp.progress = fraction;
+  sp.progress_note = [&](const std::string& text) { progress.note(text); };
   const SearchGrid grid = stage("search grid", report, progress, [&] {
     const double hs =
         search_voxel_size(model.box, grids.resolution.voxel_size, opt.printer, opt.search_voxels);

@@ -20,6 +20,7 @@ void Progress::stage(const std::string& name) {
   finish();
   std::lock_guard<std::mutex> lock(mutex_);
   stage_ = name;
+  note_.clear();
   start_ = std::chrono::steady_clock::now();
   last_draw_ = {};
   if (!quiet_ && tty_) draw(0);
@@ -35,6 +36,11 @@ void Progress::update(double fraction) {
   draw(fraction);
 }
 
+void Progress::note(const std::string& text) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  note_ = text;
+}
+
 void Progress::draw(double fraction) {
   const int width = 30;
   const int filled = int(std::clamp(fraction, 0.0, 1.0) * width);
@@ -44,10 +50,10 @@ void Progress::draw(double fraction) {
   char eta[32] = "";
   if (fraction > 0.05 && fraction < 1)
     std::snprintf(eta, sizeof eta, ", ~%.0f s left", secs * (1 - fraction) / fraction);
-  std::fprintf(stderr, "\r%-18s [%s%s] %3d%%  %.1f s%s   ", stage_.c_str(),
+  std::fprintf(stderr, "\r%-18s [%s%s] %3d%%  %.1f s%s%s%s   ", stage_.c_str(),
                std::string(size_t(filled), '#').c_str(),
                std::string(size_t(width - filled), '.').c_str(), int(fraction * 100 + 0.5), secs,
-               eta);
+               eta, note_.empty() ? "" : "  ", note_.c_str());
   std::fflush(stderr);
 }
 

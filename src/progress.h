@@ -18,6 +18,8 @@ class Progress {
   void stage(const std::string& name);
   /// Fraction of the current stage done (0..1); thread-safe, rate-limited.
   void update(double fraction);
+  /// A few words shown after the bar until the stage ends ("parts 12 of ~40"); thread-safe.
+  void note(const std::string& text);
   /// A warning line (unless quiet), printed on its own line even mid-bar; kept, quiet or not,
   /// for the report.
   void warn(const std::string& message);
@@ -32,6 +34,7 @@ class Progress {
   bool quiet_;
   bool tty_;
   std::string stage_;
+  std::string note_;
   std::chrono::steady_clock::time_point start_, last_draw_;
   std::vector<std::string> warnings_;
   mutable std::mutex mutex_;

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <mutex>
+#include <string>
 
 #include <tbb/parallel_for.h>
 
@@ -39,9 +41,9 @@ BspTree replay(const SearchContext& ctx, BspTree tree, const BspTree& sub, int r
 
 }  // namespace
 
-IndependentSearch independent_search(const SearchContext& ctx, const BspTree& start,
-                                     double split_theta, const BspTree* grid,
-                                     const std::function<void(double)>& progress) {
+IndependentSearch independent_search(
+    const SearchContext& ctx, const BspTree& start, double split_theta, const BspTree* grid,
+    const std::function<void(double, const std::string&)>& progress) {
   IndependentSearch out;
   auto t0 = std::chrono::steady_clock::now();
   BeamOptions split;
@@ -82,13 +84,34 @@ IndependentSearch independent_search(const SearchContext& ctx, const BspTree& st
   BeamOptions whole;
   whole.progress = false;
   std::vector<SearchResult> solved(open.size());
+  std::vector<char> finished(open.size(), 0);
   std::mutex done_mutex;
   size_t done = 0;
+  // Parts of the best split so far: its parts that fit, the parts its solved sub-problems came
+  // to, and each open one's Θ (a lower bound: the printer volumes its box takes) for the rest.
+  auto parts_note = [&] {
+    size_t parts = 0;
+    double estimate = 0;
+    for (const auto& p : splits.front()->leaves) {
+      const size_t k = size_t(std::find(open.begin(), open.end(), p) - open.begin());
+      if (k == open.size()) {
+        ++parts, ++estimate;
+      } else if (finished[k]) {
+        parts += solved[k].best.leaves.size();
+        estimate += double(solved[k].best.leaves.size());
+      } else {
+        estimate += std::ceil(p->theta);
+      }
+    }
+    return "parts " + std::to_string(parts) + " done of ~" + std::to_string(long(estimate));
+  };
   tbb::parallel_for(size_t(0), open.size(), [&](size_t k) {
-    solved[k] = beam_search(separable, single_part_tree(separable, open[k], next_id), whole);
+    SearchResult r = beam_search(separable, single_part_tree(separable, open[k], next_id), whole);
     std::lock_guard<std::mutex> lock(done_mutex);
+    solved[k] = std::move(r);
+    finished[k] = 1;
     ++done;
-    if (progress) progress(double(done) / double(open.size()));
+    if (progress) progress(double(done) / double(open.size()), parts_note());
   });
   out.sub_seconds = seconds_since(t0);
   for (const SearchResult& s : solved) {

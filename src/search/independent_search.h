@@ -22,9 +22,11 @@ struct IndependentSearch {
 /// @param split_theta  the first stage cuts until every part has Θ at most this
 /// @param grid  the best grid partition of @p start (the whole search made it), whose cuts down
 ///              to split_theta are a split too; null for none
-/// @param progress  called with the fraction of sub-problems done (from one thread at a time)
-IndependentSearch independent_search(const SearchContext& ctx, const BspTree& start,
-                                     double split_theta, const BspTree* grid = nullptr,
-                                     const std::function<void(double)>& progress = {});
+/// @param progress  called with the fraction of sub-problems done and a note of the parts done
+///                  and estimated (from one thread at a time)
+IndependentSearch independent_search(
+    const SearchContext& ctx, const BspTree& start, double split_theta,
+    const BspTree* grid = nullptr,
+    const std::function<void(double, const std::string&)>& progress = {});
 
 }  // namespace chopper

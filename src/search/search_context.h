@@ -60,6 +60,8 @@ struct SearchParams {
   bool bound_by_grid = true;      ///< stop growing trees that cannot beat the best grid tree
   bool stop_at_deadline = false;  ///< stop when past_deadline() (stop_request.h): --time-limit
   std::function<void(double)> progress;
+  /// A few words beside the bar: the independent search's parts done and estimated.
+  std::function<void(const std::string&)> progress_note;
 };
 
 /// Models whose box takes more printer boxes than this count Θ in the model's frame.

@@ -70,9 +70,11 @@ SearchOutcome run_search(SearchContext& ctx, const BspTree& root, const SearchRe
         grid = &t;
         break;
       }
-    const IndependentSearch ind = independent_search(ctx, start, kSplitTheta, grid, [&](double f) {
-      if (progress) progress(0.5 + 0.49 * f);
-    });
+    const IndependentSearch ind =
+        independent_search(ctx, start, kSplitTheta, grid, [&](double f, const std::string& note) {
+          if (ctx.params.progress_note) ctx.params.progress_note(note);
+          if (progress) progress(0.5 + 0.49 * f);
+        });
     IndependentSummary& s = out.independent;
     s.ran = true;
     s.parts = ind.result.beam_parts;
