@@ -112,9 +112,10 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
 };
 
 /// How far @p v stands off the mean of its neighbours along its normal: removing it moves the
-/// surface there by about that much, so a vertex higher than the tolerance can never go (and
-/// locking it up front spares the decimater weighing its collapses: most of its cost on a
-/// curved part).
+/// surface there by about that much, so a vertex higher than the tolerance can never go, and
+/// one higher than ¾ of it rarely does. Locking those up front spares the decimater weighing
+/// their collapses, most of its cost on a curved part (at ¾: rocker arm, one thread, the parts
+/// stage 8.5 → 5.9 s for 9 % more triangles).
 double height_above_ring(const OMesh& m, OMesh::VertexHandle v) {
   OMesh::Point mean(0, 0, 0), normal(0, 0, 0);
   int n = 0;
@@ -216,8 +217,8 @@ vdbops::TriangleMesh simplify_within(const vdbops::TriangleMesh& mesh,
       m.status(v).set_locked(true);
     else if (planes != 0 && off_plane)
       m.status(v).set_feature(true);
-    else if (planes == 0 && height_above_ring(m, v) > params.tolerance)
-      m.status(v).set_locked(true);  // no collapse can take it within the tolerance
+    else if (planes == 0 && height_above_ring(m, v) > 0.75 * params.tolerance)
+      m.status(v).set_locked(true);  // no collapse (or hardly any) takes it within the tolerance
   }
   for (const auto e : m.edges()) {
     const auto h = m.halfedge_handle(e, 0);
