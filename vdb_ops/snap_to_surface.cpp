@@ -73,9 +73,7 @@ class Snapper {
  public:
   Snapper(const TriangleMesh& mesh, const std::vector<HalfSpace>& cell, const TriangleIndex& input,
           const SnapParams& p)
-      : m_(mesh), cell_(cell), input_(input), p_(p) {
-    eps_ = p.plane_tolerance;
-  }
+      : m_(mesh), cell_(cell), input_(input), p_(p) {}
 
   TriangleMesh run(SnapStats& stats) {
     const size_t nv = m_.vertices.size();
@@ -93,16 +91,11 @@ class Snapper {
   }
 
  private:
-  Mask mask_of(const Vec3& v) const {
-    Mask m = 0;
-    for (size_t k = 0; k < cell_.size(); ++k)
-      if (std::abs(cell_[k].distance(v)) <= eps_) m |= Mask(1) << k;
-    return m;
-  }
+  Mask mask_of(const Vec3& v) const { return plane_mask(v, cell_, p_.plane_tolerance); }
 
   bool in_cell(const Vec3& p) const {
     return std::all_of(cell_.begin(), cell_.end(),
-                       [&](const HalfSpace& h) { return h.distance(p) <= eps_; });
+                       [&](const HalfSpace& h) { return h.distance(p) <= p_.plane_tolerance; });
   }
 
   /// The input's closest point to @p p whose face agrees with @p normal (not the far side of a
@@ -185,9 +178,10 @@ class Snapper {
   /// A vertex on a cut face only (every face around it on one plane) belongs to the face.
   std::vector<bool> outer_vertices() const {
     std::vector<bool> outer(m_.vertices.size(), false);
-    for (const auto& t : m_.triangles)
-      if ((mask_[t[0]] & mask_[t[1]] & mask_[t[2]]) == 0)
-        for (uint32_t v : t) outer[v] = true;
+    const std::vector<Mask> face_mask = face_plane_masks(m_, mask_);
+    for (size_t t = 0; t < m_.triangles.size(); ++t)
+      if (face_mask[t] == 0)
+        for (uint32_t v : m_.triangles[t]) outer[v] = true;
     return outer;
   }
 
@@ -288,11 +282,7 @@ class Snapper {
   size_t refine(SnapStats& stats) {
     const Edges e = edges_of(m_);
     const size_t ne = e.ends.size();
-    std::vector<Mask> face_mask(m_.triangles.size());
-    for (size_t t = 0; t < m_.triangles.size(); ++t) {
-      const auto& tri = m_.triangles[t];
-      face_mask[t] = mask_[tri[0]] & mask_[tri[1]] & mask_[tri[2]];
-    }
+    const std::vector<Mask> face_mask = face_plane_masks(m_, mask_);
     const std::vector<Vec3> normal = vertex_normals();
     std::vector<Vec3> at(ne);
     std::vector<char> split(ne, 0);
@@ -479,7 +469,6 @@ class Snapper {
   const std::vector<HalfSpace>& cell_;
   const TriangleIndex& input_;
   const SnapParams& p_;
-  double eps_ = 0;
   std::vector<Mask> mask_;
   std::vector<char> frozen_;
   std::vector<char> dirty_;  ///< new in the last round: its edges are weighed in the next
@@ -517,8 +506,7 @@ TriangleMesh snap_to_surface(const TriangleMesh& mesh, const std::vector<HalfSpa
                              SnapStats* stats) {
   SnapStats local;
   if (cell.size() > 64 || mesh.triangles.empty()) return mesh;
-  TriangleMesh out = Snapper(mesh, cell, input, params).run(stats ? *stats : local);
-  return out;
+  return Snapper(mesh, cell, input, params).run(stats ? *stats : local);
 }
 
 }  // namespace vdbops

@@ -1,5 +1,7 @@
 #include "triangle_mesh.h"
 
+#include <cmath>
+
 namespace vdbops {
 
 Box3 bounds(const TriangleMesh& mesh) {
@@ -64,6 +66,23 @@ void append(TriangleMesh& a, const TriangleMesh& b) {
   a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
   a.triangles.reserve(a.triangles.size() + b.triangles.size());
   for (const auto& t : b.triangles) a.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+}
+
+uint64_t plane_mask(const Vec3& p, const std::vector<HalfSpace>& cell, double tol) {
+  uint64_t m = 0;
+  for (size_t k = 0; k < cell.size() && k < 64; ++k)
+    if (std::abs(cell[k].distance(p)) <= tol) m |= uint64_t(1) << k;
+  return m;
+}
+
+std::vector<uint64_t> face_plane_masks(const TriangleMesh& mesh,
+                                       const std::vector<uint64_t>& vertex_masks) {
+  std::vector<uint64_t> out(mesh.triangles.size());
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    out[t] = vertex_masks[tri[0]] & vertex_masks[tri[1]] & vertex_masks[tri[2]];
+  }
+  return out;
 }
 
 }  // namespace vdbops

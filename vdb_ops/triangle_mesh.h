@@ -28,5 +28,10 @@ size_t remove_unreferenced_vertices(TriangleMesh& mesh);
 TriangleMesh box_mesh(const Vec3& lo, const Vec3& hi);
 /// Append @p b to @p a (indices re-based).
 void append(TriangleMesh& a, const TriangleMesh& b);
+/// Bit k set: @p p lies within @p tol of the plane of cell[k] (cells of at most 64 planes).
+uint64_t plane_mask(const Vec3& p, const std::vector<HalfSpace>& cell, double tol);
+/// Per face, the planes all three of its vertices lie on (the AND of their plane_masks).
+std::vector<uint64_t> face_plane_masks(const TriangleMesh& mesh,
+                                       const std::vector<uint64_t>& vertex_masks);
 
 }  // namespace vdbops

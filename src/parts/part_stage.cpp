@@ -240,20 +240,23 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
       if (f.place.face_down >= int(leaf.bounds.size())) f.place.face_down = -1;  // a trim
       return true;
     };
-    bool built = build(leaf.bounds);
+    std::vector<vdbops::HalfSpace> bounds = leaf.bounds;
+    bool built = build(bounds);
     // The exact fit test, on the final surface: a near miss is trimmed to the printer in the
     // pose that misses least and built again.
     if (built && !f.place.fits) {
       const Placement miss = f.place;
-      std::vector<vdbops::HalfSpace> bounds = leaf.bounds;
+      std::vector<vdbops::HalfSpace> trimmed = bounds;
       for (const vdbops::HalfSpace& t : trim_to_printer(miss, recipe.printer, 2 * f.voxel))
-        bounds.push_back(t);
-      if (bounds.size() > leaf.bounds.size()) {
-        if (build(bounds) && f.place.fits) {
+        trimmed.push_back(t);
+      if (trimmed.size() > bounds.size()) {
+        BuiltPart untrimmed = f;
+        if (build(trimmed) && f.place.fits) {
+          bounds = std::move(trimmed);
           f.trimmed_mm = vdbops::norm(
               vdbops::cwise_max(miss.print_size - recipe.printer.size, vdbops::Vec3()));
         } else {
-          build(leaf.bounds);
+          f = std::move(untrimmed);
         }
       }
     }
@@ -265,7 +268,7 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
       // A sliver of the refined surface that the rotation to the bed rounds flat: the level
       // set's own surface instead (its faces are a voxel across).
       refine = &as_meshed;
-      built = build(leaf.bounds);
+      built = build(bounds);  // (with the trim, if there was one)
       if (!built) return;
       f.printable = transformed(f.mesh, f.place);
       placed = settle_to_float(f.printable);
@@ -283,7 +286,7 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
       out.warnings.push_back(text);
       continue;
     }
-    if (!f.topo.closed_manifold_oriented() || f.topo.signed_volume <= 0)
+    if (!sound(f.topo))
       throw std::runtime_error("internal error: part " + std::to_string(k) +
                                " is not closed, manifold and outward-oriented (" +
                                topology_problem(f.topo) + ")");

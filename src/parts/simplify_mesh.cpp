@@ -186,16 +186,10 @@ vdbops::TriangleMesh simplify_within(const vdbops::TriangleMesh& mesh,
   OMesh m;
   if (!to_openmesh(mesh, m)) return mesh;
   // Which cut planes each vertex and face lies on (bit k: cell[k]).
-  const double eps = params.plane_tolerance;
-  std::vector<uint64_t> vmask(mesh.vertices.size(), 0);
+  std::vector<uint64_t> vmask(mesh.vertices.size());
   for (size_t v = 0; v < mesh.vertices.size(); ++v)
-    for (size_t k = 0; k < cell.size(); ++k)
-      if (std::abs(cell[k].distance(mesh.vertices[v])) <= eps) vmask[v] |= uint64_t(1) << k;
-  std::vector<uint64_t> fmask(mesh.triangles.size());
-  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const auto& tri = mesh.triangles[t];
-    fmask[t] = vmask[tri[0]] & vmask[tri[1]] & vmask[tri[2]];
-  }
+    vmask[v] = vdbops::plane_mask(mesh.vertices[v], cell, params.plane_tolerance);
+  const std::vector<uint64_t> fmask = vdbops::face_plane_masks(mesh, vmask);
   // OpenMesh's own constraints do the rest: a locked vertex is never removed, a feature vertex
   // moves only along a feature edge. Locked: connector and label geometry, and where two cut
   // faces meet. Feature: a cut face's rim (its edges between a face on the plane and one off

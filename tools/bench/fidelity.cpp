@@ -138,9 +138,9 @@ int main(int argc, char** argv) {
     const double outward = input_topo.signed_volume < 0 ? -1 : 1;
     const bool classify = input_topo.closed_manifold_oriented();
     const vdbops::TriangleIndex input_index(input);
-    auto measure = [&](const vdbops::TriangleMesh& from, const vdbops::TriangleMesh& to,
+    const vdbops::TriangleIndex parts_index(parts);
+    auto measure = [&](const vdbops::TriangleMesh& from, const vdbops::TriangleIndex& dist,
                        uint64_t seed, bool thin_test) {
-      const vdbops::TriangleIndex dist(to);
       Stats s;
       if (thin_test) s.thin = 0, s.max_thick = 0;
       std::vector<double> d;
@@ -168,9 +168,10 @@ int main(int argc, char** argv) {
       s.max = d.back();
       return s;
     };
-    const nlohmann::json out = {{"band_mm", band},
-                                {"parts_to_input", to_json(measure(parts, input, 1, false))},
-                                {"input_to_parts", to_json(measure(input, parts, 2, classify))}};
+    const nlohmann::json out = {
+        {"band_mm", band},
+        {"parts_to_input", to_json(measure(parts, input_index, 1, false))},
+        {"input_to_parts", to_json(measure(input, parts_index, 2, classify))}};
     std::printf("%s\n", out.dump(1).c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "chopper-fidelity: %s: %s\n", argv[1], e.what());
