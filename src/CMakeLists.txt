@@ -49,6 +49,7 @@ add_library(chopper_core STATIC
   # connectors/, labels/: what goes onto the cut faces (Section 3.3)
   connectors/connector.cpp
   connectors/connector_shapes.cpp
+  connectors/tongue.cpp
   connectors/joint_capacity.cpp
   connectors/annealing.cpp
   connectors/connector_placement.cpp

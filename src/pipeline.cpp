@@ -60,6 +60,28 @@ std::string rerun_base(const RunOptions& opt) {
   return "chopper-vdb '" + opt.input + "'" + printer;
 }
 
+/// Tongues are designed on the input's exact sections and need their parts built at the
+/// joint's voxel: only from a closed, oriented input, in solid parts, at an automatic voxel or
+/// one at least as fine.
+TongueInput tongue_input(const LoadedModel& model, const RunOptions& opt) {
+  TongueInput t;
+  if (!vdbops::PartLevelSets::signable(model.topology)) return t;
+  if (opt.hollow_wall > 0) {
+    t.why_not = "no tongue in hollowed parts (--hollow)";
+    return t;
+  }
+  if (opt.voxel_size > t.design.voxel) {
+    char text[120];
+    std::snprintf(text, sizeof text, "no tongue at --voxel-size %g (it needs %g mm or finer)",
+                  opt.voxel_size, t.design.voxel);
+    t.why_not = text;
+    return t;
+  }
+  t.mesh = &model.mesh;
+  t.orientation = model.topology.signed_volume < 0 ? -1 : 1;
+  return t;
+}
+
 }  // namespace
 
 RunReport inspect_input(const RunOptions& opt) {
@@ -161,9 +183,10 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
             [](const auto& a, const auto& b) { return a->id < b->id; });
   std::map<int, int> number;
   for (size_t k = 0; k < leaves.size(); ++k) number[leaves[k]->id] = int(k);
+  const TongueInput tongues = tongue_input(model, opt);
   const ConnectorPlan plan = stage("connectors", report, progress, [&] {
     return plan_connectors({grid.grid, grid.samples, tree, opt.printer, opt.rotate}, set.connector,
-                           set.anneal);
+                           set.anneal, tongues);
   });
   warn(progress, record_connectors(report, plan, set.connector, set.material, number));
   std::vector<PartLabel> labels;
@@ -177,10 +200,19 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
     SurfaceRefinement surface =
         surface_refinement(model.mesh, model.topology, opt.surface_tolerance);
     record_surface(report, surface);
+    // Tongues need their parts rebuilt finer than the model grid: from the input's triangles.
+    std::unique_ptr<vdbops::PartLevelSets> joint_grids;
+    const bool any_tongue =
+        std::any_of(plan.connectors.begin(), plan.connectors.end(),
+                    [](const Connector& c) { return c.type == ConnectorType::tongue; });
+    if (any_tongue && !level_set.part_level_sets)
+      joint_grids = vdbops::PartLevelSets::create(model.mesh, level_set.sdf);
+    const vdbops::PartLevelSets* fine =
+        level_set.part_level_sets ? level_set.part_level_sets.get() : joint_grids.get();
     BuiltParts built = build_parts(
         leaves,
         {level_set.sdf, level_set.part_level_sets.get(), grids.resolution.voxel_size,
-         opt.voxel_size > 0, grids.part_interior_band_mm},
+         opt.voxel_size > 0, grids.part_interior_band_mm, fine},
         {plan.connectors, set.connector, labels, set.labels ? opt.label_depth : 0, opt.hollow_wall,
          opt.adaptivity, kLightAdaptivity, opt.printer, opt.rotate, std::move(surface)},
         fraction);

@@ -5,6 +5,7 @@
 
 #include "src/connectors/connector_shapes.h"
 #include "src/connectors/joint_capacity.h"
+#include "src/connectors/tongue.h"
 
 namespace chopper {
 namespace {
@@ -233,13 +234,17 @@ std::vector<std::string> record_connectors(RunReport& report, const ConnectorPla
   report.anneal_energy = plan.energy;
   report.interfering_pairs = plan.interfering_pairs;
   report.connector_count = int(plan.connectors.size());
-  std::vector<ConnectorType> type_of(plan.components.size(), spec.type);
-  for (const Connector& c : plan.connectors) type_of[size_t(c.component)] = c.type;
+  std::vector<const Connector*> one_of(plan.components.size(), nullptr);
+  for (const Connector& c : plan.connectors) one_of[size_t(c.component)] = &c;
   for (size_t k = 0; k < plan.components.size(); ++k) {
     const InterfaceComponent& g = plan.components[k];
     ComponentReport r{{g.parts[0], g.parts[1]}, g.area, g.connectors, g.problem};
+    const Connector* c = one_of[k];
     const JointCapacity cap =
-        joint_capacity(g.connectors, g.radius, type_of[k], spec, material.shear_mpa);
+        c && c->tongue ? tongue_capacity(c->tongue->footprint_mm2(), c->tongue->perimeter_mm(),
+                                         c->tongue->height_mm(), material.shear_mpa)
+                       : joint_capacity(g.connectors, g.radius, c ? c->type : spec.type, spec,
+                                        material.shear_mpa);
     r.capacity_shear_n = cap.shear_n;
     r.capacity_pull_n = cap.pull_n;
     const CutStressReport& stress = report.cuts[g.cut].stress;
@@ -271,17 +276,26 @@ std::vector<std::string> record_connectors(RunReport& report, const ConnectorPla
     }
   }
   for (const Connector& c : plan.connectors) {
-    report.cuts[c.cut].connectors.push_back({connector_type_name(c.type),
-                                             c.position,
-                                             c.axis,
-                                             c.radius,
-                                             spec.depth(c.radius),
-                                             spec.clearance,
-                                             {c.parts[0], c.parts[1]},
-                                             c.male_part,
-                                             c.component});
-    if (c.type == ConnectorType::prism) report.pegs_volume_mm3 += peg_volume(spec, c.radius);
-    report.pockets_volume_mm3 += pocket_volume(spec, c.radius, c.type);
+    ConnectorReport k{connector_type_name(c.type),
+                      c.position,
+                      c.axis,
+                      c.radius,
+                      spec.depth(c.radius),
+                      spec.clearance,
+                      {c.parts[0], c.parts[1]},
+                      c.male_part,
+                      c.component};
+    if (c.tongue) {
+      k.depth_mm = c.tongue->height_mm();
+      k.footprint_mm2 = c.tongue->footprint_mm2();
+      k.perimeter_mm = c.tongue->perimeter_mm();
+      report.pegs_volume_mm3 += c.tongue->tongue_volume_mm3();
+      report.pockets_volume_mm3 += c.tongue->groove_volume_mm3();
+    } else {
+      if (c.type == ConnectorType::prism) report.pegs_volume_mm3 += peg_volume(spec, c.radius);
+      report.pockets_volume_mm3 += pocket_volume(spec, c.radius, c.type);
+    }
+    report.cuts[c.cut].connectors.push_back(k);
   }
   return warnings;
 }

@@ -102,6 +102,33 @@ inline TriangleMesh duplicate_random_faces(TriangleMesh m, double fraction, unsi
   return m;
 }
 
+/// A square tube along x: outer section @p w × @p h (y, z from 0), walls @p wall thick, open at
+/// both ends (a closed, outward shell: the thin walls of a hollow sculpture).
+inline TriangleMesh tube_mesh(double length, double w, double h, double wall) {
+  TriangleMesh m;
+  auto ring = [&](double x, double inset) {
+    const auto base = uint32_t(m.vertices.size());
+    m.vertices.push_back({x, inset, inset});
+    m.vertices.push_back({x, w - inset, inset});
+    m.vertices.push_back({x, w - inset, h - inset});
+    m.vertices.push_back({x, inset, h - inset});
+    return base;
+  };
+  const uint32_t o0 = ring(0, 0), i0 = ring(0, wall), o1 = ring(length, 0), i1 = ring(length, wall);
+  auto quad = [&](uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+    m.triangles.push_back({a, b, c});
+    m.triangles.push_back({a, c, d});
+  };
+  for (uint32_t k = 0; k < 4; ++k) {
+    const uint32_t n = (k + 1) % 4;
+    quad(o0 + k, o0 + n, o1 + n, o1 + k);  // outside
+    quad(i0 + k, i1 + k, i1 + n, i0 + n);  // inside, facing the hole
+    quad(o0 + k, i0 + k, i0 + n, o0 + n);  // end rims
+    quad(o1 + k, o1 + n, i1 + n, i1 + k);
+  }
+  return m;
+}
+
 /// Every triangle gets its own three vertices (an STL-like soup).
 inline TriangleMesh unweld(const TriangleMesh& m) {
   TriangleMesh out;

@@ -12,6 +12,7 @@ add_library(chopper_vdb_ops STATIC
   shape_csg.cpp
   hollow.cpp
   part_level_set.cpp
+  plane_section.cpp
   closest_point.cpp
   snap_to_surface.cpp
 )

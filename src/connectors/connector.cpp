@@ -22,6 +22,8 @@ const char* connector_type_name(ConnectorType t) {
       return "dowel";
     case ConnectorType::none:
       return "none";
+    case ConnectorType::tongue:
+      return "tongue";
   }
   return "?";
 }

@@ -4,16 +4,22 @@
 #pragma once
 
 #include <algorithm>
+#include <memory>
 #include <string>
 
 #include "vdb_ops/geometry.h"
 
 namespace chopper {
 
+class TongueShape;
+
 enum class ConnectorType {
   prism,  ///< pentagonal peg on one part, pocket in the other (the paper's; stops rotation)
   dowel,  ///< pockets in both parts and a separate pin; both cut faces stay flat
   none,   ///< glue only
+  /// Thin walls: a tongue along the section on one part, a groove in the other (tongue.h);
+  /// chosen by the placement where no peg fits, never asked for.
+  tongue,
 };
 
 /// "prism", "dowel", "none" → type. @throws InputError naming @p option.
@@ -54,11 +60,12 @@ struct Connector {
   vdbops::Vec3 position;  ///< on the cut plane, mm
   vdbops::Vec3 axis;      ///< unit; from the male (or negative) part into the other
   vdbops::Vec3 spin;      ///< unit, ⟂ axis: where the pentagon's first corner points
-  double radius = 0;      ///< mm
+  double radius = 0;      ///< mm (tongue: half its widest width)
   ConnectorType type = ConnectorType::prism;
-  int male_part = -1;       ///< part id carrying the peg (prism); −1 for dowel
-  int female_part = -1;     ///< part id with the pocket (prism); −1 for dowel
+  int male_part = -1;       ///< part id carrying the peg (prism, tongue); −1 for dowel
+  int female_part = -1;     ///< part id with the pocket (prism, tongue); −1 for dowel
   int parts[2] = {-1, -1};  ///< the two part ids it joins: [0] on the −axis side
+  std::shared_ptr<const TongueShape> tongue;  ///< the joint's shape, for type tongue
 };
 
 }  // namespace chopper

@@ -149,18 +149,176 @@ bool fits_with(const PlacementInput& in, const Part& leaf, const std::vector<Vec
 
 }  // namespace
 
+namespace {
+
+/// The anneal site of a connector of radius @p r at lattice pixel @p c of a section.
+AnnealSite make_site(const Section& s, int c, const Cut& cut, const ConnectorSpec& spec, double r,
+                     int component) {
+  AnnealSite site;
+  site.position = s.at(c % s.nu, c / s.nu);
+  const double half = spec.depth(r) + spec.clearance;
+  site.a = site.position - cut.plane.normal * half;
+  site.b = site.position + cut.plane.normal * half;
+  site.radius = spec.footprint(r) - 0.5 * spec.wall;
+  site.component = component;
+  return site;
+}
+
+/// Pegs on the part with more cut faces first (it keeps a flat face for the bed; an end piece's
+/// only flat face is its cut), then the smaller (more room left in the printer).
+bool negative_side_first(const Part& p0, const Part& p1) {
+  return p0.bounds.size() != p1.bounds.size() ? p0.bounds.size() > p1.bounds.size()
+                                              : p0.volume <= p1.volume;
+}
+
+std::vector<vdbops::HalfSpace> other_faces(const Part& leaf, const vdbops::Plane& plane) {
+  std::vector<vdbops::HalfSpace> out;
+  for (const auto& hs : leaf.bounds)
+    if (hs.plane != plane) out.push_back(hs);
+  return out;
+}
+
+/// A component the annealer left bare (every site of it interferes with a chosen connector of
+/// another cut) takes a smaller connector where one fits clear of every chosen one: nearest
+/// its centre first. Adds the sites to @p problem and @p chosen.
+void shrink_into_bare_components(const PlacementInput& in, const ConnectorSpec& spec,
+                                 const std::vector<Section>& sections,
+                                 const std::vector<std::vector<int>>& comp_pixels,
+                                 std::vector<InterfaceComponent>& components,
+                                 AnnealProblem& problem,
+                                 std::vector<std::vector<int>>& comp_site_ids,
+                                 std::vector<int>& chosen) {
+  std::vector<char> covered(components.size(), 0);
+  for (int k : chosen) covered[size_t(problem.sites[k].component)] = 1;
+  for (size_t g = 0; g < components.size(); ++g) {
+    InterfaceComponent& ic = components[g];
+    if (covered[g] || comp_site_ids[g].empty() || ic.radius <= spec.min_radius) continue;
+    const Cut& cut = in.tree.cuts[ic.cut];
+    const Section& s = sections[size_t(ic.cut)];
+    bool done = false;
+    for (double r = spec.smaller(ic.radius); !done; r = spec.smaller(r)) {
+      std::vector<int> sites = feasible_sites(in, cut, s, comp_pixels[g], spec, r);
+      auto from_centre = [&](int c) {
+        return vdbops::norm(s.at(c % s.nu, c / s.nu) - ic.centroid);
+      };
+      std::sort(sites.begin(), sites.end(),
+                [&](int a, int b) { return from_centre(a) < from_centre(b); });
+      for (int c : sites) {
+        const AnnealSite site = make_site(s, c, cut, spec, r, int(g));
+        if (std::any_of(chosen.begin(), chosen.end(),
+                        [&](int k) { return sites_interfere(site, problem.sites[k]); }))
+          continue;
+        comp_site_ids[g].push_back(int(problem.sites.size()));
+        chosen.push_back(int(problem.sites.size()));
+        problem.sites.push_back(site);
+        ic.radius = r;
+        done = true;
+        break;
+      }
+      if (r <= spec.min_radius) break;
+    }
+  }
+  std::sort(chosen.begin(), chosen.end());
+}
+
+/// A tongue and groove for bare component @p g, designed on the input's exact section, clear
+/// of every connector of its two parts; on the preferred side whose part still fits the printer
+/// with it (else the other).
+void add_tongue(const PlacementInput& in, const TongueInput& tongues, const ConnectorSpec& spec,
+                const Section& s, const std::vector<int>& pixels, int g,
+                const std::map<int, const Part*>& by_id, std::map<int, std::vector<Vec3>>& tips,
+                ConnectorPlan& plan) {
+  InterfaceComponent& ic = plan.components[size_t(g)];
+  const bool thin = ic.problem.rfind("too thin", 0) == 0;
+  if (!tongues.mesh) {
+    ic.problem += "; " + tongues.why_not;
+    return;
+  }
+  const Cut& cut = in.tree.cuts[ic.cut];
+  const Part& p0 = *by_id.at(ic.parts[0]);
+  const Part& p1 = *by_id.at(ic.parts[1]);
+  TongueSite site;
+  site.plane = cut.plane;
+  site.u = s.u;
+  site.v = s.v;
+  site.origin = s.origin;
+  site.pixel = s.pixel;
+  for (int c : pixels) site.pixels.push_back({c % s.nu, c / s.nu});
+  site.neg_other = other_faces(p0, cut.plane);
+  site.pos_other = other_faces(p1, cut.plane);
+  for (const Connector& k : plan.connectors) {
+    const bool near =
+        k.parts[0] == p0.id || k.parts[1] == p0.id || k.parts[0] == p1.id || k.parts[1] == p1.id;
+    if (!near || k.type == ConnectorType::tongue) continue;
+    const double half = spec.reach(k.radius);
+    site.keep_out.push_back(
+        {k.position - k.axis * half, k.position + k.axis * half, spec.footprint(k.radius)});
+  }
+  // The preferred side first, at full height, then shortened (a leaning wall); the first
+  // design whose part still fits the printer with it.
+  const bool first_neg = negative_side_first(p0, p1);
+  bool designed = false;
+  for (double height : {tongues.design.height, tongues.design.min_height})
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      const bool male_neg = (attempt == 0) == first_neg;
+      const Part& male = male_neg ? p0 : p1;
+      const Vec3 axis = cut.plane.normal * (male_neg ? 1.0 : -1.0);
+      TongueDesign d = tongues.design;
+      d.height = height;
+      const std::shared_ptr<const TongueShape> shape =
+          TongueShape::design(site, axis, *tongues.mesh, tongues.orientation, spec.clearance, d);
+      if (!shape) continue;
+      designed = true;
+      std::vector<Vec3> pts = tips[male.id];
+      for (const Vec3& o : shape->outline_points()) pts.push_back(o + axis * shape->height_mm());
+      if (!fits_with(in, male, pts)) continue;
+      Connector c;
+      c.cut = ic.cut;
+      c.component = g;
+      c.position = shape->anchor();
+      c.axis = axis;
+      c.spin = s.u;
+      c.radius = 0.5 * shape->max_width_mm();
+      c.type = ConnectorType::tongue;
+      c.parts[0] = male.id;
+      c.parts[1] = male_neg ? p1.id : p0.id;
+      c.male_part = c.parts[0];
+      c.female_part = c.parts[1];
+      c.tongue = shape;
+      tips[male.id] = pts;
+      plan.connectors.push_back(c);
+      ic.connectors = 1;
+      ic.radius = c.radius;
+      ic.problem.clear();
+      return;
+    }
+  if (designed)
+    ic.problem += "; a tongue on either side would not fit the printer";
+  else if (thin)
+    ic.problem = fmt("too thin for a %.1f mm connector with %.1f mm walls or a %.1f mm tongue",
+                     spec.min_radius, spec.wall, tongues.design.min_width) +
+                 fmt(" (%.0f mm² section)", ic.area);
+  else
+    ic.problem += "; no room for a tongue clear of them";
+}
+
+}  // namespace
+
 ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spec,
-                              const AnnealParams& anneal) {
+                              const AnnealParams& anneal, const TongueInput& tongues) {
   ConnectorPlan plan;
   if (spec.type == ConnectorType::none) return plan;
   const auto& leaves = in.tree.leaves;
   AnnealProblem problem;
   std::vector<std::vector<int>> comp_site_ids;  // per component: indices into problem.sites
+  std::vector<std::vector<int>> comp_pixels;    // per component: its pixels on its cut's section
+  std::vector<Section> sections;                // per cut
   const double pixel = std::min(in.solid.voxel_size(), std::max(0.5, 0.5 * spec.radius));
   for (int ci = 0; ci < int(in.tree.cuts.size()); ++ci) {
     const Cut& cut = in.tree.cuts[ci];
-    const Section s = sample_section(in, ci, pixel);
-    for (const auto& comp : grid_components(s.nu, s.nv, s.owner)) {
+    sections.push_back(sample_section(in, ci, pixel));
+    const Section& s = sections.back();
+    for (auto& comp : grid_components(s.nu, s.nv, s.owner)) {
       InterfaceComponent ic;
       ic.cut = ci;
       const auto& [a, b] = s.pairs[size_t(s.owner[comp[0]])];
@@ -183,29 +341,26 @@ ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spe
                          spec.min_radius, spec.wall, ic.area);
       } else {
         ic.radius = r;
-        const double half = spec.depth(r) + spec.clearance;
         for (int c : sites) {
-          AnnealSite site;
-          site.position = s.at(c % s.nu, c / s.nu);
-          site.a = site.position - cut.plane.normal * half;
-          site.b = site.position + cut.plane.normal * half;
-          site.radius = spec.footprint(r) - 0.5 * spec.wall;
-          site.component = int(problem.component_area.size());
           comp_site_ids.back().push_back(int(problem.sites.size()));
-          problem.sites.push_back(site);
+          problem.sites.push_back(
+              make_site(s, c, cut, spec, r, int(problem.component_area.size())));
         }
       }
       // Components without sites stay out of the energy: no placement can change their term.
       problem.component_area.push_back(sites.empty() ? 1.0 : ic.area);
       problem.coverage_radius.push_back(coverage_radius(r, ic.area));
       plan.components.push_back(ic);
+      comp_pixels.push_back(std::move(comp));
     }
   }
   plan.candidate_sites = int(problem.sites.size());
   const AnnealResult result = anneal_connectors(problem, anneal);
-  const std::vector<int> chosen = cover_bare_components(problem, result.chosen);
-  plan.energy = chosen == result.chosen ? result.energy : placement_energy(problem, chosen, anneal);
+  std::vector<int> chosen = cover_bare_components(problem, result.chosen);
   plan.interfering_pairs = result.interfering_pairs;
+  shrink_into_bare_components(in, spec, sections, comp_pixels, plan.components, problem,
+                              comp_site_ids, chosen);
+  plan.energy = chosen == result.chosen ? result.energy : placement_energy(problem, chosen, anneal);
 
   // Connectors per component, then which side carries the pegs.
   std::map<int, std::vector<Vec3>> tips;  // part id → peg tips assigned so far
@@ -213,6 +368,7 @@ ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spe
   for (const auto& l : leaves) by_id[l->id] = l.get();
   std::vector<int> chosen_of(problem.sites.size(), 0);
   for (int k : chosen) chosen_of[k] = 1;
+  std::vector<int> bare;
   for (int g = 0; g < int(plan.components.size()); ++g) {
     InterfaceComponent& ic = plan.components[g];
     const Cut& cut = in.tree.cuts[ic.cut];
@@ -233,18 +389,16 @@ ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spe
     if (mine.empty()) {
       if (ic.problem.empty())
         ic.problem = "every feasible site interferes with a connector of another cut";
+      bare.push_back(g);
       continue;
     }
     ic.connectors = int(mine.size());
     if (spec.type == ConnectorType::prism) {
-      // Pegs on the part with more cut faces first (it keeps a flat face for the bed; an end
-      // piece's only flat face is its cut), then the smaller (more room left in the printer);
-      // else the other; else dowels: both faces stay flat and nothing grows.
+      // Pegs on the preferred side, else the other; else dowels: both faces stay flat and
+      // nothing grows.
       const Part* p0 = by_id[ic.parts[0]];
       const Part* p1 = by_id[ic.parts[1]];
-      const bool first_neg = p0->bounds.size() != p1->bounds.size()
-                                 ? p0->bounds.size() > p1->bounds.size()
-                                 : p0->volume <= p1->volume;
+      const bool first_neg = negative_side_first(*p0, *p1);
       bool placed = false;
       for (int attempt = 0; attempt < 2 && !placed; ++attempt) {
         const bool male_neg = (attempt == 0) == first_neg;
@@ -274,6 +428,9 @@ ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spe
       if (c.type == ConnectorType::dowel) c.spin = frame_on_normal(c.axis).axis[1];
     plan.connectors.insert(plan.connectors.end(), mine.begin(), mine.end());
   }
+  for (int g : bare)
+    add_tongue(in, tongues, spec, sections[size_t(plan.components[g].cut)], comp_pixels[g], g,
+               by_id, tips, plan);
   return plan;
 }
 

@@ -2,8 +2,10 @@
 /// @brief Connectors for a finished BSP tree: every cut's cross-section is sampled on the search
 /// grid and split into interface components (4-connected pixels between the same two parts);
 /// a site is feasible where the pocket, its walls and its depth fit inside the solid on both
-/// sides, clear of the parts' other cuts; annealing picks the subset (eq. 10); prism pegs go on
-/// the side whose part still fits the printer with them, else the component falls back to dowels.
+/// sides, clear of the parts' other cuts; annealing picks the subset (eq. 10); a component the
+/// annealer leaves bare takes a smaller connector clear of the others where one fits; prism pegs
+/// go on the side whose part still fits the printer with them, else the component falls back to
+/// dowels; a component with no room for any peg gets a tongue and groove (tongue.h).
 #pragma once
 
 #include <string>
@@ -13,6 +15,7 @@
 #include "connector.h"
 #include "src/input/printer.h"
 #include "src/search/bsp_tree.h"
+#include "tongue.h"
 #include "vdb_ops/sdf_grid.h"
 #include "vdb_ops/sdf_sampling.h"
 
@@ -44,7 +47,18 @@ struct PlacementInput {
   bool rotate = true;
 };
 
+/// What tongues are designed from. A section too thin for any peg gets a tongue designed on
+/// its exact outline in the input's triangles, where they are closed and consistently
+/// oriented. Null mesh: no tongues, and why_not says why (it goes into those interfaces'
+/// problem).
+struct TongueInput {
+  const vdbops::TriangleMesh* mesh = nullptr;  ///< mm
+  double orientation = 1;                      ///< −1: the mesh winds inward
+  std::string why_not = "no tongue: the input is not closed and oriented";
+  TongueDesign design;
+};
+
 ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spec,
-                              const AnnealParams& anneal);
+                              const AnnealParams& anneal, const TongueInput& tongues = {});
 
 }  // namespace chopper

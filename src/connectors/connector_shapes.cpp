@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "tongue.h"
 #include "vdb_ops/sdf_from_function.h"
 #include "vdb_ops/sdf_to_mesh.h"
 
@@ -88,6 +89,8 @@ std::vector<vdbops::ShapeEdit> connector_edits(const std::vector<Connector>& con
     if (c.parts[0] != part_id && c.parts[1] != part_id) continue;
     if (c.type == ConnectorType::prism) {
       edits.push_back(c.male_part == part_id ? peg_edit(c, spec) : pocket_edit(c, spec));
+    } else if (c.type == ConnectorType::tongue && c.tongue) {
+      for (auto& e : tongue_edits(c.tongue, c.male_part != part_id)) edits.push_back(std::move(e));
     } else if (c.type == ConnectorType::dowel) {
       // One hole through both parts: each keeps only its own side of it.
       const double r = spec.pocket_radius(c.radius, c.type),

@@ -20,6 +20,11 @@ JointCapacity joint_capacity(int count, double r, ConnectorType type, const Conn
   return c;
 }
 
+JointCapacity tongue_capacity(double area_mm2, double perimeter_mm, double height_mm,
+                              double shear_mpa) {
+  return {area_mm2 * shear_mpa, perimeter_mm * height_mm * kGlueShearMpa};
+}
+
 JointLoad joint_load(const JointCapacity& capacity, double tension_mpa, double shear_mpa,
                      double area_mm2) {
   JointLoad l;

@@ -1,8 +1,9 @@
 /// @file joint_capacity.h
 /// @brief How much one interface's connectors hold, against the load the FEM puts on its cut.
 /// A documented model, deliberately simple: the connectors shear across their cross-section
-/// at the material's shear strength (prism: the pentagon, dowel: the pin's disc), and pull out
-/// of the pocket they are glued in along their embedded side at the glue's shear strength;
+/// at the material's shear strength (prism: the pentagon, dowel: the pin's disc, tongue: its
+/// footprint), and pull out of the pocket or groove they are glued in along their embedded
+/// sides at the glue's shear strength;
 /// the glued faces themselves are not counted (a margin the user gets for free). The load is
 /// the cut's mean tension and mean shear (self-weight, voxel FEM) over the interface's area.
 #pragma once
@@ -25,6 +26,11 @@ struct JointCapacity {
 /// @p count connectors of circumradius @p radius and type @p type; @p shear_mpa the material's.
 JointCapacity joint_capacity(int count, double radius, ConnectorType type,
                              const ConnectorSpec& spec, double shear_mpa);
+
+/// A tongue of footprint @p area_mm2 and @p perimeter_mm standing @p height_mm into its groove:
+/// it shears across its footprint, and pulls out along its glued sides.
+JointCapacity tongue_capacity(double area_mm2, double perimeter_mm, double height_mm,
+                              double shear_mpa);
 
 struct JointLoad {
   double tension_n = 0, shear_n = 0;

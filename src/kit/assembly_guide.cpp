@@ -64,9 +64,13 @@ std::string step_text(const RunReport& r, size_t k, const std::map<int, int>& nu
   std::ostringstream html;
   std::map<std::pair<std::string, std::string>, int> pegs;  // (male, female) numbers → count
   int dowels = 0;
+  std::vector<std::pair<std::string, std::string>> tongues;  // (male, female) numbers
   for (const ConnectorReport& c : cut.connectors) {
+    const std::string female = number(c.parts[0] == c.male_part ? c.parts[1] : c.parts[0]);
     if (c.type == "prism") {
-      ++pegs[{number(c.male_part), number(c.parts[0] == c.male_part ? c.parts[1] : c.parts[0])}];
+      ++pegs[{number(c.male_part), female}];
+    } else if (c.type == "tongue") {
+      tongues.push_back({number(c.male_part), female});
     } else {
       ++dowels;
     }
@@ -75,6 +79,10 @@ std::string step_text(const RunReport& r, size_t k, const std::map<int, int>& nu
   for (const auto& [pair, n] : pegs)
     html << "<li>" << n << " peg" << (n == 1 ? "" : "s") << " on part " << pair.first
          << " go into the pockets of part " << pair.second << ".</li>\n";
+  for (const auto& [male, female] : tongues)
+    html << "<li>The tongue along the thin wall of part " << male
+         << " goes into the groove of part " << female
+         << ": glue in the groove, press the tongue home along its length.</li>\n";
   if (dowels > 0) {
     std::string pins;
     for (const PinReport& p : r.pins)

@@ -203,7 +203,7 @@ std::string report_json(const RunReport& r) {
   nlohmann::json cuts = nlohmann::json::array();
   for (const auto& c : r.cuts) {
     nlohmann::json conns = nlohmann::json::array(), comps = nlohmann::json::array();
-    for (const auto& k : c.connectors)
+    for (const auto& k : c.connectors) {
       conns.push_back(
           {{"type", k.type},
            {"position_mm", vec(k.position)},
@@ -214,6 +214,12 @@ std::string report_json(const RunReport& r) {
            {"parts", {k.parts[0], k.parts[1]}},
            {"male_part", k.male_part >= 0 ? nlohmann::json(k.male_part) : nlohmann::json(nullptr)},
            {"interface", k.component}});
+      if (k.type == "tongue")
+        conns.back()["tongue"] = {{"footprint_mm2", k.footprint_mm2},
+                                  {"perimeter_mm", k.perimeter_mm},
+                                  {"width_mm", 2 * k.radius_mm},
+                                  {"height_mm", k.depth_mm}};
+    }
     for (const auto& g : c.interfaces)
       comps.push_back(
           {{"parts", {g.parts[0], g.parts[1]}},

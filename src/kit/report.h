@@ -39,12 +39,14 @@ struct PartReport {
 };
 
 struct ConnectorReport {
-  std::string type;             ///< prism or dowel
+  std::string type;             ///< prism, dowel or tongue
   vdbops::Vec3 position, axis;  ///< model mm; axis from parts[0] into parts[1]
+  /// tongue: radius is half its widest width, depth its height
   double radius_mm = 0, depth_mm = 0, clearance_mm = 0;
   int parts[2] = {-1, -1};  ///< part ids
-  int male_part = -1;       ///< prism: the part carrying the peg
+  int male_part = -1;       ///< prism, tongue: the part carrying the peg or the tongue
   int component = 0;
+  double footprint_mm2 = 0, perimeter_mm = 0;  ///< tongue: its footprint on the cut face
 };
 
 struct ComponentReport {

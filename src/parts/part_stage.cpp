@@ -10,6 +10,7 @@
 
 #include "simplify_mesh.h"
 #include "src/connectors/connector_shapes.h"
+#include "src/connectors/tongue.h"
 #include "src/labels/label_shape.h"
 #include "vdb_ops/clip_by_planes.h"
 #include "vdb_ops/hollow.h"
@@ -218,9 +219,16 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
       const vdbops::Box3 cell = src.part_grids->cell_box(leaf.bounds);
       if (!cell.empty()) f.voxel = std::max(0.3, std::min(f.voxel, cell.max_side() / 150));
     }
+    // A tongue's groove walls are two joint voxels thick: its two parts are built at that.
+    const vdbops::PartLevelSets* grids = src.part_grids;
+    for (const Connector& c : recipe.connectors)
+      if (c.tongue && (c.parts[0] == leaf.id || c.parts[1] == leaf.id) &&
+          c.tongue->voxel_mm() < f.voxel && src.joint_grids) {
+        grids = src.joint_grids;
+        f.voxel = c.tongue->voxel_mm();
+      }
     const vdbops::SdfGrid near =
-        src.part_grids ? src.part_grids->around(leaf.bounds, f.voxel, src.interior_band_mm)
-                       : src.model;
+        grids ? grids->around(leaf.bounds, f.voxel, src.interior_band_mm) : src.model;
     const SurfaceRefinement as_meshed;
     const SurfaceRefinement* refine = &recipe.surface;
     auto build = [&](const std::vector<vdbops::HalfSpace>& bounds) {

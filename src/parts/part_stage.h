@@ -27,6 +27,9 @@ struct PartSources {
   double voxel = 0;                         ///< the output voxel
   bool voxel_given = false;                 ///< --voxel-size: no finer voxel for small parts
   double interior_band_mm = 0;              ///< of each part's own grid
+  /// Where a part whose joint (a tongue or its groove) needs a finer voxel than it would get is
+  /// rebuilt at that voxel: part_grids, or the input's own when part_grids is null (null: none).
+  const vdbops::PartLevelSets* joint_grids = nullptr;
 };
 
 /// How the remeshed surface is refined (none of it when both are off).

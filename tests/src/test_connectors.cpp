@@ -10,6 +10,9 @@
 #include "src/connectors/joint_capacity.h"
 #include "src/labels/label_shape.h"
 #include "test_common.h"
+#include "vdb_ops/clip_by_planes.h"
+#include "vdb_ops/mesh_to_sdf.h"
+#include "vdb_ops/mesh_topology.h"
 #include "vdb_ops/sdf_from_function.h"
 #include "vdb_ops/sdf_to_mesh.h"
 
@@ -320,4 +323,71 @@ TEST_CASE("connectors: a joint's capacity and safety factor by hand", "[connecto
   CHECK(joint_load(joint_capacity(0, 3, ConnectorType::prism, spec, 30), 0.01, 0, 1000)
             .safety_factor == 0);                         // bare: nothing holds it
   CHECK(joint_load(c, 0, 0, 1000).safety_factor == 1e9);  // no load
+}
+
+TEST_CASE("connectors: a 4 mm wall gets a tongue and groove, closed, with the clearance",
+          "[connectors][tongue]") {
+  // A square tube of 4 mm walls cut across: every peg needs 5.9 mm of wall, so the section
+  // (a 4 mm ring) is bare without the thin-wall joint.
+  const vdbops::TriangleMesh tube = test::tube_mesh(40, 60, 50, 4);
+  test::Fixture f(tube, 1.0, "100x100x100");
+  const BspTree tree = with_fixed_cuts(*f.ctx, root_tree(*f.ctx), {vdbops::Plane{{1, 0, 0}, 20}});
+  REQUIRE(tree.leaves.size() == 2);
+  ConnectorSpec spec;
+  spec.radius = 3;
+  const PlacementInput in{f.grid, f.samples, tree, f.ctx->params.printer, true};
+  const ConnectorPlan bare = plan_connectors(in, spec, AnnealParams{});
+  REQUIRE(bare.components.size() == 1);
+  CHECK(bare.connectors.empty());
+  CHECK(bare.components[0].problem.find("no tongue") != std::string::npos);
+
+  TongueInput tongues;
+  tongues.mesh = &tube;
+  const ConnectorPlan plan = plan_connectors(in, spec, AnnealParams{}, tongues);
+  REQUIRE(plan.components.size() == 1);
+  CHECK(plan.components[0].problem.empty());
+  REQUIRE(plan.connectors.size() == 1);
+  const Connector& c = plan.connectors[0];
+  REQUIRE(c.type == ConnectorType::tongue);
+  REQUIRE(c.tongue);
+  // The ring's middle line is 2 × (56 + 46) = 204 mm long; the tongue is 2 mm wide along it
+  // (4 − 2 × (0.8 wall + 0.2 clearance)), wider in the corners.
+  CHECK(c.tongue->footprint_mm2() == Approx(408).epsilon(0.1));
+  CHECK(c.tongue->max_width_mm() > 1.9);
+  CHECK(c.tongue->max_width_mm() < 3.0);
+  CHECK(std::abs(c.position.x - 20) < 1e-9);
+
+  // Both parts as the part stage builds them, at the joint's voxel.
+  vdbops::MeshToSdfParams mp;
+  mp.voxel_size = c.tongue->voxel_mm();
+  const vdbops::SdfGrid model = vdbops::mesh_to_sdf(tube, mp);
+  vdbops::SdfGrid male, female;
+  for (const auto& leaf : tree.leaves) {
+    const vdbops::SdfGrid clipped = vdbops::clip_by_planes(model, leaf->bounds);
+    const vdbops::SdfGrid built =
+        vdbops::apply_shapes(clipped, connector_edits(plan.connectors, spec, leaf->id));
+    const double added = built.volume() - clipped.volume();
+    if (leaf->id == c.male_part) {
+      male = built;
+      CHECK(added == Approx(c.tongue->tongue_volume_mm3()).epsilon(0.15));
+    } else {
+      female = built;
+      CHECK(-added == Approx(c.tongue->groove_volume_mm3()).epsilon(0.15));
+    }
+    const vdbops::TriangleMesh m = vdbops::sdf_to_mesh(built, {});
+    CHECK(vdbops::analyze_topology(m).closed_manifold_oriented());
+  }
+  REQUIRE(!male.empty());
+  REQUIRE(!female.empty());
+  // Across the bottom wall's middle (y = 30), half-way up the tongue: the tongue's sides and
+  // the groove's walls, 0.2 mm apart.
+  const double x = 20 + 0.5 * c.tongue->height_mm() * c.axis.x;
+  const double tongue_lo = 2 - crossing(male, {x, 30, 2}, {x, 30, -1});
+  const double tongue_hi = 2 + crossing(male, {x, 30, 2}, {x, 30, 5});
+  const double groove_lo = 0.4 + crossing(female, {x, 30, 0.4}, {x, 30, 2});
+  const double groove_hi = 3.6 - crossing(female, {x, 30, 3.6}, {x, 30, 2});
+  CHECK(tongue_lo == Approx(1.0).margin(0.06));  // the tongue: z 1 .. 3
+  CHECK(tongue_hi == Approx(3.0).margin(0.06));
+  CHECK(tongue_lo - groove_lo == Approx(0.2).margin(0.06));
+  CHECK(groove_hi - tongue_hi == Approx(0.2).margin(0.06));
 }

@@ -1,0 +1,227 @@
+#include "tongue.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include <tbb/parallel_for.h>
+
+#include "annealing.h"
+#include "vdb_ops/plane_section.h"
+
+namespace chopper {
+
+using vdbops::Vec3;
+
+namespace {
+
+/// Distances are exact this far from the section's outline: walls up to twice this thick are
+/// classified; deeper insides read as outside (no tongue there: such sections take pegs).
+constexpr double kReach = 5.0;
+/// Raster pitch of the footprint's profile (mm): a tenth of a 1.2 mm tongue.
+constexpr double kPitch = 0.125;
+
+double max_distance(const std::vector<vdbops::HalfSpace>& bounds, const Vec3& p) {
+  double d = -1e300;
+  for (const auto& hs : bounds) d = std::max(d, hs.distance(p));
+  return d;
+}
+
+}  // namespace
+
+std::shared_ptr<const TongueShape> TongueShape::design(const TongueSite& site, const Vec3& axis,
+                                                       const vdbops::TriangleMesh& mesh,
+                                                       double orientation, double clearance,
+                                                       const TongueDesign& d) {
+  if (site.pixels.empty()) return nullptr;
+  std::shared_ptr<TongueShape> s(new TongueShape());
+  s->site_ = site;
+  s->axis_ = axis;
+  s->d_ = d;
+  s->clearance_ = clearance;
+  const double P = site.pixel, g = d.groove_wall, c = clearance, H = d.height;
+  s->k_ = std::max(1, int(std::ceil(P / kPitch)));
+  s->q_ = P / s->k_;
+  const int k = s->k_;
+
+  // The window of lattice pixels: the component dilated by one (its outline lies between).
+  int i1 = std::numeric_limits<int>::min(), j1 = i1;
+  s->i0_ = s->j0_ = std::numeric_limits<int>::max();
+  for (const auto& [i, j] : site.pixels) {
+    s->i0_ = std::min(s->i0_, i - 1);
+    s->j0_ = std::min(s->j0_, j - 1);
+    i1 = std::max(i1, i + 1);
+    j1 = std::max(j1, j + 1);
+  }
+  s->ni_ = i1 - s->i0_ + 1;
+  s->nj_ = j1 - s->j0_ + 1;
+  s->tile_of_.assign(size_t(s->ni_) * s->nj_, -1);
+  std::vector<std::pair<int, int>> tiles;
+  for (const auto& [i, j] : site.pixels)
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) {
+        int& t = s->tile_of_[size_t(j + dj - s->j0_) * s->ni_ + (i + di - s->i0_)];
+        if (t >= 0) continue;
+        t = int(tiles.size());
+        tiles.push_back({i + di, j + dj});
+      }
+  auto at = [&](double x, double y) { return site.origin + site.u * (x * P) + site.v * (y * P); };
+
+  // The section at the cut face, at the tongue's root in the male and at the groove's bottom in
+  // the female: a wall that leans narrows the footprint to where every one leaves room.
+  vdbops::Box3 window;
+  for (const auto& [i, j] : tiles) {
+    window.add(at(i - 0.5, j - 0.5));
+    window.add(at(i + 0.5, j + 0.5));
+    window.add(at(i - 0.5, j + 0.5));
+    window.add(at(i + 0.5, j - 0.5));
+  }
+  const double grow = kReach + H + c + P;
+  window.lo -= Vec3(grow, grow, grow);
+  window.hi += Vec3(grow, grow, grow);
+  std::vector<vdbops::PlaneSection> sections;
+  const double along = vdbops::dot(axis, site.plane.normal);  // ±1
+  for (double t : {-1.0, 0.0, H + c})
+    sections.emplace_back(mesh, vdbops::Plane{site.plane.normal, site.plane.offset + along * t},
+                          site.u, site.v, window, kReach, orientation);
+
+  const size_t per_tile = size_t(k + 1) * (k + 1);
+  s->raster_.assign(tiles.size() * per_tile, float(kReach));
+  tbb::parallel_for(size_t(0), tiles.size(), [&](size_t t) {
+    const auto [i, j] = tiles[t];
+    for (int b = 0; b <= k; ++b)
+      for (int a = 0; a <= k; ++a) {
+        const Vec3 p = at(i - 0.5 + double(a) / k, j - 0.5 + double(b) / k);
+        const double pu = vdbops::dot(site.u, p), pv = vdbops::dot(site.v, p);
+        double v = -1e300;
+        for (const auto& sec : sections) v = std::max(v, sec.signed_distance(pu, pv));
+        s->raster_[t * per_tile + size_t(b) * (k + 1) + a] = float(v);
+      }
+  });
+
+  // Footprints, counted once per node (a tile's last row and column are the next one's first).
+  const Vec3 n = site.plane.normal;
+  auto clear_of_pegs = [&](const Vec3& p, double extra) {
+    for (const KeepOut& o : site.keep_out)
+      if (segment_distance(p, p, o.a, o.b) < o.radius + extra) return false;
+    return true;
+  };
+  Vec3 centre;
+  for (const auto& [i, j] : site.pixels) centre += at(i, j);
+  centre = centre * (1.0 / double(site.pixels.size()));
+  s->tile_used_.assign(tiles.size(), 0);
+  size_t tongue_nodes = 0, groove_nodes = 0;
+  double depth_sum = 0, deepest = 0, nearest = 1e300;
+  for (size_t t = 0; t < tiles.size(); ++t) {
+    const auto [i, j] = tiles[t];
+    for (int b = 0; b < k; ++b)
+      for (int a = 0; a < k; ++a) {
+        const double v = s->raster_[t * per_tile + size_t(b) * (k + 1) + a];
+        if (v > -g) continue;
+        const Vec3 p = at(i - 0.5 + double(a) / k, j - 0.5 + double(b) / k);
+        const double other = s->other(p + axis * (0.5 * H));
+        if (other > -(H + c + g) || !clear_of_pegs(p, 0)) continue;
+        ++groove_nodes;
+        s->tile_used_[t] = 1;
+        if (v > -(g + c) || other > -(H + 2 * c + g) || !clear_of_pegs(p, c)) continue;
+        ++tongue_nodes;
+        depth_sum += -v - (g + c);
+        deepest = std::max(deepest, -v);
+        const double dc = vdbops::norm(p - centre);
+        if (dc < nearest) {
+          nearest = dc;
+          s->anchor_ = p;
+        }
+      }
+  }
+  const double q2 = s->q_ * s->q_;
+  s->area_ = double(tongue_nodes) * q2;
+  s->groove_area_ = double(groove_nodes) * q2;
+  s->max_width_ = 2 * (deepest - (g + c));
+  if (s->area_ < d.min_area || s->max_width_ < d.min_width) return nullptr;
+  // A strip's depth below its edge grows linearly to half its width: the mean is a quarter.
+  const double width = std::max(4 * depth_sum / double(tongue_nodes), s->q_);
+  s->perimeter_ = 2 * (s->area_ / width + width);
+  for (size_t t = 0; t < tiles.size(); ++t) {
+    if (!s->tile_used_[t]) continue;
+    const auto [i, j] = tiles[t];
+    for (double di : {-0.5, 0.5})
+      for (double dj : {-0.5, 0.5}) s->outline_.push_back(at(i + di, j + dj));
+  }
+  return s;
+}
+
+double TongueShape::profile(double pu, double pv) const {
+  const double P = site_.pixel;
+  const double x = (pu - vdbops::dot(site_.u, site_.origin)) / P;
+  const double y = (pv - vdbops::dot(site_.v, site_.origin)) / P;
+  const int i = int(std::floor(x + 0.5)), j = int(std::floor(y + 0.5));
+  if (i < i0_ || j < j0_ || i >= i0_ + ni_ || j >= j0_ + nj_) return kReach;
+  const int t = tile_of_[size_t(j - j0_) * ni_ + (i - i0_)];
+  if (t < 0) return kReach;
+  const double fx = std::clamp((x - (i - 0.5)) * k_, 0.0, double(k_));
+  const double fy = std::clamp((y - (j - 0.5)) * k_, 0.0, double(k_));
+  const int a = std::min(int(fx), k_ - 1), b = std::min(int(fy), k_ - 1);
+  const double wx = fx - a, wy = fy - b;
+  const float* r = &raster_[size_t(t) * (k_ + 1) * (k_ + 1)];
+  auto val = [&](int aa, int bb) { return double(r[size_t(bb) * (k_ + 1) + aa]); };
+  return (1 - wy) * ((1 - wx) * val(a, b) + wx * val(a + 1, b)) +
+         wy * ((1 - wx) * val(a, b + 1) + wx * val(a + 1, b + 1));
+}
+
+double TongueShape::other(const Vec3& x) const {
+  const Vec3 n = site_.plane.normal;
+  const bool female_pos = vdbops::dot(axis_, n) > 0;
+  const Vec3 p = x - n * site_.plane.signed_distance(x);  // the male is measured at its face
+  const auto& female = female_pos ? site_.pos_other : site_.neg_other;
+  const auto& male = female_pos ? site_.neg_other : site_.pos_other;
+  return std::max(max_distance(female, x), max_distance(male, p));
+}
+
+double TongueShape::sdf(const Vec3& x, bool groove) const {
+  const double g = d_.groove_wall, c = clearance_, H = d_.height;
+  const double t = vdbops::dot(axis_, site_.plane.normal) * site_.plane.signed_distance(x);
+  const double D = profile(vdbops::dot(site_.u, x), vdbops::dot(site_.v, x));
+  const double inset = groove ? g : g + c;
+  const double top = groove ? H + c : H;
+  const double margin = groove ? H + c + g : H + 2 * c + g;
+  // From a millimetre inside the male (no seam at its face) to the top; the groove opens a
+  // millimetre early so its mouth is cleanly cut.
+  double f = std::max({D + inset, other(x) + margin, -1.0 - t, t - top});
+  if (!groove) f = std::max(f, (D + inset + t - (top - d_.chamfer)) / std::sqrt(2.0));
+  for (const KeepOut& o : site_.keep_out)
+    f = std::max(f, o.radius + (groove ? 0 : c) - segment_distance(x, x, o.a, o.b));
+  return f;
+}
+
+std::vector<vdbops::Box3> TongueShape::tiles() const {
+  // Tiles in blocks of 8 × 8 lattice pixels: few edits, each box a little larger than its
+  // stretch of the strip.
+  std::map<std::pair<int, int>, vdbops::Box3> blocks;
+  const double P = site_.pixel;
+  for (int j = 0; j < nj_; ++j)
+    for (int i = 0; i < ni_; ++i) {
+      const int t = tile_of_[size_t(j) * ni_ + i];
+      if (t < 0 || !tile_used_[size_t(t)]) continue;
+      const int li = i + i0_, lj = j + j0_;
+      vdbops::Box3& b = blocks[{li >> 3, lj >> 3}];
+      for (double di : {-0.5, 0.5})
+        for (double dj : {-0.5, 0.5})
+          for (double h : {-1.0, groove_depth_mm()})
+            b.add(site_.origin + site_.u * ((li + di) * P) + site_.v * ((lj + dj) * P) + axis_ * h);
+    }
+  std::vector<vdbops::Box3> out;
+  for (const auto& [key, b] : blocks) out.push_back(b);
+  return out;
+}
+
+std::vector<vdbops::ShapeEdit> tongue_edits(const std::shared_ptr<const TongueShape>& shape,
+                                            bool groove) {
+  std::vector<vdbops::ShapeEdit> edits;
+  for (const vdbops::Box3& b : shape->tiles())
+    edits.push_back({[shape, groove](const Vec3& x) { return shape->sdf(x, groove); }, b, !groove});
+  return edits;
+}
+
+}  // namespace chopper
