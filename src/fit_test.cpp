@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "connectors/connector_shapes.h"
+#include "connectors/tongue.h"
 #include "errors.h"
 #include "labels/label_shape.h"
 #include "src/kit/mesh_writer.h"
@@ -40,6 +41,78 @@ std::string clearance_label(double c) {
   char buf[16];
   std::snprintf(buf, sizeof buf, "%.2f", c);
   return std::string(buf).substr(1);  // ".15": the leading zero would only crowd the bar
+}
+
+vdbops::TriangleMesh box_with(const vdbops::Box3& solid, const vdbops::Box3& grid,
+                              const std::vector<vdbops::ShapeEdit>& edits, double h) {
+  const Vec3 c = solid.center(), half = solid.size() * 0.5;
+  const vdbops::SdfGrid block = vdbops::sdf_from_function(
+      [&](const Vec3& p) { return vdbops::box_distance(p, c, half); }, grid, h);
+  return vdbops::sdf_to_mesh(vdbops::apply_shapes(block, edits), {});
+}
+
+vdbops::Box3 box_of(const Vec3& lo, const Vec3& hi) {
+  vdbops::Box3 b;
+  b.add(lo);
+  b.add(hi);
+  return b;
+}
+
+/// The thin-wall joint's coupons: a wall of TongueCoupon::wall mm cut at mid-height, its lower
+/// half with the groove (the same for every clearance: the tongue is inset by it) and for each
+/// clearance the upper half with its tongue, labelled on its side, turned tongue-up.
+struct TongueCoupons {
+  static constexpr double wall = 4, length = 30, half = 12;
+  vdbops::TriangleMesh groove, tongues;
+  double groove_width = 0, tongue_height = 0;
+};
+
+TongueCoupons tongue_coupons(const std::vector<double>& clearances, double h) {
+  TongueCoupons out;
+  const double L = TongueCoupons::length, T = TongueCoupons::wall, Z = TongueCoupons::half;
+  const vdbops::TriangleMesh wall = vdbops::box_mesh({0, 0, 0}, {L, T, 2 * Z});
+  TongueSite site;
+  site.plane = vdbops::Plane{{0, 0, 1}, Z};
+  site.u = Vec3(1, 0, 0);
+  site.v = Vec3(0, 1, 0);
+  site.pixel = 0.5;
+  site.origin = Vec3(-1, -1, Z);
+  for (int j = 0; (j - 0.5) * site.pixel < T + 2; ++j)
+    for (int i = 0; (i - 0.5) * site.pixel < L + 2; ++i) {
+      const double x = -1 + i * site.pixel, y = -1 + j * site.pixel;
+      if (x > 0 && x < L && y > 0 && y < T) site.pixels.push_back({i, j});
+    }
+  const Vec3 down(0, 0, -1);  // the male comes from above
+  TongueDesign design;
+  double cmax = 0;
+  for (double c : clearances) cmax = std::max(cmax, c);
+  auto shape = [&](double c) { return TongueShape::design(site, down, wall, 1, c, design); };
+  const auto deepest = shape(cmax);
+  if (!deepest) return out;
+  out.groove_width = T - 2 * design.groove_wall;
+  out.tongue_height = deepest->height_mm();
+  const vdbops::Box3 lower = box_of({0, 0, 0}, {L, T, Z});
+  out.groove =
+      box_with(lower, box_of({-2, -2, -2}, {L + 2, T + 2, Z + 2}), tongue_edits(deepest, true), h);
+  for (size_t i = 0; i < clearances.size(); ++i) {
+    const auto t = shape(clearances[i]);
+    if (!t) continue;
+    std::vector<vdbops::ShapeEdit> edits = tongue_edits(t, false);
+    LabelPlacement at;
+    at.center = Vec3(0.5 * L, 0, 1.5 * Z);
+    at.right = Vec3(-1, 0, 0);  // upside down and backwards here: it reads right once turned
+    at.up = Vec3(0, 0, -1);
+    at.out = Vec3(0, -1, 0);
+    at.height = 5;
+    edits.push_back(label_edit(clearance_label(clearances[i]), at));
+    vdbops::TriangleMesh m =
+        box_with(box_of({0, 0, Z}, {L, T, 2 * Z}),
+                 box_of({-2, -2, Z - t->height_mm() - 2}, {L + 2, T + 2, 2 * Z + 2}), edits, h);
+    // Half a turn about x puts the tongue up and the cut face's back on the bed; side by side.
+    for (Vec3& v : m.vertices) v = Vec3(v.x + double(i) * (L + 4), -v.y, 2 * Z - v.z);
+    vdbops::append(out.tongues, m);
+  }
+  return out;
 }
 
 }  // namespace
@@ -137,6 +210,17 @@ FitTestResult write_fit_test(const FitTestOptions& opt, Progress& progress) {
     write_stl(out.path("pin.stl"), pin);
     result.files.push_back("pin.stl");
   }
+  progress.stage("tongue and groove");
+  const TongueCoupons tg = tongue_coupons(opt.clearances, h);
+  for (const auto& [mesh, file] :
+       {std::pair{&tg.groove, "groove.stl"}, {&tg.tongues, "tongues.stl"}}) {
+    vdbops::TriangleMesh m = *mesh;
+    const double beside = file[0] == 't' ? -30 : -12;  // in front of the bar, in the preview
+    for (auto& v : m.vertices) v += Vec3(0, beside, 0);
+    meshes.push_back(m);
+    write_stl(out.path(file), *mesh);
+    result.files.push_back(file);
+  }
   progress.stage("preview");
   render_preview(meshes, out.path("preview.png"));
   result.files.push_back("preview.png");
@@ -152,9 +236,18 @@ FitTestResult write_fit_test(const FitTestOptions& opt, Progress& progress) {
                        {"label", clearance_label(opt.clearances[i])},
                        {"x_mm", result.pocket_x_mm[i]}});
   j["pockets"] = pockets;
+  nlohmann::json tongues = nlohmann::json::array();
+  for (double c : opt.clearances)
+    tongues.push_back({{"clearance_mm", c}, {"label", clearance_label(c)}});
+  j["tongue_and_groove"] = {{"wall_mm", TongueCoupons::wall},
+                            {"groove_width_mm", tg.groove_width},
+                            {"tongue_height_mm", tg.tongue_height},
+                            {"tongues", tongues}};
   j["how_to_use"] =
       "Print female.stl and the male (or pin) in the material you will use. Push the peg into each "
-      "pocket: the label of the tightest pocket it enters fully by hand is your --clearance.";
+      "pocket: the label of the tightest pocket it enters fully by hand is your --clearance. For "
+      "thin walls (tongue and groove joints), print groove.stl and tongues.stl: the tightest "
+      "tongue that enters the groove by hand is the clearance for those.";
   result.json = j.dump(2);
   std::ofstream(out.path("fit_test.json")) << result.json << '\n';
   result.files.push_back("fit_test.json");

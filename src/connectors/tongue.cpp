@@ -101,7 +101,6 @@ std::shared_ptr<const TongueShape> TongueShape::design(const TongueSite& site, c
   });
 
   // Footprints, counted once per node (a tile's last row and column are the next one's first).
-  const Vec3 n = site.plane.normal;
   auto clear_of_pegs = [&](const Vec3& p, double extra) {
     for (const KeepOut& o : site.keep_out)
       if (segment_distance(p, p, o.a, o.b) < o.radius + extra) return false;

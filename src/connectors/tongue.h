@@ -17,11 +17,11 @@
 
 namespace chopper {
 
-/// The joint's dimensions (mm). With the defaults a wall of 3.2 mm takes a 1.2 mm tongue, a
+/// The joint's dimensions (mm). With the defaults a wall of 3 mm takes a 1 mm tongue, a
 /// 4 mm wall a 2 mm tongue in a 2.4 mm groove.
 struct TongueDesign {
   double groove_wall = 0.8;  ///< solid kept on either side of the groove: two 0.4 mm perimeters
-  double min_width = 1.2;    ///< narrowest tongue worth printing: three extrusion widths
+  double min_width = 1.0;    ///< narrowest tongue worth printing: 2.5 extrusion widths
   double height = 3.0;       ///< how far the tongue stands out of its cut face
   /// A wall that leans from the cut's normal leaves less room along it: the tongue is shortened
   /// to this before the interface is given up.

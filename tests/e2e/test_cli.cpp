@@ -344,10 +344,20 @@ TEST_CASE("cli: fit-test writes a labelled clearance coupon", "[e2e]") {
   const auto info = read_json(dir / "ft/fit_test.json");
   REQUIRE(info["pockets"].size() == 3);
   CHECK(info["pockets"][1]["label"] == ".20");
-  for (const char* f : {"female.stl", "male.stl"}) {
+  for (const char* f : {"female.stl", "male.stl", "groove.stl", "tongues.stl"}) {
     const auto mesh = chopper::read_mesh(dir / (std::string("ft/") + f)).mesh;
     CHECK(vdbops::analyze_topology(mesh).closed_manifold_oriented());
   }
+  // The thin-wall joint's coupons: a 4 mm wall with a 2.4 mm groove, three tongues (one per
+  // clearance) 0.2 mm narrower per 0.1 mm of clearance.
+  const auto& tg = info["tongue_and_groove"];
+  CHECK(tg["groove_width_mm"].get<double>() == Approx(2.4));
+  CHECK(tg["tongues"].size() == 3);
+  const auto tongues = chopper::read_mesh(dir / "ft/tongues.stl").mesh;
+  CHECK(vdbops::analyze_topology(tongues).shells == 3);
+  const auto groove = chopper::read_mesh(dir / "ft/groove.stl").mesh;
+  CHECK(vdbops::signed_volume(groove) ==
+        Approx(30 * 4 * 12 - 28.4 * 2.4 * 3.3).epsilon(0.02));  // less the groove, at .3
   // The bar lost three pockets and three labels; the male gained one peg.
   const auto female = chopper::read_mesh(dir / "ft/female.stl").mesh;
   const vdbops::Box3 b = vdbops::bounds(female);

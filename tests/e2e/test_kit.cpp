@@ -621,3 +621,45 @@ TEST_CASE("kit: a sharp-edged bar comes out with its edges and corners, in small
   CHECK(snapped["surface"]["outer_surface"].get<std::string>().rfind("the input's", 0) == 0);
   for (const auto& p : snapped["parts"]) CHECK(p["surface"]["on_input"].get<bool>());
 }
+
+TEST_CASE("kit: a thin-walled tube is joined by a tongue and groove, closed parts that fit",
+          "[e2e]") {
+  test::TempDir dir;
+  // 4 mm walls: too thin for any peg (5.9 mm of wall), the common case of shells and hollow
+  // sculptures. One cut across, fixed.
+  chopper::write_stl(dir / "tube.stl", test::tube_mesh(150, 60, 50, 4));
+  const auto r = test::run_chopper((dir / "tube.stl") +
+                                   " --printer 100x100x100 --cut 1,0,0,75 -q -o " + (dir / "o"));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  std::ifstream in(dir / "o/report.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  CHECK(report["connectors"]["interfaces_without_connector"] == 0);
+  int tongues = 0;
+  int male = -1;
+  for (const auto& cut : report["tree"]["cuts"])
+    for (const auto& c : cut["connectors"])
+      if (c["type"] == "tongue") {
+        ++tongues;
+        male = c["male_part"];
+        CHECK(c["tongue"]["width_mm"].get<double>() > 1.9);
+        // The ring's middle line is 2 × (56 + 46) mm long, the tongue 2 mm wide along it.
+        CHECK(c["tongue"]["footprint_mm2"].get<double>() == Approx(408).epsilon(0.15));
+      }
+  REQUIRE(tongues == 1);
+  for (const auto& p : report["parts"]) {
+    const auto mesh =
+        chopper::read_mesh(dir / ("o/" + p["assembled_file"].get<std::string>())).mesh;
+    CHECK(vdbops::analyze_topology(mesh).closed_manifold_oriented());
+    CHECK(p["fits_printer"].get<bool>());
+    CHECK(p["voxel_size_mm"].get<double>() <= 0.4);
+    // The tongue stands 3 mm out of the male's cut face; the female ends at the cut.
+    const vdbops::Box3 b = vdbops::bounds(mesh);
+    const bool is_male = p["id"] == male;
+    const double beyond = b.lo.x < 1 ? b.hi.x - 75 : 75 - b.lo.x;
+    CHECK(beyond == Approx(is_male ? 3.0 : 0.0).margin(0.1));
+  }
+  std::ifstream guide(dir / "o/assembly.html");
+  const std::string html((std::istreambuf_iterator<char>(guide)), {});
+  CHECK(html.find("tongue") != std::string::npos);
+}
