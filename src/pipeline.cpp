@@ -184,9 +184,16 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   std::map<int, int> number;
   for (size_t k = 0; k < leaves.size(); ++k) number[leaves[k]->id] = int(k);
   const TongueInput tongues = tongue_input(model, opt);
+  JointLoads loads;  // the cuts' stress under self-weight, when the FEM ran (--up)
+  loads.material_shear_mpa = set.material.shear_mpa;
+  if (!structure.analysis.per_sample.empty())
+    for (const CutReport& c : report.cuts) {
+      loads.tension_mpa.push_back(c.stress.tension_mean);
+      loads.shear_mpa.push_back(c.stress.shear_mean);
+    }
   const ConnectorPlan plan = stage("connectors", report, progress, [&] {
     return plan_connectors({grid.grid, grid.samples, tree, opt.printer, opt.rotate}, set.connector,
-                           set.anneal, tongues);
+                           set.anneal, tongues, loads);
   });
   warn(progress, record_connectors(report, plan, set.connector, set.material, number));
   std::vector<PartLabel> labels;

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "connector_shapes.h"
+#include "joint_capacity.h"
 #include "src/search/grid_components.h"
 #include "src/search/obb.h"
 
@@ -147,10 +148,6 @@ bool fits_with(const PlacementInput& in, const Part& leaf, const std::vector<Vec
   return fits_printer(b.size(), in.printer, in.rotate);
 }
 
-}  // namespace
-
-namespace {
-
 /// The anneal site of a connector of radius @p r at lattice pixel @p c of a section.
 AnnealSite make_site(const Section& s, int c, const Cut& cut, const ConnectorSpec& spec, double r,
                      int component) {
@@ -221,6 +218,62 @@ void shrink_into_bare_components(const PlacementInput& in, const ConnectorSpec& 
   std::sort(chosen.begin(), chosen.end());
 }
 
+/// Connectors a component needs to hold its share of the cut's load with the safety factor
+/// (at least the one it has). The shear and the pull-out of one connector of its radius.
+int connectors_for_load(const InterfaceComponent& ic, const ConnectorSpec& spec,
+                        const JointLoads& loads) {
+  if (size_t(ic.cut) >= loads.tension_mpa.size() || ic.radius <= 0) return 1;
+  const JointCapacity one = joint_capacity(1, ic.radius, spec.type, spec, loads.material_shear_mpa);
+  const JointLoad load =
+      joint_load(one, loads.tension_mpa[ic.cut], loads.shear_mpa[ic.cut], ic.area);
+  double need = 1;
+  if (load.tension_n > 0 && one.pull_n > 0)
+    need = std::max(need, std::ceil(loads.safety * load.tension_n / one.pull_n));
+  if (load.shear_n > 0 && one.shear_n > 0)
+    need = std::max(need, std::ceil(loads.safety * load.shear_n / one.shear_n));
+  return int(std::min(need, 1e6));
+}
+
+/// Where a component's connectors hold less than its load needs, adds free sites of it (clear
+/// of every chosen one), each the farthest from the component's chosen ones: a wider
+/// spread also resists the moment. Stops where no site is free.
+void add_for_load(const ConnectorSpec& spec, const JointLoads& loads,
+                  const std::vector<InterfaceComponent>& components, const AnnealProblem& problem,
+                  const std::vector<std::vector<int>>& comp_site_ids, std::vector<int>& chosen) {
+  if (loads.tension_mpa.empty()) return;
+  std::vector<char> is_chosen(problem.sites.size(), 0);
+  for (int k : chosen) is_chosen[size_t(k)] = 1;
+  for (size_t g = 0; g < components.size(); ++g) {
+    std::vector<int> mine;
+    for (int k : comp_site_ids[g])
+      if (is_chosen[size_t(k)]) mine.push_back(k);
+    if (mine.empty()) continue;
+    const int need = connectors_for_load(components[g], spec, loads);
+    while (int(mine.size()) < need) {
+      int best = -1;
+      double best_d = -1;
+      for (int k : comp_site_ids[g]) {
+        if (is_chosen[size_t(k)] || std::any_of(chosen.begin(), chosen.end(), [&](int c) {
+              return sites_interfere(problem.sites[k], problem.sites[c]);
+            }))
+          continue;
+        double d = 1e300;
+        for (int c : mine)
+          d = std::min(d, vdbops::norm(problem.sites[k].position - problem.sites[c].position));
+        if (d > best_d) {
+          best_d = d;
+          best = k;
+        }
+      }
+      if (best < 0) break;
+      is_chosen[size_t(best)] = 1;
+      chosen.push_back(best);
+      mine.push_back(best);
+    }
+  }
+  std::sort(chosen.begin(), chosen.end());
+}
+
 /// A tongue and groove for bare component @p g, designed on the input's exact section, clear
 /// of every connector of its two parts; on the preferred side whose part still fits the printer
 /// with it (else the other).
@@ -254,43 +307,58 @@ void add_tongue(const PlacementInput& in, const TongueInput& tongues, const Conn
     site.keep_out.push_back(
         {k.position - k.axis * half, k.position + k.axis * half, spec.footprint(k.radius)});
   }
-  // The preferred side first, at full height, then shortened (a leaning wall); the first
-  // design whose part still fits the printer with it.
+  // Joints of the same two parts across one cut slide together along one line: the first
+  // placed sets it (a peg's the normal, a leaning tongue's its wall). Then the preferred side
+  // first, at full height, then shortened; leaned into the wall, then along the normal; the
+  // first design whose part still fits the printer with it.
+  const Connector* partner = nullptr;
+  for (const Connector& k : plan.connectors)
+    if (k.cut == ic.cut && std::minmax(k.parts[0], k.parts[1]) == std::minmax(p0.id, p1.id))
+      partner = &k;
   const bool first_neg = negative_side_first(p0, p1);
   bool designed = false;
   for (double height : {tongues.design.height, tongues.design.min_height})
     for (int attempt = 0; attempt < 2; ++attempt) {
       const bool male_neg = (attempt == 0) == first_neg;
       const Part& male = male_neg ? p0 : p1;
-      const Vec3 axis = cut.plane.normal * (male_neg ? 1.0 : -1.0);
-      TongueDesign d = tongues.design;
-      d.height = height;
-      const std::shared_ptr<const TongueShape> shape =
-          TongueShape::design(site, axis, *tongues.mesh, tongues.orientation, spec.clearance, d);
-      if (!shape) continue;
-      designed = true;
-      std::vector<Vec3> pts = tips[male.id];
-      for (const Vec3& o : shape->outline_points()) pts.push_back(o + axis * shape->height_mm());
-      if (!fits_with(in, male, pts)) continue;
-      Connector c;
-      c.cut = ic.cut;
-      c.component = g;
-      c.position = shape->anchor();
-      c.axis = axis;
-      c.spin = s.u;
-      c.radius = 0.5 * shape->max_width_mm();
-      c.type = ConnectorType::tongue;
-      c.parts[0] = male.id;
-      c.parts[1] = male_neg ? p1.id : p0.id;
-      c.male_part = c.parts[0];
-      c.female_part = c.parts[1];
-      c.tongue = shape;
-      tips[male.id] = pts;
-      plan.connectors.push_back(c);
-      ic.connectors = 1;
-      ic.radius = c.radius;
-      ic.problem.clear();
-      return;
+      const Vec3 normal = cut.plane.normal * (male_neg ? 1.0 : -1.0);
+      std::vector<Vec3> axes;
+      if (partner)
+        axes.push_back(partner->axis * (vdbops::dot(partner->axis, normal) > 0 ? 1.0 : -1.0));
+      else
+        axes = {tongue_axis(site, *tongues.mesh, normal), normal};
+      if (axes.size() == 2 && axes[0] == axes[1]) axes.pop_back();
+      for (const Vec3& axis : axes) {
+        TongueDesign d = tongues.design;
+        d.height = height;
+        const std::shared_ptr<const TongueShape> shape =
+            TongueShape::design(site, axis, *tongues.mesh, tongues.orientation, spec.clearance, d);
+        if (!shape) continue;
+        designed = true;
+        std::vector<Vec3> pts = tips[male.id];
+        for (const Vec3& o : shape->outline_points())
+          pts.push_back(shape->at_height(o, shape->height_mm()));
+        if (!fits_with(in, male, pts)) continue;
+        Connector c;
+        c.cut = ic.cut;
+        c.component = g;
+        c.position = shape->anchor();
+        c.axis = axis;
+        c.spin = s.u;
+        c.radius = 0.5 * shape->max_width_mm();
+        c.type = ConnectorType::tongue;
+        c.parts[0] = male.id;
+        c.parts[1] = male_neg ? p1.id : p0.id;
+        c.male_part = c.parts[0];
+        c.female_part = c.parts[1];
+        c.tongue = shape;
+        tips[male.id] = pts;
+        plan.connectors.push_back(c);
+        ic.connectors = 1;
+        ic.radius = c.radius;
+        ic.problem.clear();
+        return;
+      }
     }
   if (designed)
     ic.problem += "; a tongue on either side would not fit the printer";
@@ -305,7 +373,8 @@ void add_tongue(const PlacementInput& in, const TongueInput& tongues, const Conn
 }  // namespace
 
 ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spec,
-                              const AnnealParams& anneal, const TongueInput& tongues) {
+                              const AnnealParams& anneal, const TongueInput& tongues,
+                              const JointLoads& loads) {
   ConnectorPlan plan;
   if (spec.type == ConnectorType::none) return plan;
   const auto& leaves = in.tree.leaves;
@@ -360,6 +429,7 @@ ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spe
   plan.interfering_pairs = result.interfering_pairs;
   shrink_into_bare_components(in, spec, sections, comp_pixels, plan.components, problem,
                               comp_site_ids, chosen);
+  add_for_load(spec, loads, plan.components, problem, comp_site_ids, chosen);
   plan.energy = chosen == result.chosen ? result.energy : placement_energy(problem, chosen, anneal);
 
   // Connectors per component, then which side carries the pegs.

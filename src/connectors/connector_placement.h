@@ -3,7 +3,8 @@
 /// grid and split into interface components (4-connected pixels between the same two parts);
 /// a site is feasible where the pocket, its walls and its depth fit inside the solid on both
 /// sides, clear of the parts' other cuts; annealing picks the subset (eq. 10); a component the
-/// annealer leaves bare takes a smaller connector clear of the others where one fits; prism pegs
+/// annealer leaves bare takes a smaller connector clear of the others where one fits; one whose
+/// connectors would not carry the cut's load takes more; prism pegs
 /// go on the side whose part still fits the printer with them, else the component falls back to
 /// dowels; a component with no room for any peg gets a tongue and groove (tongue.h).
 #pragma once
@@ -13,6 +14,7 @@
 
 #include "annealing.h"
 #include "connector.h"
+#include "joint_capacity.h"
 #include "src/input/printer.h"
 #include "src/search/bsp_tree.h"
 #include "tongue.h"
@@ -58,7 +60,17 @@ struct TongueInput {
   TongueDesign design;
 };
 
+/// The load on each cut the joints must carry (the FEM's mean tension and shear over the seam
+/// under self-weight, with --up): a component whose connectors would hold less than
+/// safety × its share gets more, spread apart, where sites are free. Empty: no load known.
+struct JointLoads {
+  std::vector<double> tension_mpa, shear_mpa;  ///< per cut
+  double material_shear_mpa = 0;
+  double safety = kJointSafetyTarget;
+};
+
 ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spec,
-                              const AnnealParams& anneal, const TongueInput& tongues = {});
+                              const AnnealParams& anneal, const TongueInput& tongues = {},
+                              const JointLoads& loads = {});
 
 }  // namespace chopper

@@ -80,10 +80,12 @@ std::shared_ptr<const TongueShape> TongueShape::design(const TongueSite& site, c
   const double grow = kReach + H + c + P;
   window.lo -= Vec3(grow, grow, grow);
   window.hi += Vec3(grow, grow, grow);
+  // Heights are along the cut's normal into the female; a leaning axis shifts each section.
+  const double heights[3] = {-1.0, 0.0, H + c};
+  const double side = vdbops::dot(axis, site.plane.normal) > 0 ? 1.0 : -1.0;
   std::vector<vdbops::PlaneSection> sections;
-  const double along = vdbops::dot(axis, site.plane.normal);  // ±1
-  for (double t : {-1.0, 0.0, H + c})
-    sections.emplace_back(mesh, vdbops::Plane{site.plane.normal, site.plane.offset + along * t},
+  for (double t : heights)
+    sections.emplace_back(mesh, vdbops::Plane{site.plane.normal, site.plane.offset + side * t},
                           site.u, site.v, window, kReach, orientation);
 
   const size_t per_tile = size_t(k + 1) * (k + 1);
@@ -93,9 +95,12 @@ std::shared_ptr<const TongueShape> TongueShape::design(const TongueSite& site, c
     for (int b = 0; b <= k; ++b)
       for (int a = 0; a <= k; ++a) {
         const Vec3 p = at(i - 0.5 + double(a) / k, j - 0.5 + double(b) / k);
-        const double pu = vdbops::dot(site.u, p), pv = vdbops::dot(site.v, p);
         double v = -1e300;
-        for (const auto& sec : sections) v = std::max(v, sec.signed_distance(pu, pv));
+        for (int h = 0; h < 3; ++h) {
+          const Vec3 q = s->at_height(p, heights[h]);
+          v = std::max(v,
+                       sections[h].signed_distance(vdbops::dot(site.u, q), vdbops::dot(site.v, q)));
+        }
         s->raster_[t * per_tile + size_t(b) * (k + 1) + a] = float(v);
       }
   });
@@ -119,7 +124,7 @@ std::shared_ptr<const TongueShape> TongueShape::design(const TongueSite& site, c
         const double v = s->raster_[t * per_tile + size_t(b) * (k + 1) + a];
         if (v > -g) continue;
         const Vec3 p = at(i - 0.5 + double(a) / k, j - 0.5 + double(b) / k);
-        const double other = s->other(p + axis * (0.5 * H));
+        const double other = s->other(s->at_height(p, 0.5 * H));
         if (other > -(H + c + g) || !clear_of_pegs(p, 0)) continue;
         ++groove_nodes;
         s->tile_used_[t] = 1;
@@ -169,10 +174,17 @@ double TongueShape::profile(double pu, double pv) const {
          wy * ((1 - wx) * val(a, b + 1) + wx * val(a + 1, b + 1));
 }
 
+Vec3 TongueShape::at_height(const Vec3& p, double t) const {
+  return p + axis_ * (t / std::abs(vdbops::dot(axis_, site_.plane.normal)));
+}
+
+double TongueShape::height_of(const Vec3& x) const {
+  return (vdbops::dot(axis_, site_.plane.normal) > 0 ? 1 : -1) * site_.plane.signed_distance(x);
+}
+
 double TongueShape::other(const Vec3& x) const {
-  const Vec3 n = site_.plane.normal;
-  const bool female_pos = vdbops::dot(axis_, n) > 0;
-  const Vec3 p = x - n * site_.plane.signed_distance(x);  // the male is measured at its face
+  const bool female_pos = vdbops::dot(axis_, site_.plane.normal) > 0;
+  const Vec3 p = at_height(x, -height_of(x));  // the male is measured at its face
   const auto& female = female_pos ? site_.pos_other : site_.neg_other;
   const auto& male = female_pos ? site_.neg_other : site_.pos_other;
   return std::max(max_distance(female, x), max_distance(male, p));
@@ -180,8 +192,9 @@ double TongueShape::other(const Vec3& x) const {
 
 double TongueShape::sdf(const Vec3& x, bool groove) const {
   const double g = d_.groove_wall, c = clearance_, H = d_.height;
-  const double t = vdbops::dot(axis_, site_.plane.normal) * site_.plane.signed_distance(x);
-  const double D = profile(vdbops::dot(site_.u, x), vdbops::dot(site_.v, x));
+  const double t = height_of(x);
+  const Vec3 foot = at_height(x, -t);  // along the axis onto the cut plane
+  const double D = profile(vdbops::dot(site_.u, foot), vdbops::dot(site_.v, foot));
   const double inset = groove ? g : g + c;
   const double top = groove ? H + c : H;
   const double margin = groove ? H + c + g : H + 2 * c + g;
@@ -208,11 +221,58 @@ std::vector<vdbops::Box3> TongueShape::tiles() const {
       for (double di : {-0.5, 0.5})
         for (double dj : {-0.5, 0.5})
           for (double h : {-1.0, groove_depth_mm()})
-            b.add(site_.origin + site_.u * ((li + di) * P) + site_.v * ((lj + dj) * P) + axis_ * h);
+            b.add(
+                at_height(site_.origin + site_.u * ((li + di) * P) + site_.v * ((lj + dj) * P), h));
     }
   std::vector<vdbops::Box3> out;
   for (const auto& [key, b] : blocks) out.push_back(b);
   return out;
+}
+
+Vec3 tongue_axis(const TongueSite& site, const vdbops::TriangleMesh& mesh, const Vec3& normal) {
+  vdbops::Box3 window;
+  for (const auto& [i, j] : site.pixels)
+    window.add(site.origin + site.u * (i * site.pixel) + site.v * (j * site.pixel));
+  const double grow = 2 * site.pixel;
+  window.lo -= Vec3(grow, grow, grow);
+  window.hi += Vec3(grow, grow, grow);
+  // The crossing faces' normals, area-weighted: one flat wall (both sides) has them all on
+  // one line, the principal axis of Σ a m mᵀ.
+  double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  for (const auto& tri : mesh.triangles) {
+    const Vec3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
+    const double da = site.plane.signed_distance(a), db = site.plane.signed_distance(b),
+                 dc = site.plane.signed_distance(c);
+    if (std::min({da, db, dc}) >= 0 || std::max({da, db, dc}) < 0) continue;
+    vdbops::Box3 box;
+    for (const Vec3* p : {&a, &b, &c}) box.add(*p);
+    if (box.hi.x < window.lo.x || box.lo.x > window.hi.x || box.hi.y < window.lo.y ||
+        box.lo.y > window.hi.y || box.hi.z < window.lo.z || box.lo.z > window.hi.z)
+      continue;
+    const Vec3 n2 = vdbops::cross(b - a, c - a);
+    const double area2 = vdbops::norm(n2);
+    if (area2 == 0) continue;
+    const Vec3 m = n2 / area2;
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) M[r][k] += 0.5 * area2 * m[r] * m[k];
+  }
+  const double trace = M[0][0] + M[1][1] + M[2][2];
+  if (trace <= 0) return normal;
+  Vec3 m(1, 1, 1);
+  for (int it = 0; it < 60; ++it) {  // power iteration: the largest of three eigenvalues
+    Vec3 next;
+    for (int r = 0; r < 3; ++r) next[r] = M[r][0] * m[0] + M[r][1] * m[1] + M[r][2] * m[2];
+    if (vdbops::norm(next) == 0) return normal;
+    m = vdbops::normalized(next);
+  }
+  double lambda = 0;
+  for (int r = 0; r < 3; ++r) lambda += m[r] * (M[r][0] * m[0] + M[r][1] * m[1] + M[r][2] * m[2]);
+  if (lambda < 0.95 * trace) return normal;  // not one flat wall: several ways to lean
+  const Vec3 d = vdbops::normalized(normal - m * vdbops::dot(normal, m));
+  const double cos_lean = vdbops::dot(d, normal);
+  // Under 2°: no lean to speak of; over 60°: a tongue that long sideways prints poorly.
+  if (cos_lean > std::cos(2 * M_PI / 180) || cos_lean < 0.5) return normal;
+  return d;
 }
 
 std::vector<vdbops::ShapeEdit> tongue_edits(const std::shared_ptr<const TongueShape>& shape,

@@ -53,8 +53,9 @@ struct TongueSite {
 
 class TongueShape {
  public:
-  /// The tongue a component can take standing @p d.height along @p axis (± the plane's normal,
-  /// from the male part into the female's space), or null when its footprint is under
+  /// The tongue a component can take standing @p d.height (along the cut's normal) out of the
+  /// male part's face into the female's space, extruded along unit @p axis (the normal's
+  /// side; leaned into a wall that leans: tongue_axis), or null when its footprint is under
   /// min_area or narrower than min_width everywhere. The footprint is where the section at
   /// the cut face, a millimetre into the male and the groove's depth into the female all
   /// leave room (a leaning wall narrows it).
@@ -83,12 +84,15 @@ class TongueShape {
   /// The footprint's point nearest the component's centre (where reports place the joint).
   const vdbops::Vec3& anchor() const { return anchor_; }
   /// Corners of the footprint's tiles on the cut plane (what the tongue adds to the male's box
-  /// is these moved by height along the axis).
+  /// is these at_height(height)).
   const std::vector<vdbops::Vec3>& outline_points() const { return outline_; }
+  /// The point @p t above the cut-plane point @p p along the axis (t along the normal).
+  vdbops::Vec3 at_height(const vdbops::Vec3& p, double t) const;
 
  private:
   TongueShape() = default;
-  double profile(double pu, double pv) const;  ///< signed in-plane distance to the section
+  double profile(double pu, double pv) const;     ///< signed in-plane distance to the section
+  double height_of(const vdbops::Vec3& x) const;  ///< along the normal, into the female
   double other(const vdbops::Vec3& x) const;
 
   TongueSite site_;
@@ -105,6 +109,14 @@ class TongueShape {
   vdbops::Vec3 anchor_;
   std::vector<vdbops::Vec3> outline_;
 };
+
+/// The direction a tongue on this component is extruded along, on the side of @p normal (± the
+/// cut's): the normal, or where the section is one flat wall that leans from it (a plate cut
+/// obliquely) the direction in the wall nearest the normal — the tongue runs inside the wall
+/// and the two parts slide together along it. A wall leaning by 30° leaves a 4 mm wall's
+/// tongue room to only 1.2 mm of height along the normal.
+vdbops::Vec3 tongue_axis(const TongueSite& site, const vdbops::TriangleMesh& mesh,
+                         const vdbops::Vec3& normal);
 
 /// The edits that grow the tongue on its male part, or carve the groove from the female.
 std::vector<vdbops::ShapeEdit> tongue_edits(const std::shared_ptr<const TongueShape>& shape,

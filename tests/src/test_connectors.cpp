@@ -391,3 +391,37 @@ TEST_CASE("connectors: a 4 mm wall gets a tongue and groove, closed, with the cl
   CHECK(tongue_lo - groove_lo == Approx(0.2).margin(0.06));
   CHECK(groove_hi - tongue_hi == Approx(0.2).margin(0.06));
 }
+
+TEST_CASE("connectors: a cut under load gets as many connectors as it needs to hold it",
+          "[connectors]") {
+  test::Fixture f(test::box_mesh({0, 0, 0}, {160, 60, 60}), 2.0, "100x100x100");
+  const BspTree tree =
+      with_fixed_cuts(*f.ctx, root_tree(*f.ctx), {vdbops::Plane{{1, 0, 0}, 80}});
+  ConnectorSpec spec;
+  spec.radius = 4;
+  const PlacementInput in{f.grid, f.samples, tree, f.ctx->params.printer, true};
+  const ConnectorPlan unloaded = plan_connectors(in, spec, AnnealParams{});
+  REQUIRE(unloaded.components.size() == 1);
+  // 0.45 MPa of tension over the 3,600 mm² section is 1,620 N; one 4 mm peg glued 8 mm deep
+  // pulls out at 564 N: six for a safety factor of 2.
+  JointLoads loads;
+  loads.tension_mpa = {0.45};
+  loads.shear_mpa = {0.0};
+  loads.material_shear_mpa = 25;
+  const JointCapacity one = joint_capacity(1, 4, ConnectorType::prism, spec, 25);
+  CHECK(one.pull_n == Approx(564).epsilon(0.01));
+  CHECK(unloaded.components[0].connectors < 6);
+  const ConnectorPlan plan = plan_connectors(in, spec, AnnealParams{}, {}, loads);
+  REQUIRE(plan.components.size() == 1);
+  const InterfaceComponent& ic = plan.components[0];
+  CHECK(ic.connectors == 6);
+  const JointLoad load =
+      joint_load(joint_capacity(ic.connectors, ic.radius, ConnectorType::prism, spec, 25), 0.45,
+                 0, ic.area);
+  CHECK(load.safety_factor >= 2);
+  // Spread over the section, none closer to another than their pockets allow.
+  for (size_t a = 0; a < plan.connectors.size(); ++a)
+    for (size_t b = a + 1; b < plan.connectors.size(); ++b)
+      CHECK(vdbops::norm(plan.connectors[a].position - plan.connectors[b].position) >
+            2 * spec.footprint(4) - spec.wall);
+}

@@ -8,13 +8,25 @@ whether every part is closed and fits.
     python3 tools/bench/connectors.py [--exe build/chopper-vdb] [--baseline OLD_EXE]
                                       [--up 0,0,1] [--only NAME_SUBSTRING] [--extra MODEL.obj:PRINTER]
 
---extra adds a model of your own (e.g. a thin shell) with its printer.
+--extra MODEL:PRINTER[:LONGEST_MM] adds a model of your own (e.g. a thin shell), scaled to that
+longest side. Without --extra the thin-walled shared models below run too (what the tongue is
+for: housings, cases, plates).
 """
 import argparse, collections, os, sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from search import ROOT, benchmark_jobs, longest_side, run  # noqa: E402
 import search  # noqa: E402
+
+
+# Thin-walled shared models: an electronics housing (2 mm walls, 4 mm where they meet), an
+# Arduino case, a 1/8 in tray bottom, a spool holder; scaled so that cuts cross their walls.
+THIN_WALLED = [
+    "printable/pychop3d_electronics_housing.stl:150x150x150:300",
+    "printable/thingi10k_65004.stl:100x100x100:250",
+    "printable/trimesh_1002_tray_bottom.stl:200x200x200",
+    "printable/thingi10k_908460.stl:100x100x100:200",
+]
 
 
 def summary(rep):
@@ -66,13 +78,17 @@ def main():
     ap.add_argument("--baseline", help="another chopper-vdb to compare with, in the same run")
     ap.add_argument("--up", help="gravity direction for the FEM (safety factors), e.g. 0,0,1")
     ap.add_argument("--only", help="models whose name contains this")
-    ap.add_argument("--extra", action="append", default=[], help="MODEL:PRINTER")
+    ap.add_argument("--extra", action="append", default=[], help="MODEL:PRINTER[:LONGEST_MM]")
     a = ap.parse_args()
     search.FIDELITY = False
     jobs = [j for j in benchmark_jobs() if os.path.exists(j[1])]
-    for e in a.extra:
-        path, printer = e.rsplit(":", 1)
-        jobs.append((os.path.basename(path), path, printer, None))
+    for e in a.extra or THIN_WALLED:
+        path, printer, *size = e.split(":")
+        if not os.path.isabs(path):
+            path = os.path.join(search.MODELS, path)
+        if os.path.exists(path):
+            jobs.append((os.path.basename(path) + (f" @{size[0]}mm" if size else ""), path,
+                         printer, float(size[0]) if size else None))
     if a.only:
         jobs = [j for j in jobs if a.only in j[0]]
     extra = ["--up", a.up] if a.up else []
