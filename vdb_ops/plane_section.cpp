@@ -20,16 +20,11 @@ void nearest_on_segment(double px, double py, const double a[2], const double b[
 }  // namespace
 
 PlaneSection::PlaneSection(const TriangleMesh& mesh, const Plane& plane, const Vec3& u,
-                           const Vec3& v, const Box3& window, double reach, double orientation)
+                           const Vec3& v, double reach, double orientation)
     : reach_(reach), cell_(std::max(0.5, reach / 4)) {
   const auto& P = mesh.vertices;
   std::vector<double> d(3);
   for (const auto& tri : mesh.triangles) {
-    Box3 b;
-    for (uint32_t k : tri) b.add(P[k]);
-    if (b.hi.x < window.lo.x || b.lo.x > window.hi.x || b.hi.y < window.lo.y ||
-        b.lo.y > window.hi.y || b.hi.z < window.lo.z || b.lo.z > window.hi.z)
-      continue;
     int below = 0;
     for (int k = 0; k < 3; ++k) {
       d[k] = plane.signed_distance(P[tri[k]]);
@@ -91,6 +86,26 @@ PlaneSection::PlaneSection(const TriangleMesh& mesh, const Plane& plane, const V
     cells_of(seg_[k], [&](size_t c) { index_[fill[c]++] = k; });
 }
 
+bool PlaneSection::inside_by_parity(double pu, double pv) const {
+  const int cj = int(std::floor((pv - v0_) / cell_));
+  if (seg_.empty() || cj < 0 || cj >= nv_) return false;
+  // Each crossing is counted in the one cell of the row that holds it (a segment sits in
+  // every cell its box covers). Half-open in v: an end on the ray counts once.
+  int crossings = 0;
+  for (int i = std::max(0, int(std::floor((pu - u0_) / cell_))); i < nu_; ++i) {
+    const size_t c = size_t(cj) * nu_ + i;
+    for (uint32_t e = start_[c]; e < start_[c + 1]; ++e) {
+      const Segment& s = seg_[index_[e]];
+      if ((s.a[1] > pv) == (s.b[1] > pv)) continue;
+      const double x = s.a[0] + (pv - s.a[1]) * (s.b[0] - s.a[0]) / (s.b[1] - s.a[1]);
+      if (x <= pu) continue;
+      const int cell = std::min(nu_ - 1, int(std::floor((x - u0_) / cell_)));
+      if (cell == i) ++crossings;
+    }
+  }
+  return crossings % 2 == 1;
+}
+
 double PlaneSection::signed_distance(double pu, double pv) const {
   if (seg_.empty()) return reach_;
   const int ci = int(std::floor((pu - u0_) / cell_)), cj = int(std::floor((pv - v0_) / cell_));
@@ -138,7 +153,7 @@ double PlaneSection::signed_distance(double pu, double pv) const {
       }
     }
   }
-  if (!any) return reach_;
+  if (!any) return inside_by_parity(pu, pv) ? -reach_ : reach_;
   const double d = std::sqrt(best2);
   return (pu - q[0]) * sign_x + (pv - q[1]) * sign_y > 0 ? d : -d;
 }

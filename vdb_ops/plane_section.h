@@ -15,19 +15,21 @@ namespace vdbops {
 class PlaneSection {
  public:
   /// In-plane coordinates of a point are (u·x, v·x) for the orthonormal axes @p u, @p v of
-  /// @p plane. Only triangles whose box meets @p window are cut.
-  /// @param reach  distances are exact up to this much (mm); farther from every segment a point
-  ///               reads +reach (outside): the sign is only known near the outline
+  /// @p plane. Every triangle of the mesh that crosses the plane is cut.
+  /// @param reach  distances are exact up to this much (mm), clamped beyond
   /// @param orientation  −1 for a mesh that winds inward
   PlaneSection(const TriangleMesh& mesh, const Plane& plane, const Vec3& u, const Vec3& v,
-               const Box3& window, double reach, double orientation = 1);
+               double reach, double orientation = 1);
 
-  /// Negative inside the section, magnitude the distance to its outline, clamped at reach. The
-  /// sign is the nearest segment's side, its two segments' joint side at a shared end (the 2D
-  /// angle-weighted pseudonormal: exact for a closed mesh's section).
+  /// Negative inside the section, magnitude the distance to its outline, clamped at ±reach.
+  /// The sign is the nearest segment's side, its two segments' joint side at a shared end (the
+  /// 2D angle-weighted pseudonormal); farther than reach from every segment, the parity of the
+  /// outline's crossings along +u. Both exact for a closed mesh's section.
   double signed_distance(double pu, double pv) const;
 
   size_t segments() const { return seg_.size(); }
+  /// Does the ray from (pu, pv) along +u cross the outline an odd number of times?
+  bool inside_by_parity(double pu, double pv) const;
   double reach() const { return reach_; }
 
  private:

@@ -1,5 +1,7 @@
 #include "shape_csg.h"
 
+#include <algorithm>
+
 #include <openvdb/tools/Prune.h>
 
 #include "detail/openvdb_grid.h"
@@ -27,12 +29,10 @@ void apply_one(openvdb::FloatGrid& grid, const ShapeEdit& e) {
         const float old = acc.getValue(c);
         const float v = e.add ? std::min(old, float(s)) : std::max(old, float(-s));
         if (v == old) continue;
-        if (v >= bg)
-          acc.setValueOff(c, bg);
-        else if (v <= -bg)
-          acc.setValueOff(c, -bg);
-        else
-          acc.setValueOn(c, v);
+        // Every changed voxel stays active, clamped to the band: a shape whose function is not
+        // a distance everywhere (a profile that ends abruptly) can step from inside to outside
+        // between two voxels, and the mesher sees a sign change only where a voxel is active.
+        acc.setValueOn(c, std::clamp(v, -bg, bg));
       }
 }
 

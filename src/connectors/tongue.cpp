@@ -16,8 +16,8 @@ using vdbops::Vec3;
 
 namespace {
 
-/// Distances are exact this far from the section's outline: walls up to twice this thick are
-/// classified; deeper insides read as outside (no tongue there: such sections take pegs).
+/// Distances are exact this far from the section's outline (the profile needs them only near
+/// the footprint's edge), clamped beyond.
 constexpr double kReach = 5.0;
 /// Raster pitch of the footprint's profile (mm): a tenth of a 1.2 mm tongue.
 constexpr double kPitch = 0.125;
@@ -70,23 +70,13 @@ std::shared_ptr<const TongueShape> TongueShape::design(const TongueSite& site, c
 
   // The section at the cut face, at the tongue's root in the male and at the groove's bottom in
   // the female: a wall that leans narrows the footprint to where every one leaves room.
-  vdbops::Box3 window;
-  for (const auto& [i, j] : tiles) {
-    window.add(at(i - 0.5, j - 0.5));
-    window.add(at(i + 0.5, j + 0.5));
-    window.add(at(i - 0.5, j + 0.5));
-    window.add(at(i + 0.5, j - 0.5));
-  }
-  const double grow = kReach + H + c + P;
-  window.lo -= Vec3(grow, grow, grow);
-  window.hi += Vec3(grow, grow, grow);
   // Heights are along the cut's normal into the female; a leaning axis shifts each section.
   const double heights[3] = {-1.0, 0.0, H + c};
   const double side = vdbops::dot(axis, site.plane.normal) > 0 ? 1.0 : -1.0;
   std::vector<vdbops::PlaneSection> sections;
   for (double t : heights)
     sections.emplace_back(mesh, vdbops::Plane{site.plane.normal, site.plane.offset + side * t},
-                          site.u, site.v, window, kReach, orientation);
+                          site.u, site.v, kReach, orientation);
 
   const size_t per_tile = size_t(k + 1) * (k + 1);
   s->raster_.assign(tiles.size() * per_tile, float(kReach));
@@ -123,11 +113,14 @@ std::shared_ptr<const TongueShape> TongueShape::design(const TongueSite& site, c
       for (int a = 0; a < k; ++a) {
         const double v = s->raster_[t * per_tile + size_t(b) * (k + 1) + a];
         if (v > -g) continue;
+        // The edits' boxes take in every tile where the profile has room for the groove: the
+        // other faces and pegs cut the shape only within them (measured at each point's own
+        // height there, at half the tongue's height here).
+        s->tile_used_[t] = 1;
         const Vec3 p = at(i - 0.5 + double(a) / k, j - 0.5 + double(b) / k);
         const double other = s->other(s->at_height(p, 0.5 * H));
         if (other > -(H + c + g) || !clear_of_pegs(p, 0)) continue;
         ++groove_nodes;
-        s->tile_used_[t] = 1;
         if (v > -(g + c) || other > -(H + 2 * c + g) || !clear_of_pegs(p, c)) continue;
         ++tongue_nodes;
         depth_sum += -v - (g + c);
@@ -236,43 +229,54 @@ Vec3 tongue_axis(const TongueSite& site, const vdbops::TriangleMesh& mesh, const
   const double grow = 2 * site.pixel;
   window.lo -= Vec3(grow, grow, grow);
   window.hi += Vec3(grow, grow, grow);
-  // The crossing faces' normals, area-weighted: one flat wall (both sides) has them all on
-  // one line, the principal axis of Σ a m mᵀ.
+  // The tongue must run along every wall the section crosses: perpendicular to their normals.
+  // Σ ℓ m mᵀ over the crossing faces (ℓ the length of their trace on the plane): its smallest
+  // eigenvector is the direction nearest perpendicular to them all (a plate: along the plate
+  // and its cut edges; a tube's ring: the tube's axis, the normal itself).
   double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
   for (const auto& tri : mesh.triangles) {
-    const Vec3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
-    const double da = site.plane.signed_distance(a), db = site.plane.signed_distance(b),
-                 dc = site.plane.signed_distance(c);
-    if (std::min({da, db, dc}) >= 0 || std::max({da, db, dc}) < 0) continue;
-    vdbops::Box3 box;
-    for (const Vec3* p : {&a, &b, &c}) box.add(*p);
-    if (box.hi.x < window.lo.x || box.lo.x > window.hi.x || box.hi.y < window.lo.y ||
-        box.lo.y > window.hi.y || box.hi.z < window.lo.z || box.lo.z > window.hi.z)
+    Vec3 p[3];
+    double d[3];
+    for (int k = 0; k < 3; ++k) {
+      p[k] = mesh.vertices[tri[k]];
+      d[k] = site.plane.signed_distance(p[k]);
+    }
+    Vec3 ends[2];
+    int found = 0;
+    for (int k = 0; k < 3 && found < 2; ++k) {
+      const int l = (k + 1) % 3;
+      if ((d[k] < 0) == (d[l] < 0)) continue;
+      ends[found++] = p[k] + (p[l] - p[k]) * (d[k] / (d[k] - d[l]));
+    }
+    if (found < 2) continue;
+    const Vec3 mid = (ends[0] + ends[1]) * 0.5;
+    if (mid.x < window.lo.x || mid.x > window.hi.x || mid.y < window.lo.y ||
+        mid.y > window.hi.y || mid.z < window.lo.z || mid.z > window.hi.z)
       continue;
-    const Vec3 n2 = vdbops::cross(b - a, c - a);
-    const double area2 = vdbops::norm(n2);
-    if (area2 == 0) continue;
-    const Vec3 m = n2 / area2;
+    const Vec3 m = vdbops::normalized(vdbops::cross(p[1] - p[0], p[2] - p[0]));
+    const double length = vdbops::norm(ends[1] - ends[0]);
     for (int r = 0; r < 3; ++r)
-      for (int k = 0; k < 3; ++k) M[r][k] += 0.5 * area2 * m[r] * m[k];
+      for (int k = 0; k < 3; ++k) M[r][k] += length * m[r] * m[k];
   }
   const double trace = M[0][0] + M[1][1] + M[2][2];
   if (trace <= 0) return normal;
-  Vec3 m(1, 1, 1);
-  for (int it = 0; it < 60; ++it) {  // power iteration: the largest of three eigenvalues
+  // Power iteration on trace·I − M: its largest eigenvector is M's smallest.
+  Vec3 e = normal;
+  for (int it = 0; it < 100; ++it) {
     Vec3 next;
-    for (int r = 0; r < 3; ++r) next[r] = M[r][0] * m[0] + M[r][1] * m[1] + M[r][2] * m[2];
+    for (int r = 0; r < 3; ++r)
+      next[r] = trace * e[r] - (M[r][0] * e[0] + M[r][1] * e[1] + M[r][2] * e[2]);
     if (vdbops::norm(next) == 0) return normal;
-    m = vdbops::normalized(next);
+    e = vdbops::normalized(next);
   }
   double lambda = 0;
-  for (int r = 0; r < 3; ++r) lambda += m[r] * (M[r][0] * m[0] + M[r][1] * m[1] + M[r][2] * m[2]);
-  if (lambda < 0.95 * trace) return normal;  // not one flat wall: several ways to lean
-  const Vec3 d = vdbops::normalized(normal - m * vdbops::dot(normal, m));
-  const double cos_lean = vdbops::dot(d, normal);
+  for (int r = 0; r < 3; ++r) lambda += e[r] * (M[r][0] * e[0] + M[r][1] * e[1] + M[r][2] * e[2]);
+  if (lambda > 0.02 * trace) return normal;  // no direction runs along all the walls
+  if (vdbops::dot(e, normal) < 0) e = e * -1.0;
+  const double cos_lean = vdbops::dot(e, normal);
   // Under 2°: no lean to speak of; over 60°: a tongue that long sideways prints poorly.
   if (cos_lean > std::cos(2 * M_PI / 180) || cos_lean < 0.5) return normal;
-  return d;
+  return e;
 }
 
 std::vector<vdbops::ShapeEdit> tongue_edits(const std::shared_ptr<const TongueShape>& shape,

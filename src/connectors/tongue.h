@@ -27,7 +27,10 @@ struct TongueDesign {
   /// to this before the interface is given up.
   double min_height = 2.0;
   double chamfer = 0.3;  ///< on the tongue's top edges: it finds its groove
-  double min_area = 10;  ///< mm² of tongue footprint below which the interface is glued
+  /// mm² of tongue footprint below which the interface is glued: a sliver's few mm² of tongue
+  /// are not worth building two whole parts at the joint's voxel (fertility at 375 mm: a 21 mm²
+  /// tongue took the parts stage from 4.6 to 13.3 s).
+  double min_area = 30;
   /// The voxel the parts with a tongue or groove are built at: the groove wall is two voxels,
   /// the clearance half of one (sub-voxel, as the pegs' is).
   double voxel = 0.4;
@@ -111,10 +114,10 @@ class TongueShape {
 };
 
 /// The direction a tongue on this component is extruded along, on the side of @p normal (± the
-/// cut's): the normal, or where the section is one flat wall that leans from it (a plate cut
-/// obliquely) the direction in the wall nearest the normal — the tongue runs inside the wall
-/// and the two parts slide together along it. A wall leaning by 30° leaves a 4 mm wall's
-/// tongue room to only 1.2 mm of height along the normal.
+/// cut's): the normal, or where every wall the section crosses leans from it the same way (a
+/// plate cut obliquely) the direction along them all — the tongue runs inside the walls and the
+/// two parts slide together along it. Along the normal, a 4 mm wall leaning by 30° leaves a
+/// tongue room for only 1.2 mm of height.
 vdbops::Vec3 tongue_axis(const TongueSite& site, const vdbops::TriangleMesh& mesh,
                          const vdbops::Vec3& normal);
 

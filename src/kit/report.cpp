@@ -306,6 +306,7 @@ std::string report_json(const RunReport& r) {
                           ? nlohmann::json{{"parts", r.independent_parts},
                                            {"subproblems", r.independent_subproblems},
                                            {"first_stage_trees", r.independent_splits},
+                                           {"merged_trees", r.independent_merged},
                                            {"objective", r.independent_objective},
                                            {"seconds",
                                             {{"first_stage", r.independent_split_s},

@@ -186,6 +186,7 @@ struct RunReport {
   /// first-stage trees, objective, seconds of its two stages.
   bool independent_ran = false;
   int independent_parts = 0, independent_subproblems = 0, independent_splits = 0;
+  int independent_merged = 0;  ///< first-stage trees combined again with unions searched whole
   double independent_objective = 0, independent_split_s = 0, independent_sub_s = 0;
   std::optional<TreeTerms> grid_objective;  ///< the best grid partition's terms, for comparison
   bool search_timed_out = false;  ///< --time-limit stopped the search (the result is its best)

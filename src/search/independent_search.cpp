@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <set>
 #include <string>
 
 #include <tbb/parallel_for.h>
@@ -17,12 +18,23 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// @p tree with @p sub's cuts made again on it, sub's root being @p tree's leaf of the same id;
-/// a cut of a part of Θ at most @p keep_theta is left out, and so is all below it.
-BspTree replay(const SearchContext& ctx, BspTree tree, const BspTree& sub, int root_id,
-               double keep_theta = 0) {
-  std::map<int, int> id{{root_id, root_id}};  // sub's node id → tree's
-  for (const Cut& c : sub.cuts) {
+/// How one tree's cuts are made again on another.
+struct Replay {
+  int sub_root = 0;       ///< the node of the replayed tree its cuts start from
+  int tree_node = 0;      ///< the leaf of the receiving tree that node is
+  double keep_theta = 0;  ///< > 0: a cut of a part of Θ at most this is left out, and all below
+  const std::set<size_t>* skip = nullptr;  ///< cuts (indices) left out, and all below them
+  std::map<int, int>* ids = nullptr;       ///< out: replayed tree's node ids → receiving tree's
+};
+
+/// @p tree with @p sub's cuts made again on it, from r.sub_root at @p tree's leaf r.tree_node.
+BspTree replay(const SearchContext& ctx, BspTree tree, const BspTree& sub, const Replay& r) {
+  std::map<int, int> local, &id = r.ids ? *r.ids : local;  // sub's node id → tree's
+  id[r.sub_root] = r.tree_node;
+  const double keep_theta = r.keep_theta;
+  for (size_t k = 0; k < sub.cuts.size(); ++k) {
+    const Cut& c = sub.cuts[k];
+    if (r.skip && r.skip->count(k)) continue;
     auto it = id.find(c.parent);
     if (it == id.end()) continue;  // its parent was not made: the plane missed it
     if (keep_theta > 0) {
@@ -60,7 +72,8 @@ IndependentSearch independent_search(
     if (splits.size() < 2) splits.push_back(&t);
   BspTree grid_split;
   if (grid && start.leaves.size() == 1) {
-    grid_split = replay(ctx, start, *grid, start.leaves[0]->id, split_theta);
+    const int root = start.leaves[0]->id;
+    grid_split = replay(ctx, start, *grid, {root, root, split_theta});
     splits.push_back(&grid_split);
   }
   std::vector<std::shared_ptr<const Part>> open;
@@ -71,6 +84,46 @@ IndependentSearch independent_search(
   // Sub-trees number their nodes past every id of the splits: a sub-tree's root keeps its id.
   int next_id = 1;
   for (const BspTree* t : splits) next_id = std::max(next_id, t->next_id);
+  const size_t n_open = open.size();
+  // A split can cut between two parts that would do better as one (a block two printer sides
+  // and a bit wide beside another): the split's last cut between two open leaves is left out
+  // and their union, a part of the split without that cut, is searched as one too.
+  struct Merge {
+    size_t split = 0, cut = 0;       ///< the split and its cut left out
+    size_t a = 0, b = 0, whole = 0;  ///< the two leaves' sub-problems and the union's
+  };
+  std::vector<Merge> merges;
+  if (start.leaves.size() == 1) {
+    const int root = start.leaves[0]->id;
+    for (size_t t = 0; t < splits.size(); ++t) {
+      std::map<int, size_t> open_of;  // leaf id → sub-problem
+      for (const auto& p : splits[t]->leaves) {
+        const size_t k = size_t(std::find(open.begin(), open.end(), p) - open.begin());
+        if (k < n_open) open_of[p->id] = k;
+      }
+      std::set<size_t> skip;
+      std::vector<Merge> mine;
+      for (size_t c = 0; c < splits[t]->cuts.size(); ++c) {
+        const Cut& cut = splits[t]->cuts[c];
+        const auto a = open_of.find(cut.negative_child), b = open_of.find(cut.positive_child);
+        if (a == open_of.end() || b == open_of.end()) continue;
+        skip.insert(c);
+        mine.push_back({t, c, a->second, b->second, 0});
+      }
+      if (mine.empty()) continue;
+      std::map<int, int> ids;
+      const BspTree united = replay(ctx, start, *splits[t], {root, root, 0, &skip, &ids});
+      for (Merge& m : mine) {
+        const int id = ids.at(splits[t]->cuts[m.cut].parent);
+        for (const auto& p : united.leaves)
+          if (p->id == id && p->theta <= 2 * split_theta + 1) {
+            m.whole = open.size();
+            open.push_back(p);
+            merges.push_back(m);
+          }
+      }
+    }
+  }
   out.subproblems = int(open.size());
 
   t0 = std::chrono::steady_clock::now();
@@ -93,8 +146,8 @@ IndependentSearch independent_search(
     size_t parts = 0;
     double estimate = 0;
     for (const auto& p : splits.front()->leaves) {
-      const size_t k = size_t(std::find(open.begin(), open.end(), p) - open.begin());
-      if (k == open.size()) {
+      const size_t k = size_t(std::find(open.begin(), open.begin() + n_open, p) - open.begin());
+      if (k == n_open) {
         ++parts, ++estimate;
       } else if (finished[k]) {
         parts += solved[k].best.leaves.size();
@@ -130,9 +183,37 @@ IndependentSearch independent_search(
 
   for (const BspTree* t : splits) {
     BspTree combined = *t;
-    for (size_t k = 0; k < open.size(); ++k)
+    for (size_t k = 0; k < n_open; ++k)
       for (const auto& p : t->leaves)
-        if (p == open[k]) combined = replay(ctx, std::move(combined), solved[k].best, p->id);
+        if (p == open[k])
+          combined = replay(ctx, std::move(combined), solved[k].best, {p->id, p->id});
+    out.result.beam.push_back(std::move(combined));
+  }
+  // Each split again with the unions that took fewer parts than their two halves.
+  auto parts = [&](size_t k) {
+    return solved[k].best.at_goal() ? solved[k].best.leaves.size() : size_t(1) << 30;
+  };
+  for (size_t t = 0; t < splits.size(); ++t) {
+    std::set<size_t> skip;
+    std::vector<const Merge*> won;
+    for (const Merge& m : merges)
+      if (m.split == t && parts(m.whole) < parts(m.a) + parts(m.b)) {
+        skip.insert(m.cut);
+        won.push_back(&m);
+      }
+    if (won.empty()) continue;
+    const int root = start.leaves[0]->id;
+    std::map<int, int> ids;
+    BspTree combined = replay(ctx, start, *splits[t], {root, root, 0, &skip, &ids});
+    for (size_t k = 0; k < n_open; ++k)
+      for (const auto& p : splits[t]->leaves)
+        if (p == open[k] && ids.count(p->id))
+          combined = replay(ctx, std::move(combined), solved[k].best, {p->id, ids.at(p->id)});
+    for (const Merge* m : won) {
+      const int id = ids.at(splits[t]->cuts[m->cut].parent);
+      combined = replay(ctx, std::move(combined), solved[m->whole].best, {open[m->whole]->id, id});
+    }
+    ++out.merged;
     out.result.beam.push_back(std::move(combined));
   }
   std::stable_sort(out.result.beam.begin(), out.result.beam.end(), better_tree);

@@ -16,6 +16,7 @@ struct IndependentSearch {
   SearchResult result;  ///< best: the best combined tree (not at goal if none reached it)
   int subproblems = 0;  ///< parts searched on their own
   int splits = 0;       ///< first-stage trees combined
+  int merged = 0;       ///< of them, combined again with unions of sibling parts searched whole
   double split_seconds = 0, sub_seconds = 0;
 };
 

@@ -80,6 +80,7 @@ SearchOutcome run_search(SearchContext& ctx, const BspTree& root, const SearchRe
     s.parts = ind.result.beam_parts;
     s.subproblems = ind.subproblems;
     s.splits = ind.splits;
+    s.merged = ind.merged;
     s.score = ind.result.best.score;
     s.split_seconds = ind.split_seconds;
     s.sub_seconds = ind.sub_seconds;

@@ -33,7 +33,7 @@ constexpr double kSplitTheta = 8;
 struct IndependentSummary {
   bool ran = false, chosen = false;
   int parts = 0;  ///< of its best tree at goal (0: none)
-  int subproblems = 0, splits = 0;
+  int subproblems = 0, splits = 0, merged = 0;
   double score = 0, split_seconds = 0, sub_seconds = 0;
 };
 

@@ -395,8 +395,7 @@ TEST_CASE("connectors: a 4 mm wall gets a tongue and groove, closed, with the cl
 TEST_CASE("connectors: a cut under load gets as many connectors as it needs to hold it",
           "[connectors]") {
   test::Fixture f(test::box_mesh({0, 0, 0}, {160, 60, 60}), 2.0, "100x100x100");
-  const BspTree tree =
-      with_fixed_cuts(*f.ctx, root_tree(*f.ctx), {vdbops::Plane{{1, 0, 0}, 80}});
+  const BspTree tree = with_fixed_cuts(*f.ctx, root_tree(*f.ctx), {vdbops::Plane{{1, 0, 0}, 80}});
   ConnectorSpec spec;
   spec.radius = 4;
   const PlacementInput in{f.grid, f.samples, tree, f.ctx->params.printer, true};
@@ -415,13 +414,51 @@ TEST_CASE("connectors: a cut under load gets as many connectors as it needs to h
   REQUIRE(plan.components.size() == 1);
   const InterfaceComponent& ic = plan.components[0];
   CHECK(ic.connectors == 6);
-  const JointLoad load =
-      joint_load(joint_capacity(ic.connectors, ic.radius, ConnectorType::prism, spec, 25), 0.45,
-                 0, ic.area);
+  const JointLoad load = joint_load(
+      joint_capacity(ic.connectors, ic.radius, ConnectorType::prism, spec, 25), 0.45, 0, ic.area);
   CHECK(load.safety_factor >= 2);
   // Spread over the section, none closer to another than their pockets allow.
   for (size_t a = 0; a < plan.connectors.size(); ++a)
     for (size_t b = a + 1; b < plan.connectors.size(); ++b)
       CHECK(vdbops::norm(plan.connectors[a].position - plan.connectors[b].position) >
             2 * spec.footprint(4) - spec.wall);
+}
+
+TEST_CASE("connectors: a plate cut obliquely gets a tongue that runs inside it",
+          "[connectors][tongue]") {
+  // A 4 mm plate cut 30° off its edge's normal: along the cut's normal a 3 mm tongue would
+  // leave the plate (it shifts 1.7 mm sideways); leaned into the plate it stays inside.
+  const vdbops::TriangleMesh plate = test::box_mesh({0, 0, 0}, {100, 4, 60});
+  test::Fixture f(plate, 1.0, "100x100x100");
+  const Vec3 n(std::cos(M_PI / 6), std::sin(M_PI / 6), 0);
+  const BspTree tree =
+      with_fixed_cuts(*f.ctx, root_tree(*f.ctx), {vdbops::Plane{n, vdbops::dot(n, {50, 2, 30})}});
+  REQUIRE(tree.leaves.size() == 2);
+  TongueInput tongues;
+  tongues.mesh = &plate;
+  ConnectorSpec spec;
+  spec.radius = 3;
+  const ConnectorPlan plan = plan_connectors({f.grid, f.samples, tree, f.ctx->params.printer, true},
+                                             spec, AnnealParams{}, tongues);
+  for (const auto& ic : plan.components) INFO(ic.area << " " << ic.problem);
+  REQUIRE(plan.components.size() == 1);
+  INFO(plan.components[0].problem);
+  REQUIRE(plan.connectors.size() == 1);
+  const Connector& c = plan.connectors[0];
+  REQUIRE(c.type == ConnectorType::tongue);
+  CHECK(std::abs(c.axis.y) < 1e-9);  // in the plate
+  CHECK(std::abs(vdbops::dot(c.axis, n)) == Approx(std::cos(M_PI / 6)));
+  vdbops::MeshToSdfParams mp;
+  mp.voxel_size = c.tongue->voxel_mm();
+  const vdbops::SdfGrid model = vdbops::mesh_to_sdf(plate, mp);
+  for (const auto& leaf : tree.leaves) {
+    const vdbops::SdfGrid built =
+        vdbops::apply_shapes(vdbops::clip_by_planes(model, leaf->bounds),
+                             connector_edits(plan.connectors, spec, leaf->id));
+    const vdbops::TriangleMesh m = vdbops::sdf_to_mesh(built, {});
+    CHECK(vdbops::analyze_topology(m).closed_manifold_oriented());
+    const vdbops::Box3 b = vdbops::bounds(m);
+    CHECK(b.lo.y > -0.05);  // nothing leaves the plate's faces
+    CHECK(b.hi.y < 4.05);
+  }
 }

@@ -5,22 +5,11 @@
 
 using namespace vdbops;
 
-namespace {
-
-Box3 everywhere() {
-  Box3 b;
-  b.add(Vec3(-1e3, -1e3, -1e3));
-  b.add(Vec3(1e3, 1e3, 1e3));
-  return b;
-}
-
-}  // namespace
-
 TEST_CASE("plane section: signed in-plane distance to a cube's section", "[plane_section]") {
   const TriangleMesh cube = box_mesh({0, 0, 0}, {10, 10, 10});
   // Welded or as a soup, the section's ends meet bit-exactly: the corners read right.
   for (const TriangleMesh& m : {cube, test::unweld(cube)}) {
-    const PlaneSection s(m, Plane{{0, 0, 1}, 5}, {1, 0, 0}, {0, 1, 0}, everywhere(), 8);
+    const PlaneSection s(m, Plane{{0, 0, 1}, 5}, {1, 0, 0}, {0, 1, 0}, 8);
     CHECK(s.segments() > 0);
     CHECK(s.signed_distance(5, 5) == Approx(-5));
     CHECK(s.signed_distance(5, 9) == Approx(-1));
@@ -32,7 +21,7 @@ TEST_CASE("plane section: signed in-plane distance to a cube's section", "[plane
   // An inward-wound copy, told so, reads the same.
   TriangleMesh inward = cube;
   for (auto& t : inward.triangles) std::swap(t[1], t[2]);
-  const PlaneSection s(inward, Plane{{0, 0, 1}, 5}, {1, 0, 0}, {0, 1, 0}, everywhere(), 8, -1);
+  const PlaneSection s(inward, Plane{{0, 0, 1}, 5}, {1, 0, 0}, {0, 1, 0}, 8, -1);
   CHECK(s.signed_distance(5, 9) == Approx(-1));
   CHECK(s.signed_distance(12, 5) == Approx(2));
 }
@@ -41,7 +30,7 @@ TEST_CASE("plane section: a thin wall's middle is inside, its hollow outside", "
   // A tube's section at x = 20 is a 4 mm ring: a point on the middle line of a wall is as near
   // both of its sides (whose normals cancel) and must still read inside.
   const TriangleMesh tube = test::tube_mesh(40, 60, 50, 4);
-  const PlaneSection s(tube, Plane{{1, 0, 0}, 20}, {0, 1, 0}, {0, 0, 1}, everywhere(), 5);
+  const PlaneSection s(tube, Plane{{1, 0, 0}, 20}, {0, 1, 0}, {0, 0, 1}, 5);
   CHECK(s.signed_distance(30, 2) == Approx(-2));
   CHECK(s.signed_distance(2, 25) == Approx(-2));
   CHECK(s.signed_distance(30, 3.5) == Approx(-0.5));
