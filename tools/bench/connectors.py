@@ -48,7 +48,7 @@ def summary(rep):
             else:
                 bare += 1
                 why[(i["problem"] or "?").split(" (")[0].split(";")[0][:40]] += 1
-            if i.get("safety_factor") is not None:
+            if i.get("safety_factor") is not None and i["connectors"] > 0:
                 sf = i["safety_factor"] if sf is None else min(sf, i["safety_factor"])
     per.sort()
     t = rep["timings_s"]

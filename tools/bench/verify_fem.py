@@ -36,7 +36,7 @@ def main():
             continue
         check = rep["structure"]["verify_fem"]
         sf = [i["safety_factor"] for c in rep["tree"]["cuts"] for i in c["interfaces"]
-              if i.get("safety_factor") is not None]
+              if i.get("safety_factor") is not None and i["connectors"] > 0]
         minsf = f"{min(sf):.0f}" if sf else "—"
         if check.get("error"):
             print(f"| {rel} | {up} | {len(rep['parts'])} | | TetGen: {check['error']} | | | | "
