@@ -124,6 +124,7 @@ IndependentSearch independent_search(
       }
     }
   }
+  out.subproblems = int(open.size());
 
   t0 = std::chrono::steady_clock::now();
   // Each part is ranked by the separable terms alone: f_util is a mean over all the parts and
@@ -157,34 +158,15 @@ IndependentSearch independent_search(
     }
     return "parts " + std::to_string(parts) + " done of ~" + std::to_string(long(estimate));
   };
-  size_t total = open.size();
-  auto solve = [&](const std::vector<size_t>& which) {
-    tbb::parallel_for(size_t(0), which.size(), [&](size_t i) {
-      const size_t k = which[i];
-      SearchResult r = beam_search(separable, single_part_tree(separable, open[k], next_id), whole);
-      std::lock_guard<std::mutex> lock(done_mutex);
-      solved[k] = std::move(r);
-      finished[k] = 1;
-      ++done;
-      if (progress) progress(double(done) / double(total), parts_note());
-    });
-  };
-  std::vector<size_t> first_round(n_open);
-  for (size_t k = 0; k < n_open; ++k) first_round[k] = k;
-  solve(first_round);
-  auto parts = [&](size_t k) {
-    return solved[k].best.at_goal() ? solved[k].best.leaves.size() : size_t(1) << 30;
-  };
-  // A union is searched only where its Θ (the printer volumes its box takes: about the parts
-  // it needs) is below what its halves took: elsewhere it cannot save a part.
-  std::vector<size_t> unions;
-  for (const Merge& m : merges)
-    if (std::ceil(open[m.whole]->theta) < double(parts(m.a) + parts(m.b)))
-      unions.push_back(m.whole);
-  total = n_open + unions.size();
-  solve(unions);
+  tbb::parallel_for(size_t(0), open.size(), [&](size_t k) {
+    SearchResult r = beam_search(separable, single_part_tree(separable, open[k], next_id), whole);
+    std::lock_guard<std::mutex> lock(done_mutex);
+    solved[k] = std::move(r);
+    finished[k] = 1;
+    ++done;
+    if (progress) progress(double(done) / double(open.size()), parts_note());
+  });
   out.sub_seconds = seconds_since(t0);
-  out.subproblems = int(total);
   for (const SearchResult& s : solved) {
     out.result.stats.steps += s.stats.steps;
     out.result.stats.parts_enumerated += s.stats.parts_enumerated;
@@ -208,11 +190,14 @@ IndependentSearch independent_search(
     out.result.beam.push_back(std::move(combined));
   }
   // Each split again with the unions that took fewer parts than their two halves.
+  auto parts = [&](size_t k) {
+    return solved[k].best.at_goal() ? solved[k].best.leaves.size() : size_t(1) << 30;
+  };
   for (size_t t = 0; t < splits.size(); ++t) {
     std::set<size_t> skip;
     std::vector<const Merge*> won;
     for (const Merge& m : merges)
-      if (m.split == t && finished[m.whole] && parts(m.whole) < parts(m.a) + parts(m.b)) {
+      if (m.split == t && parts(m.whole) < parts(m.a) + parts(m.b)) {
         skip.insert(m.cut);
         won.push_back(&m);
       }
