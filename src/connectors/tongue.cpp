@@ -250,8 +250,8 @@ Vec3 tongue_axis(const TongueSite& site, const vdbops::TriangleMesh& mesh, const
     }
     if (found < 2) continue;
     const Vec3 mid = (ends[0] + ends[1]) * 0.5;
-    if (mid.x < window.lo.x || mid.x > window.hi.x || mid.y < window.lo.y ||
-        mid.y > window.hi.y || mid.z < window.lo.z || mid.z > window.hi.z)
+    if (mid.x < window.lo.x || mid.x > window.hi.x || mid.y < window.lo.y || mid.y > window.hi.y ||
+        mid.z < window.lo.z || mid.z > window.hi.z)
       continue;
     const Vec3 m = vdbops::normalized(vdbops::cross(p[1] - p[0], p[2] - p[0]));
     const double length = vdbops::norm(ends[1] - ends[0]);
