@@ -277,12 +277,12 @@ void add_for_load(const ConnectorSpec& spec, const JointLoads& loads,
 /// A tongue and groove for bare component @p g, designed on the input's exact section, clear
 /// of every connector of its two parts; on the preferred side whose part still fits the printer
 /// with it (else the other).
+/// @param thin  the component has no peg site at all (else its sites all interfere)
 void add_tongue(const PlacementInput& in, const TongueInput& tongues, const ConnectorSpec& spec,
-                const Section& s, const std::vector<int>& pixels, int g,
+                const Section& s, const std::vector<int>& pixels, int g, bool thin,
                 const std::map<int, const Part*>& by_id, std::map<int, std::vector<Vec3>>& tips,
                 ConnectorPlan& plan) {
   InterfaceComponent& ic = plan.components[size_t(g)];
-  const bool thin = ic.problem.rfind("too thin", 0) == 0;
   if (!tongues.mesh) {
     ic.problem += "; " + tongues.why_not;
     return;
@@ -316,6 +316,8 @@ void add_tongue(const PlacementInput& in, const TongueInput& tongues, const Conn
     if (k.cut == ic.cut && std::minmax(k.parts[0], k.parts[1]) == std::minmax(p0.id, p1.id))
       partner = &k;
   const bool first_neg = negative_side_first(p0, p1);
+  // One mesh pass for the lean: the other side's is its negation, exactly.
+  const Vec3 lean = partner ? Vec3() : tongue_axis(site, *tongues.mesh, cut.plane.normal);
   bool designed = false;
   for (double height : {tongues.design.height, tongues.design.min_height})
     for (int attempt = 0; attempt < 2; ++attempt) {
@@ -326,7 +328,7 @@ void add_tongue(const PlacementInput& in, const TongueInput& tongues, const Conn
       if (partner)
         axes.push_back(partner->axis * (vdbops::dot(partner->axis, normal) > 0 ? 1.0 : -1.0));
       else
-        axes = {tongue_axis(site, *tongues.mesh, normal), normal};
+        axes = {lean * (male_neg ? 1.0 : -1.0), normal};
       if (axes.size() == 2 && axes[0] == axes[1]) axes.pop_back();
       for (const Vec3& axis : axes) {
         TongueDesign d = tongues.design;
@@ -500,7 +502,7 @@ ConnectorPlan plan_connectors(const PlacementInput& in, const ConnectorSpec& spe
   }
   for (int g : bare)
     add_tongue(in, tongues, spec, sections[size_t(plan.components[g].cut)], comp_pixels[g], g,
-               by_id, tips, plan);
+               comp_site_ids[g].empty(), by_id, tips, plan);
   return plan;
 }
 
