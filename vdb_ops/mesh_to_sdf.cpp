@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <stdexcept>
 #include <unordered_set>
 
@@ -360,27 +361,62 @@ FloatGrid::Ptr signed_distances(const FloatGrid& signs, const std::vector<openvd
   return grid;
 }
 
-/// Does @p grid hold active values on both sides of every sign change of @p signs between
-/// face neighbours? volumeToMesh meshes only those: one without would be a hole in a part.
-bool crossings_active(const FloatGrid& signs, const FloatGrid& grid) {
+/// The leaves (origins) of @p signs with a sign change between face neighbours that @p grid
+/// has no active values on both sides of. volumeToMesh meshes only those: one without would be
+/// a hole in a part.
+std::vector<Coord> missing_crossings(const FloatGrid& signs, const FloatGrid& grid) {
   std::vector<const LeafT*> leaves;
   signs.tree().getNodes(leaves);
-  std::atomic<bool> ok{true};
+  std::vector<char> missing(leaves.size(), 0);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 16), [&](const auto& range) {
     auto s = signs.getConstAccessor();
     auto g = grid.getConstAccessor();
-    for (size_t i = range.begin(); i < range.end() && ok; ++i)
-      for (auto it = leaves[i]->cbeginValueAll(); it; ++it) {
+    for (size_t i = range.begin(); i < range.end(); ++i)
+      for (auto it = leaves[i]->cbeginValueAll(); it && !missing[i]; ++it) {
         const Coord c = it.getCoord();
         const bool in = *it < 0;
         for (int axis = 0; axis < 3; ++axis) {
           Coord n = c;
           n[axis] += 1;
-          if ((s.getValue(n) < 0) != in && !(g.isValueOn(c) && g.isValueOn(n))) ok = false;
+          if ((s.getValue(n) < 0) != in && !(g.isValueOn(c) && g.isValueOn(n))) missing[i] = 1;
         }
       }
   });
-  return ok;
+  std::vector<Coord> out;
+  for (size_t i = 0; i < leaves.size(); ++i)
+    if (missing[i]) out.push_back(leaves[i]->origin());
+  return out;
+}
+
+/// @p grid with the distances to the quads of @p points near @p leaves (and their neighbours)
+/// where those are nearer: the crossing's own remesh fills in where the triangles left a
+/// crossing without distances, at the cost of those few leaves instead of the whole remesh.
+void fill_from_remesh(FloatGrid& grid, const FloatGrid& signs, const std::vector<Coord>& leaves,
+                      const std::vector<openvdb::Vec3s>& points,
+                      const std::vector<openvdb::Vec4I>& quads, float ex, float in) {
+  const int side = int(LeafT::DIM);
+  std::unordered_set<uint64_t> near;
+  auto key = [](const Coord& c) {
+    return (uint64_t(uint32_t(c.x()) & 0x1fffff) << 42) |
+           (uint64_t(uint32_t(c.y()) & 0x1fffff) << 21) | uint64_t(uint32_t(c.z()) & 0x1fffff);
+  };
+  for (const Coord& o : leaves)
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz)
+          near.insert(key(o.offsetBy(dx * side, dy * side, dz * side)));
+  std::vector<openvdb::Vec4I> selected;
+  for (const auto& q : quads) {
+    const Coord c = Coord::floor(points[q[0]]) & ~(side - 1);
+    if (near.count(key(c))) selected.push_back(q);
+  }
+  if (selected.empty()) return;
+  const FloatGrid::Ptr patch = signed_distances(signs, points, selected, ex, in);
+  auto acc = grid.getAccessor();
+  for (auto it = patch->tree().cbeginValueOn(); it; ++it) {
+    const Coord c = it.getCoord();
+    if (!acc.isValueOn(c) || std::abs(*it) < std::abs(acc.getValue(c))) acc.setValueOn(c, *it);
+  }
 }
 
 /// True distances (ex voxels outside, in voxels inside) around the zero crossing of
@@ -392,10 +428,13 @@ bool crossings_active(const FloatGrid& signs, const FloatGrid& grid) {
 /// and to its caps: the pieces of the crossing's remesh farther than kCapVoxels from the mesh
 /// by @p near_mesh (a narrow band whose magnitude is the distance to the mesh). Remeshing all
 /// of the crossing gave ~20× the mesh's primitives to redistance (a 28k-triangle scan: 627k
-/// quads, 6 of its 20 s); that remains the fallback where leaving triangles out would leave a
-/// crossing without distances (a wall thinner than the probes).
+/// quads, 6 of its 20 s). Where leaving triangles out leaves a crossing without distances (a
+/// wall thinner than the probes), the remesh's quads near those leaves fill in (a range scan:
+/// 150 leaves, a third of its level-set time saved); the whole remesh is the last resort.
+/// The result is united with @p near_mesh: what the mesh encloses.
 FloatGrid::Ptr redistance_keeping_signs(const FloatGrid& signs, const FloatGrid& near_mesh,
-                                        const IndexSpaceMesh& mesh, float ex, float in) {
+                                        const IndexSpaceMesh& mesh, float ex, float in,
+                                        std::string& redistanced_to) {
   std::vector<openvdb::Vec3s> points;
   std::vector<openvdb::Vec4I> quads;
   openvdb::tools::volumeToMesh(signs, points, quads, 0.0);
@@ -435,9 +474,26 @@ FloatGrid::Ptr redistance_keeping_signs(const FloatGrid& signs, const FloatGrid&
     return polygons;
   };
   const bool all_on = std::all_of(on_crossing.begin(), on_crossing.end(), [](char c) { return c; });
+  // United with what the mesh encloses (a copy: a candidate can still be rejected).
+  auto united = [&](FloatGrid::Ptr g) {
+    openvdb::tools::csgUnion(*g, *near_mesh.deepCopy());
+    return g;
+  };
   FloatGrid::Ptr grid = signed_distances(signs, all_points, with_triangles(all_on), ex, in);
-  if (all_on || crossings_active(signs, *grid)) return grid;
-  return signed_distances(signs, points, quads, ex, in);
+  redistanced_to = "triangles";
+  if (all_on) return united(grid);
+  const std::vector<Coord> missing = missing_crossings(signs, *grid);
+  if (missing.empty()) return united(grid);
+  // The union can still leave a crossing without distances (an open terrain's caps did):
+  // then the whole remesh, as before.
+  fill_from_remesh(*grid, signs, missing, points, quads, ex, in);
+  redistanced_to = "triangles + remesh";
+  if (missing_crossings(signs, *grid).empty()) {
+    grid = united(grid);
+    if (missing_crossings(*grid, *grid).empty()) return grid;
+  }
+  redistanced_to = "remesh";
+  return united(signed_distances(signs, points, quads, ex, in));
 }
 
 }  // namespace
@@ -492,8 +548,7 @@ SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params,
     unsigned_band->setGridClass(openvdb::GRID_LEVEL_SET);
     const auto t1 = std::chrono::steady_clock::now();
     local.sign_seconds = std::chrono::duration<double>(t1 - t0).count();
-    grid = redistance_keeping_signs(*unsigned_band, *enclosed, im, ex, in);
-    openvdb::tools::csgUnion(*grid, *enclosed);
+    grid = redistance_keeping_signs(*unsigned_band, *enclosed, im, ex, in, local.redistanced_to);
     local.rebuild_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   }

@@ -32,6 +32,10 @@ struct MeshToSdfStats {
   double seconds = 0;          ///< total
   double sign_seconds = 0;     ///< unsigned band + winding-number signing
   double rebuild_seconds = 0;  ///< redistancing into the final bands
+  /// What the winding-number path redistanced to: "triangles" (the mesh's along the crossing,
+  /// and caps), "triangles + remesh" (and the crossing's remesh where those left a crossing
+  /// without distances) or "remesh" (the crossing's remesh everywhere: the fallback).
+  std::string redistanced_to;
 };
 
 /// @throws std::invalid_argument for a non-positive voxel size or an empty mesh.

@@ -189,3 +189,34 @@ TEST_CASE("mesh_to_sdf: rejects bad parameters", "[vdb_ops]") {
   p.voxel_size = 1;
   CHECK_THROWS_AS(mesh_to_sdf(TriangleMesh{}, p), std::invalid_argument);
 }
+
+TEST_CASE("mesh_to_sdf: an open sheet's crossings left without distances get the local remesh",
+          "[vdb_ops]") {
+  // A wavy height field, open all round (a terrain, a single range scan): along its rim the
+  // triangles leave crossings without distances; the crossing's remesh fills in there only,
+  // and the level set still meshes closed, with its surface on the sheet.
+  const int n = 60;
+  const auto height = [](double x, double y) { return 3 * std::sin(x * 0.3) * std::cos(y * 0.2); };
+  TriangleMesh sheet;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) sheet.vertices.push_back({i - 30.0, j - 30.0, height(i, j)});
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const uint32_t a = uint32_t(i * (n + 1) + j);
+      sheet.triangles.push_back({a, a + n + 1, a + 1});
+      sheet.triangles.push_back({a + 1, a + n + 1, a + n + 2});
+    }
+  MeshToSdfParams p;
+  p.voxel_size = 0.5;
+  p.winding_number_sign = true;
+  MeshToSdfStats stats;
+  const SdfGrid sdf = mesh_to_sdf(sheet, p, &stats);
+  CHECK(stats.redistanced_to == "triangles + remesh");
+  REQUIRE(sdf.volume() > 0);
+  for (const Vec3& q : {Vec3{-10, 5, 0}, Vec3{4, -12, 0}, Vec3{12, 12, 0}})
+    CHECK(std::abs(sdf.sample({q.x, q.y, height(q.x + 30, q.y + 30)})) < 0.5);
+  // (A solid this thin is a few voxels through: its voxel volume is no check on the mesh's.)
+  const MeshTopology t = analyze_topology(sdf_to_mesh(sdf));
+  CHECK(t.closed_manifold_oriented());
+  CHECK(t.signed_volume > 0);
+}
