@@ -5,8 +5,11 @@
 // the other surface (vdbops::TriangleIndex). Excluded: points within
 // `band` of a cut plane (cut faces, labels, and the input where the seams run) and points on or
 // near a connector (its peg, pocket or pin hole). Input samples of a closed, oriented input on a
-// feature thinner than two output voxels (a point one voxel in along the inward normal is
-// nearer the surface than that) are counted, and the maximum over the others reported too.
+// feature thinner than two output voxels are counted — a wall (the ray from the sample along
+// its inward normal meets the input again within two voxels) or a gap (the same ray outward: a
+// slot, the inside of a fold) — and the maximum over the others reported too, with where it
+// is. (A ray, not a nearest point: beside an edge or a crease the nearest point is on the
+// neighbouring face, which is no thin feature.)
 // Prints one JSON object.
 //   build/chopper-fidelity OUTDIR [--samples N] [--band MM]
 #include <algorithm>
@@ -59,6 +62,19 @@ std::vector<Sample> sample_surface(const vdbops::TriangleMesh& m, size_t n, uint
   return out;
 }
 
+/// How far the ray from @p p (on the surface) along @p dir runs before it meets the surface
+/// again, up to @p limit: sphere tracing on the exact distance (each step the distance to the
+/// nearest triangle, which the ray cannot cross within).
+double ray_reach(const vdbops::TriangleIndex& index, const Vec3& p, const Vec3& dir, double limit) {
+  double t = 1e-2 * limit;  // off its own face (whose distance is then t itself)
+  for (int step = 0; step < 200 && t < limit; ++step) {
+    const double d = index.closest(p + dir * t, limit).distance;
+    if (d < 1e-3 * limit) return t;
+    t += d;
+  }
+  return limit;
+}
+
 struct Stats {
   size_t points = 0, excluded = 0;
   double mean = 0, p95 = 0, max = 0;
@@ -66,14 +82,22 @@ struct Stats {
   /// Input samples on features thinner than two output voxels (the exception), and the
   /// maximum over the others; −1 when not classified (parts → input, or an open input).
   long thin = -1;
+  long gaps = -1;  ///< of them, in a gap narrower than two voxels (the rest in a thin wall)
   double max_thick = -1;
+  Vec3 worst_thick;
 };
 
 nlohmann::json to_json(const Stats& s) {
-  return {{"points", s.points},    {"excluded", s.excluded},
-          {"mean_mm", s.mean},     {"p95_mm", s.p95},
-          {"max_mm", s.max},       {"worst_mm", {s.worst.x, s.worst.y, s.worst.z}},
-          {"thin_points", s.thin}, {"max_thick_mm", s.max_thick}};
+  return {{"points", s.points},
+          {"excluded", s.excluded},
+          {"mean_mm", s.mean},
+          {"p95_mm", s.p95},
+          {"max_mm", s.max},
+          {"worst_mm", {s.worst.x, s.worst.y, s.worst.z}},
+          {"thin_points", s.thin},
+          {"gap_points", s.gaps},
+          {"max_thick_mm", s.max_thick},
+          {"worst_thick_mm", {s.worst_thick.x, s.worst_thick.y, s.worst_thick.z}}};
 }
 
 }  // namespace
@@ -132,8 +156,9 @@ int main(int argc, char** argv) {
       }
       return false;
     };
-    // A closed, oriented input's samples are classified: one voxel in along the inward
-    // normal, a point nearer the surface than that voxel lies in a feature thinner than two.
+    // A closed, oriented input's samples are classified: one voxel in (or out) along the
+    // normal, a point nearer the surface than that voxel lies in a wall (or gap) thinner than
+    // two.
     const vdbops::MeshTopology input_topo = vdbops::analyze_topology(input);
     const double outward = input_topo.signed_volume < 0 ? -1 : 1;
     const bool classify = input_topo.closed_manifold_oriented();
@@ -142,7 +167,7 @@ int main(int argc, char** argv) {
     auto measure = [&](const vdbops::TriangleMesh& from, const vdbops::TriangleIndex& dist,
                        uint64_t seed, bool thin_test) {
       Stats s;
-      if (thin_test) s.thin = 0, s.max_thick = 0;
+      if (thin_test) s.thin = 0, s.gaps = 0, s.max_thick = 0;
       std::vector<double> d;
       for (const Sample& sample : sample_surface(from, samples, seed)) {
         const Vec3& p = sample.p;
@@ -153,11 +178,16 @@ int main(int argc, char** argv) {
         d.push_back(dist.closest(p).distance);
         if (d.back() >= s.max) s.max = d.back(), s.worst = p;
         if (!thin_test) continue;
-        const Vec3 in = p - sample.normal * (outward * voxel);
-        if (input_index.closest(in, voxel).distance < 0.99 * voxel)
+        const Vec3 out = sample.normal * outward;
+        if (ray_reach(input_index, p, out * -1.0, 2 * voxel) < 2 * voxel) {
           ++s.thin;
-        else
-          s.max_thick = std::max(s.max_thick, d.back());
+        } else if (ray_reach(input_index, p, out, 2 * voxel) < 2 * voxel) {
+          ++s.thin;
+          ++s.gaps;
+        } else if (d.back() >= s.max_thick) {
+          s.max_thick = d.back();
+          s.worst_thick = p;
+        }
       }
       s.points = d.size();
       if (d.empty()) return s;
