@@ -59,6 +59,7 @@ KitMeshes write_part_files(std::vector<BuiltPart>& parts, std::vector<Pin>& pins
     pr.meshed_triangles = f.surface.meshed_triangles;
     pr.on_input = f.surface.snapped;
     pr.trimmed_mm = f.trimmed_mm;
+    pr.grid_bytes = f.grid_bytes;
     pr.area_mm2 = vdbops::surface_area(f.mesh);
     const PrintEstimate est =
         estimate_print(pr.volume_mm3, pr.area_mm2, f.place.print_size.z, material.density_g_cm3);

@@ -155,7 +155,8 @@ std::string report_json(const RunReport& r) {
          {"surface",
           {{"meshed_triangles", p.meshed_triangles},
            {"on_input", p.on_input},
-           {"trimmed_to_fit_mm", p.trimmed_mm}}},
+           {"trimmed_to_fit_mm", p.trimmed_mm},
+           {"level_set_mb", double(p.grid_bytes) / 1e6}}},
          {"closed_manifold", p.closed_manifold}});
   }
   j["parts"] = parts;

@@ -34,6 +34,7 @@ struct PartReport {
   size_t meshed_triangles = 0;  ///< before the surface refinement (0: none ran)
   bool on_input = false;        ///< outer surface snapped onto the input's
   double trimmed_mm = 0;        ///< missed the printer by this much, trimmed to fit
+  size_t grid_bytes = 0;        ///< its own level set (0: clipped from the model's)
   bool closed_manifold = false;
   bool fits = false;
 };

@@ -229,6 +229,8 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
       }
     const vdbops::SdfGrid near =
         grids ? grids->around(leaf.bounds, f.voxel, src.interior_band_mm) : src.model;
+    // (A part clipped from the model-wide grid shares it: its own grid is the clip, made later.)
+    f.grid_bytes = grids ? near.memory_bytes() : 0;
     const SurfaceRefinement as_meshed;
     const SurfaceRefinement* refine = &recipe.surface;
     auto build = [&](const std::vector<vdbops::HalfSpace>& bounds) {

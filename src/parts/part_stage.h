@@ -81,6 +81,7 @@ struct BuiltPart {
   bool unsnapped = false;  ///< cut faces left as meshed: snapping broke the topology
   SurfaceSteps surface;
   double trimmed_mm = 0;  ///< > 0: missed the printer by this much and was trimmed to fit
+  size_t grid_bytes = 0;  ///< the level set it was built from (memory is bounded per part)
 };
 
 struct BuiltParts {
