@@ -2,7 +2,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <cstdio>
 #include <stdexcept>
 #include <unordered_set>
 
@@ -431,8 +430,8 @@ void fill_from_remesh(FloatGrid& grid, const FloatGrid& signs, const std::vector
 /// quads, 6 of its 20 s). Where leaving triangles out leaves a crossing without distances (a
 /// wall thinner than the probes), the remesh's quads near those leaves fill in (a range scan:
 /// 150 leaves, a third of its level-set time saved); the whole remesh is the last resort.
-/// The result is united with @p near_mesh: what the mesh encloses.
-FloatGrid::Ptr redistance_keeping_signs(const FloatGrid& signs, const FloatGrid& near_mesh,
+/// The result is united with @p near_mesh, what the mesh encloses (taken: it is left empty).
+FloatGrid::Ptr redistance_keeping_signs(const FloatGrid& signs, FloatGrid& near_mesh,
                                         const IndexSpaceMesh& mesh, float ex, float in,
                                         std::string& redistanced_to) {
   std::vector<openvdb::Vec3s> points;
@@ -474,9 +473,9 @@ FloatGrid::Ptr redistance_keeping_signs(const FloatGrid& signs, const FloatGrid&
     return polygons;
   };
   const bool all_on = std::all_of(on_crossing.begin(), on_crossing.end(), [](char c) { return c; });
-  // United with what the mesh encloses (a copy: a candidate can still be rejected).
-  auto united = [&](FloatGrid::Ptr g) {
-    openvdb::tools::csgUnion(*g, *near_mesh.deepCopy());
+  // United with what the mesh encloses; a candidate that can still be rejected takes a copy.
+  auto united = [&](FloatGrid::Ptr g, bool candidate = false) {
+    openvdb::tools::csgUnion(*g, candidate ? *near_mesh.deepCopy() : near_mesh);
     return g;
   };
   FloatGrid::Ptr grid = signed_distances(signs, all_points, with_triangles(all_on), ex, in);
@@ -489,7 +488,7 @@ FloatGrid::Ptr redistance_keeping_signs(const FloatGrid& signs, const FloatGrid&
   fill_from_remesh(*grid, signs, missing, points, quads, ex, in);
   redistanced_to = "triangles + remesh";
   if (missing_crossings(signs, *grid).empty()) {
-    grid = united(grid);
+    grid = united(grid, /*candidate=*/true);
     if (missing_crossings(*grid, *grid).empty()) return grid;
   }
   redistanced_to = "remesh";
