@@ -27,12 +27,16 @@ vdbops::Vec3 vec(const OMesh::Point& p) {
 }
 
 /// The print meshes' decimation criterion, in one pass over the removed vertex's fan.
-/// A bound on how far the simplified surface has drifted from the mesh it started as, kept per
-/// face: a collapse moves the removed vertex's fan onto the remaining vertex, so the fan's new
-/// faces are within (the largest bound of the old fan) + (the removed vertex's distance to the
-/// new fan) of the original. That bound is the priority (the least drift first) and no collapse
-/// may take it past the tolerance, turn a face further than the normal bound, leave a sliver
-/// or grow a fan past kMaxValence. (OpenMesh's ModHausdorffT keeps every removed point on the
+/// An estimate of how far the simplified surface has drifted from the mesh it started as, kept
+/// per face: (the largest estimate of the old fan) + (the removed vertex's distance to the
+/// nearest face of the new fan). It is the priority (the least drift first) and no collapse may
+/// take it past the tolerance, turn a face further than the normal bound, leave a sliver or grow
+/// a fan past kMaxValence. It is not a bound: a ridge's vertex can go when one new face runs
+/// along the ridge and the others cut across it. What holds the error is the lock in
+/// simplify_within (a vertex standing off its ring by ¾ of the tolerance stays): unlocked, the
+/// rocker arm's files halved but a face stood 1.5 mm off; the true bound (the largest distance
+/// to the face replacing each old face) lets almost nothing go at 0.01-0.03 mm on a 1 mm mesh,
+/// as it adds up along collapse chains. (OpenMesh's ModHausdorffT keeps every removed point on the
 /// face it falls on and measures them all again at each collapse: on a flat face they pile up,
 /// and an 18,800-triangle box took 30 s.)
 template <typename MeshT>
