@@ -19,40 +19,46 @@ void nearest_on_segment(double px, double py, const double a[2], const double b[
 
 }  // namespace
 
+bool plane_crossing(const TriangleMesh& mesh, const std::array<uint32_t, 3>& tri,
+                    const Plane& plane, Vec3 ends[2]) {
+  const auto& P = mesh.vertices;
+  double d[3];
+  int below = 0;
+  for (int k = 0; k < 3; ++k) {
+    d[k] = plane.signed_distance(P[tri[k]]);
+    below += d[k] < 0;  // a vertex on the plane counts as above: every edge crosses once
+  }
+  if (below == 0 || below == 3) return false;
+  int found = 0;
+  for (int k = 0; k < 3 && found < 2; ++k) {
+    uint32_t i = tri[k], j = tri[(k + 1) % 3];
+    double di = d[k], dj = d[(k + 1) % 3];
+    if ((di < 0) == (dj < 0)) continue;
+    const Vec3 &pi = P[i], &pj = P[j];
+    if (pj.x < pi.x || (pj.x == pi.x && (pj.y < pi.y || (pj.y == pi.y && pj.z < pi.z)))) {
+      std::swap(i, j);
+      std::swap(di, dj);
+    }
+    ends[found++] = P[i] + (P[j] - P[i]) * (di / (di - dj));
+  }
+  return found == 2;
+}
+
 PlaneSection::PlaneSection(const TriangleMesh& mesh, const Plane& plane, const Vec3& u,
                            const Vec3& v, double reach, double orientation)
     : reach_(reach), cell_(std::max(0.5, reach / 4)) {
   const auto& P = mesh.vertices;
-  std::vector<double> d(3);
   for (const auto& tri : mesh.triangles) {
-    int below = 0;
-    for (int k = 0; k < 3; ++k) {
-      d[k] = plane.signed_distance(P[tri[k]]);
-      below += d[k] < 0;  // a vertex on the plane counts as above: every edge crosses once
-    }
-    if (below == 0 || below == 3) continue;
+    Vec3 ends[2];
+    if (!plane_crossing(mesh, tri, plane, ends)) continue;
     Segment s;
-    int found = 0;
-    for (int k = 0; k < 3 && found < 2; ++k) {
-      uint32_t i = tri[k], j = tri[(k + 1) % 3];
-      double di = d[k], dj = d[(k + 1) % 3];
-      if ((di < 0) == (dj < 0)) continue;
-      // The same edge of the neighbouring triangle must give the same point to the bit: the
-      // crossing is computed from the lexicographically lower end (welded or not).
-      const Vec3 &pi = P[i], &pj = P[j];
-      if (pj.x < pi.x || (pj.x == pi.x && (pj.y < pi.y || (pj.y == pi.y && pj.z < pi.z)))) {
-        std::swap(i, j);
-        std::swap(di, dj);
-      }
-      const Vec3 x = P[i] + (P[j] - P[i]) * (di / (di - dj));
-      double* end = found == 0 ? s.a : s.b;
-      end[0] = dot(u, x);
-      end[1] = dot(v, x);
-      ++found;
-    }
+    s.a[0] = dot(u, ends[0]);
+    s.a[1] = dot(v, ends[0]);
+    s.b[0] = dot(u, ends[1]);
+    s.b[1] = dot(v, ends[1]);
     const Vec3 n = cross(P[tri[1]] - P[tri[0]], P[tri[2]] - P[tri[0]]) * orientation;
     const double nu = dot(n, u), nv = dot(n, v), len = std::hypot(nu, nv);
-    if (found < 2 || len == 0) continue;
+    if (len == 0) continue;
     s.n[0] = nu / len;
     s.n[1] = nv / len;
     seg_.push_back(s);

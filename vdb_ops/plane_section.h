@@ -6,11 +6,19 @@
 /// section's outline is exact here).
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "triangle_mesh.h"
 
 namespace vdbops {
+
+/// Where triangle @p tri of @p mesh crosses @p plane: false when it does not (a vertex on the
+/// plane counts as above it). The same edge of the neighbouring triangle gives the same point
+/// to the bit, welded or not: each crossing is computed from the edge's lexicographically lower
+/// end.
+bool plane_crossing(const TriangleMesh& mesh, const std::array<uint32_t, 3>& tri,
+                    const Plane& plane, Vec3 ends[2]);
 
 class PlaneSection {
  public:

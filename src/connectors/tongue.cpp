@@ -235,25 +235,14 @@ Vec3 tongue_axis(const TongueSite& site, const vdbops::TriangleMesh& mesh, const
   // and its cut edges; a tube's ring: the tube's axis, the normal itself).
   double M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
   for (const auto& tri : mesh.triangles) {
-    Vec3 p[3];
-    double d[3];
-    for (int k = 0; k < 3; ++k) {
-      p[k] = mesh.vertices[tri[k]];
-      d[k] = site.plane.signed_distance(p[k]);
-    }
     Vec3 ends[2];
-    int found = 0;
-    for (int k = 0; k < 3 && found < 2; ++k) {
-      const int l = (k + 1) % 3;
-      if ((d[k] < 0) == (d[l] < 0)) continue;
-      ends[found++] = p[k] + (p[l] - p[k]) * (d[k] / (d[k] - d[l]));
-    }
-    if (found < 2) continue;
+    if (!vdbops::plane_crossing(mesh, tri, site.plane, ends)) continue;
     const Vec3 mid = (ends[0] + ends[1]) * 0.5;
     if (mid.x < window.lo.x || mid.x > window.hi.x || mid.y < window.lo.y || mid.y > window.hi.y ||
         mid.z < window.lo.z || mid.z > window.hi.z)
       continue;
-    const Vec3 m = vdbops::normalized(vdbops::cross(p[1] - p[0], p[2] - p[0]));
+    const Vec3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
+    const Vec3 m = vdbops::normalized(vdbops::cross(b - a, c - a));
     const double length = vdbops::norm(ends[1] - ends[0]);
     for (int r = 0; r < 3; ++r)
       for (int k = 0; k < 3; ++k) M[r][k] += length * m[r] * m[k];
