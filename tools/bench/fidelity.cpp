@@ -156,8 +156,8 @@ int main(int argc, char** argv) {
       }
       return false;
     };
-    // A closed, oriented input's samples are classified: one voxel in (or out) along the
-    // normal, a point nearer the surface than that voxel lies in a wall (or gap) thinner than
+    // A closed, oriented input's samples are classified: a ray along the normal, inward (or
+    // outward), that meets the input within two voxels lies in a wall (or gap) thinner than
     // two.
     const vdbops::MeshTopology input_topo = vdbops::analyze_topology(input);
     const double outward = input_topo.signed_volume < 0 ? -1 : 1;
