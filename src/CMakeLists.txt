@@ -38,6 +38,7 @@ add_library(chopper_core STATIC
   search/beam_search.cpp
   search/independent_search.cpp
   search/grid_partition.cpp
+  search/guillotine_partition.cpp
   search/symmetry.cpp
   search/search_grid_stage.cpp
   search/seam_penalty_stage.cpp

@@ -22,6 +22,7 @@ TreeTerms tree_terms(const BspTree& t, const SearchContext& ctx) {
   r.total = t.terms.total(ctx.params.weights);
   r.parts = int(t.leaves.size());
   r.grid = t.grid;
+  r.guillotine = t.guillotine;
   return r;
 }
 
@@ -139,9 +140,13 @@ void record_search(RunReport& report, const SearchOutcome& outcome, const Search
   report.search_timed_out = found.timed_out;
   report.search_steps = found.stats.steps;
   const IndependentSummary& ind = outcome.independent;
-  report.chosen = ind.chosen ? "independent" : found.best.grid ? "grid" : "beam";
+  report.chosen = ind.chosen              ? "independent"
+                  : found.best.grid       ? "grid"
+                  : found.best.guillotine ? "guillotine"
+                                          : "beam";
   report.beam_parts = found.beam_parts;
   report.grid_parts = found.grid_parts;
+  report.guillotine_parts = found.guillotine_parts;
   report.independent_ran = ind.ran;
   report.independent_parts = ind.parts;
   report.independent_subproblems = ind.subproblems;
@@ -155,6 +160,11 @@ void record_search(RunReport& report, const SearchOutcome& outcome, const Search
       report.grid_objective = tree_terms(t, ctx);
       break;
     }
+  for (const BspTree& t : found.beam)
+    if (t.guillotine && t.at_goal()) {
+      report.guillotine_objective = tree_terms(t, ctx);
+      break;
+    }
   report.candidates = found.stats.candidates;
   report.parts_enumerated = found.stats.parts_enumerated;
   report.connector_evaluations = found.stats.connector_evaluations;
@@ -162,7 +172,8 @@ void record_search(RunReport& report, const SearchOutcome& outcome, const Search
   report.search_phase_seconds = {{"candidates", found.stats.candidate_seconds},
                                  {"selection", found.stats.selection_seconds},
                                  {"extension", found.stats.extension_seconds},
-                                 {"grid", found.stats.grid_seconds}};
+                                 {"grid", found.stats.grid_seconds},
+                                 {"guillotine", found.stats.guillotine_seconds}};
   report.objective = tree_terms(found.best, ctx);
   for (size_t k = 1; k < found.beam.size(); ++k) {
     TreeTerms t = tree_terms(found.beam[k], ctx);

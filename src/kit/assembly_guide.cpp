@@ -121,7 +121,10 @@ std::string runner_ups_html(const RunReport& r) {
     const TreeTerms& t = r.runner_ups[k];
     if (t.thumbnail.empty()) continue;
     html << "<div class=\"runner\"><img src=\"" << escaped(t.thumbnail) << "\" alt=\"runner-up "
-         << k + 1 << "\"><br><b>" << t.parts << " parts</b> (" << (t.grid ? "grid" : "beam")
+         << k + 1 << "\"><br><b>" << t.parts << " parts</b> ("
+         << (t.grid         ? "grid"
+             : t.guillotine ? "guillotine"
+                            : "beam")
          << "), total " << format("%.3f", t.total) << "<br>f_part " << format("%.3f", t.part)
          << ", f_util " << format("%.3f", t.util) << ", f_connector " << format("%.3g", t.connector)
          << ", f_fragility " << format("%.3g", t.fragility) << ", f_seam " << format("%.3f", t.seam)

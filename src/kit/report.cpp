@@ -196,6 +196,7 @@ std::string report_json(const RunReport& r) {
                       {"normal", vec(c.plane.normal)},
                       {"offset_mm", c.plane.offset}});
     j["grid"] = t.grid;
+    j["guillotine"] = t.guillotine;
     j["cuts"] = cuts;
     j["thumbnail"] = t.thumbnail.empty() ? nlohmann::json(nullptr) : nlohmann::json(t.thumbnail);
     j["command"] = t.command;
@@ -303,6 +304,9 @@ std::string report_json(const RunReport& r) {
       {"beam_parts", r.beam_parts},
       {"grid_parts", r.grid_parts},
       {"grid_objective", r.grid_objective ? terms(*r.grid_objective) : nlohmann::json(nullptr)},
+      {"guillotine_parts", r.guillotine_parts},
+      {"guillotine_objective",
+       r.guillotine_objective ? terms(*r.guillotine_objective) : nlohmann::json(nullptr)},
       {"independent", r.independent_ran
                           ? nlohmann::json{{"parts", r.independent_parts},
                                            {"subproblems", r.independent_subproblems},

@@ -140,7 +140,8 @@ struct TreeTerms {
   double part = 0, util = 0, connector = 0, fragility = 0, seam = 0, symmetry = 0, structure = 0,
          total = 0;
   int parts = 0;
-  bool grid = false;          ///< a grid partition (else the beam's)
+  bool grid = false;          ///< a grid partition
+  bool guillotine = false;    ///< a guillotine partition (neither: the beam's)
   std::vector<TreeCut> cuts;  ///< BSP order (runner-ups only)
   size_t fixed_cuts = 0;      ///< the first cuts, the user's --cut planes
   std::string thumbnail;      ///< runner_ups/runner_up_N.png (the page shows up to four)
@@ -181,8 +182,9 @@ struct RunReport {
   int beam_width = 0;
   std::string theta_frame = "part";  ///< Θ in each part's frames, or the model's (SearchParams)
   int search_steps = 0;
-  std::string chosen = "beam";  ///< the tree chosen: the beam's, a grid partition, "independent"
-  int beam_parts = 0, grid_parts = 0;  ///< parts of the best of each at goal (0: none)
+  /// The tree chosen: "beam", "grid", "guillotine" or "independent".
+  std::string chosen = "beam";
+  int beam_parts = 0, grid_parts = 0, guillotine_parts = 0;  ///< best of each at goal (0: none)
   /// The independent search (large models): ran, its parts (0: none at goal), sub-problems,
   /// first-stage trees, objective, seconds of its two stages.
   bool independent_ran = false;
@@ -190,11 +192,13 @@ struct RunReport {
   int independent_merged = 0;  ///< first-stage trees combined again with unions searched whole
   double independent_objective = 0, independent_split_s = 0, independent_sub_s = 0;
   std::optional<TreeTerms> grid_objective;  ///< the best grid partition's terms, for comparison
+  std::optional<TreeTerms> guillotine_objective;  ///< the best guillotine partition's terms
   bool search_timed_out = false;  ///< --time-limit stopped the search (the result is its best)
   size_t candidates = 0, connector_evaluations = 0;
   int parts_enumerated = 0;  ///< parts whose candidate cuts were enumerated
   int trees_bounded = 0;     ///< beam trees not grown: they could not beat the best grid partition
-  /// Search phases in wall seconds: candidates, selection, extension, grid (SearchStats).
+  /// Search phases in wall seconds: candidates, selection, extension, grid, guillotine
+  /// (SearchStats).
   std::vector<std::pair<std::string, double>> search_phase_seconds;
   std::vector<CutReport> cuts;        ///< BSP order; assembly order is the reverse
   TreeTerms objective;                ///< of the chosen tree

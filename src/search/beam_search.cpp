@@ -10,6 +10,7 @@
 
 #include "cut_evaluation.h"
 #include "grid_partition.h"
+#include "guillotine_partition.h"
 #include "src/stop_request.h"
 
 namespace chopper {
@@ -163,17 +164,26 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start,
   // is not grown further (neither it nor any tree it grows into could be chosen), and its slot
   // in the beam goes to the next extension. On models where the grid wins (a shoe rack of
   // boards, a big bust) that spares the beam's most expensive steps.
-  std::vector<BspTree> grids;
-  {
-    PhaseTimer timer(result.stats.grid_seconds);
-    if (options.grids) grids = grid_partitions(ctx, start);
+  std::vector<BspTree> grids, guillotines;
+  if (options.grids) {
+    {
+      PhaseTimer timer(result.stats.grid_seconds);
+      grids = grid_partitions(ctx, start);
+    }
+    PhaseTimer timer(result.stats.guillotine_seconds);
+    double theta = 0;
+    for (const auto& p : start.leaves) theta = std::max(theta, p->fits ? 0.0 : p->theta);
+    if (options.guillotines && theta > ctx.params.guillotine_theta)
+      guillotines = guillotine_partitions(ctx, start);
   }
-  grids.erase(std::remove_if(grids.begin(), grids.end(),
-                             [&](const BspTree& g) { return g.leaves.size() > max_parts; }),
-              grids.end());
+  auto too_many = [&](const BspTree& g) { return g.leaves.size() > max_parts; };
+  grids.erase(std::remove_if(grids.begin(), grids.end(), too_many), grids.end());
+  guillotines.erase(std::remove_if(guillotines.begin(), guillotines.end(), too_many),
+                    guillotines.end());
   double grid_best = 1e300;
-  for (const BspTree& g : grids)
-    if (g.at_goal()) grid_best = std::min(grid_best, g.score);
+  for (const auto* set : {&grids, &guillotines})
+    for (const BspTree& g : *set)
+      if (g.at_goal()) grid_best = std::min(grid_best, g.score);
   auto hopeless = [&](const BspTree& t) {
     return ctx.params.bound_by_grid && !t.at_goal() && final_score_bound(ctx, t) > grid_best;
   };
@@ -265,7 +275,9 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start,
   };
   result.beam_parts = best_at_goal(current);
   result.grid_parts = best_at_goal(grids);
+  result.guillotine_parts = best_at_goal(guillotines);
   current.insert(current.end(), grids.begin(), grids.end());
+  current.insert(current.end(), guillotines.begin(), guillotines.end());
   std::stable_sort(current.begin(), current.end(), better_tree);
   result.best = current.front();
   result.beam = current;

@@ -18,10 +18,11 @@ struct SearchStats {
   size_t connector_evaluations = 0;  ///< connector feasibilities computed
   int trees_bounded = 0;  ///< extensions dropped: no tree they grow into beats the best grid
   // Wall seconds of the search's phases (where a slow search spends its time).
-  double candidate_seconds = 0;  ///< part_cuts: every normal and offset of the parts cut
-  double selection_seconds = 0;  ///< select_cuts: lazy connector terms, diversity
-  double extension_seconds = 0;  ///< apply_cut: the new trees' parts
-  double grid_seconds = 0;       ///< grid_partitions
+  double candidate_seconds = 0;   ///< part_cuts: every normal and offset of the parts cut
+  double selection_seconds = 0;   ///< select_cuts: lazy connector terms, diversity
+  double extension_seconds = 0;   ///< apply_cut: the new trees' parts
+  double grid_seconds = 0;        ///< grid_partitions
+  double guillotine_seconds = 0;  ///< guillotine_partitions
 };
 
 struct SearchResult {
@@ -29,8 +30,9 @@ struct SearchResult {
   BspTree best;
   std::vector<BspTree> beam;  ///< the final beam and the grid partitions, best first
   SearchStats stats;
-  int beam_parts = 0;  ///< parts of the beam's best tree at goal (0: none reached it)
-  int grid_parts = 0;  ///< parts of the best grid partition at goal (0: none reached it)
+  int beam_parts = 0;        ///< parts of the beam's best tree at goal (0: none reached it)
+  int grid_parts = 0;        ///< parts of the best grid partition at goal (0: none reached it)
+  int guillotine_parts = 0;  ///< parts of the best guillotine partition at goal (0: none)
 };
 
 /// The root tree: one part holding every sample.
@@ -56,18 +58,20 @@ BspTree with_fixed_cuts(const SearchContext& ctx, BspTree tree,
 /// How a beam search runs: the independent search's first stage stops where its parts are
 /// small enough to be searched apart, without grid partitions and without its own progress.
 struct BeamOptions {
-  double split_theta = 0;  ///< > 0: a part of at most this Θ counts as done (is not cut further)
-  bool grids = true;       ///< the grid partitions compete (and bound the beam)
-  bool progress = true;    ///< report through SearchParams::progress
-  int beam_width = 0;      ///< 0: SearchParams::beam_width
+  double split_theta = 0;   ///< > 0: a part of at most this Θ counts as done (is not cut further)
+  bool grids = true;        ///< the grid partitions compete (and bound the beam)
+  bool guillotines = true;  ///< so do the guillotine partitions (with grids)
+  bool progress = true;     ///< report through SearchParams::progress
+  int beam_width = 0;       ///< 0: SearchParams::beam_width
 };
 
 /// A tree of the one part @p part (ids from @p next_id on), with its terms.
 BspTree single_part_tree(const SearchContext& ctx, std::shared_ptr<const Part> part, int next_id);
 
 /// Beam search from @p start (the root tree, or one with fixed cuts); the final beam competes
-/// with the grid partitions of @p start (grid_partition.h) for `best`. A tree that cannot end
-/// better than the best grid partition (final_score_bound) is not extended (its slot goes to the
+/// with the grid and guillotine partitions of @p start (grid_partition.h,
+/// guillotine_partition.h) for `best`. A tree that cannot end better than the best of those
+/// (final_score_bound) is not extended (its slot goes to the
 /// next extension), so the beam can end with no tree at goal when a grid partition wins. Trees with
 /// more than SearchParams::max_parts leaves are dropped; if none reaches the goal, `best` is not at
 /// goal.

@@ -46,7 +46,8 @@ struct BspTree {
   int next_id = 1;
   ObjectiveTerms terms;
   double score = 0;
-  bool grid = false;  ///< made by grid_partitions (grid_partition.h), not by the beam
+  bool grid = false;        ///< made by grid_partitions (grid_partition.h), not by the beam
+  bool guillotine = false;  ///< made by guillotine_partitions (guillotine_partition.h)
 
   bool at_goal() const {
     for (const auto& p : leaves)

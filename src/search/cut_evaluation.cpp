@@ -122,12 +122,6 @@ BoxLimits limits_of(const Frame& f, const std::vector<vdbops::HalfSpace>& bounds
   return l;
 }
 
-/// How far beyond its samples a part's surface may reach: a voxel beyond the outermost interior
-/// centre (the next centre is outside), a quarter voxel beyond a surface sample (it lies on the
-/// search grid's surface, near the fine one). Surface samples also see features thinner than a
-/// search voxel, which have no interior centre at all.
-constexpr double kInteriorReach = 1.0, kSurfaceReach = 0.25;  // search voxels
-
 /// Points along the edges where two of the part's cut faces meet inside the solid. Where two
 /// cuts make a sharp wedge no sample comes near its edge (the nearest centre inside can be a few
 /// voxels away), and the edge is the part's extreme across both faces.

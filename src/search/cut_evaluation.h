@@ -73,6 +73,12 @@ CutCandidate plane_candidate(const SearchContext& ctx, const Part& part,
 BspTree apply_cut(const SearchContext& ctx, const BspTree& tree, const Part& part,
                   const CutCandidate& cut);
 
+/// How far beyond its samples a part's surface may reach: a voxel beyond the outermost interior
+/// centre (the next centre is outside), a quarter voxel beyond a surface sample (it lies on the
+/// search grid's surface, near the fine one). Surface samples also see features thinner than a
+/// search voxel, which have no interior centre at all.
+constexpr double kInteriorReach = 1.0, kSurfaceReach = 0.25;  // search voxels
+
 /// A leaf part from sample subsets: volume, Θ and the fit test from the best of its minimum OBB,
 /// the world frame and @p extra_frames (the parent's box, the frame on the cut normal: the
 /// frames the candidate's estimate used).

@@ -54,7 +54,8 @@ BspTree replay(const SearchContext& ctx, BspTree tree, const BspTree& sub, const
 }  // namespace
 
 IndependentSearch independent_search(
-    const SearchContext& ctx, const BspTree& start, double split_theta, const BspTree* grid,
+    const SearchContext& ctx, const BspTree& start, double split_theta,
+    const std::vector<const BspTree*>& whole_trees,
     const std::function<void(double, const std::string&)>& progress) {
   IndependentSearch out;
   auto t0 = std::chrono::steady_clock::now();
@@ -66,15 +67,19 @@ IndependentSearch independent_search(
   out.result.stats = first.stats;
   out.split_seconds = seconds_since(t0);
   // The best two splits (their parts are mostly shared: each part is searched once), and the
-  // best grid partition's slabs and columns down to the same Θ: a split on the printer's pitch.
+  // grid and guillotine partitions' slabs and rows down to the same Θ: splits on the
+  // printer's pitch.
   std::vector<const BspTree*> splits;
   for (const BspTree& t : first.beam)
     if (splits.size() < 2) splits.push_back(&t);
-  BspTree grid_split;
-  if (grid && start.leaves.size() == 1) {
+  std::vector<BspTree> pitch_splits;
+  pitch_splits.reserve(whole_trees.size());
+  if (start.leaves.size() == 1) {
     const int root = start.leaves[0]->id;
-    grid_split = replay(ctx, start, *grid, {root, root, split_theta});
-    splits.push_back(&grid_split);
+    for (const BspTree* t : whole_trees) {
+      pitch_splits.push_back(replay(ctx, start, *t, {root, root, split_theta}));
+      splits.push_back(&pitch_splits.back());
+    }
   }
   std::vector<std::shared_ptr<const Part>> open;
   for (const BspTree* t : splits)
@@ -136,6 +141,9 @@ IndependentSearch independent_search(
   separable.params.weights.symmetry = 0;
   BeamOptions whole;
   whole.progress = false;
+  // A sub-problem's guillotine partitions cost a second or two each (their lattice is as fine
+  // as the whole model's) and came to the whole model's part count on igea: left out.
+  whole.guillotines = false;
   std::vector<SearchResult> solved(open.size());
   std::vector<char> finished(open.size(), 0);
   std::mutex done_mutex;
@@ -177,6 +185,7 @@ IndependentSearch independent_search(
     out.result.stats.selection_seconds += s.stats.selection_seconds;
     out.result.stats.extension_seconds += s.stats.extension_seconds;
     out.result.stats.grid_seconds += s.stats.grid_seconds;
+    out.result.stats.guillotine_seconds += s.stats.guillotine_seconds;
     out.result.timed_out |= s.timed_out;
   }
   out.result.timed_out |= first.timed_out;

@@ -21,13 +21,13 @@ struct IndependentSearch {
 };
 
 /// @param split_theta  the first stage cuts until every part has Θ at most this
-/// @param grid  the best grid partition of @p start (the whole search made it), whose cuts down
-///              to split_theta are a split too; null for none
+/// @param whole_trees  the best grid and guillotine partitions of @p start (the whole search
+///                     made them), whose cuts down to split_theta are splits too
 /// @param progress  called with the fraction of sub-problems done and a note of the parts done
 ///                  and estimated (from one thread at a time)
 IndependentSearch independent_search(
     const SearchContext& ctx, const BspTree& start, double split_theta,
-    const BspTree* grid = nullptr,
+    const std::vector<const BspTree*>& whole_trees = {},
     const std::function<void(double, const std::string&)>& progress = {});
 
 }  // namespace chopper

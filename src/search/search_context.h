@@ -55,9 +55,13 @@ struct SearchParams {
   /// The samples' box can overshoot the surface by up to a search voxel, and a sphere a hair
   /// smaller than the printer would be cut in two.
   bool whole_fits = false;
-  int max_steps = 400;            ///< safety stop for degenerate inputs
-  int max_parts = 0;              ///< trees with more leaves are dropped (0 = no limit)
-  bool bound_by_grid = true;      ///< stop growing trees that cannot beat the best grid tree
+  int max_steps = 400;        ///< safety stop for degenerate inputs
+  int max_parts = 0;          ///< trees with more leaves are dropped (0 = no limit)
+  bool bound_by_grid = true;  ///< stop growing trees that cannot beat the best grid tree
+  /// The guillotine partitions (guillotine_partition.h) are made for a start of more printer
+  /// volumes than this: their dynamic programme takes seconds on a fine lattice, and below
+  /// the independent search's threshold the beam and the grid leave it little to gain.
+  double guillotine_theta = 32;
   bool stop_at_deadline = false;  ///< stop when past_deadline() (stop_request.h): --time-limit
   std::function<void(double)> progress;
   /// A few words beside the bar: the independent search's parts done and estimated.

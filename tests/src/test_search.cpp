@@ -8,6 +8,7 @@
 #include "src/search/connector_feasibility.h"
 #include "src/search/cut_evaluation.h"
 #include "src/search/grid_partition.h"
+#include "src/search/guillotine_partition.h"
 #include "src/search/independent_search.h"
 #include "src/search/obb.h"
 #include "src/search/symmetry.h"
@@ -157,6 +158,57 @@ TEST_CASE("search: grid partitions cut a bar into printer-long pieces", "[search
   REQUIRE(r.best.at_goal());
   CHECK(r.grid_parts == 4);
   for (const BspTree& g : grids) CHECK(r.best.score <= g.score);
+}
+
+TEST_CASE("search: guillotine partitions place every row on its own", "[search]") {
+  // Two bars of 180 mm side by side, the second shifted 50 mm along x: slabs across x from
+  // either end hold pieces of both bars, so the grid takes five parts; a row per bar takes two
+  // cells each.
+  vdbops::TriangleMesh m = test::box_mesh({0, 0, 0}, {180, 90, 90});
+  vdbops::append(m, test::box_mesh({50, 100, 0}, {230, 190, 90}));
+  Fixture f(m, 2.5, "100x100x100");
+  const std::vector<BspTree> trees = guillotine_partitions(*f.ctx, root_tree(*f.ctx));
+  REQUIRE_FALSE(trees.empty());
+  size_t grid_best = SIZE_MAX;
+  for (const BspTree& g : grid_partitions(*f.ctx, root_tree(*f.ctx)))
+    if (g.at_goal()) grid_best = std::min(grid_best, g.leaves.size());
+  for (const BspTree& t : trees) {
+    REQUIRE(t.at_goal());
+    CHECK(t.guillotine);
+    CHECK(t.leaves.size() == 4);
+    CHECK(t.leaves.size() < grid_best);
+    double v = 0;
+    for (const auto& p : t.leaves) {
+      CHECK(fits_printer(p->world_box.size(), f.ctx->params.printer, false));
+      v += p->volume;
+    }
+    CHECK(v == Approx(double(f.samples.interior.size()) * f.samples.voxel_volume));
+    // Every cut is across a world axis.
+    for (const Cut& c : t.cuts)
+      CHECK(std::max({std::abs(c.plane.normal.x), std::abs(c.plane.normal.y),
+                      std::abs(c.plane.normal.z)}) == 1.0);
+  }
+  // They join the search's final trees (on a model this small only when asked): the chosen
+  // one is never worse.
+  f.ctx->params.guillotine_theta = 0;
+  const SearchResult r = beam_search(*f.ctx);
+  REQUIRE(r.best.at_goal());
+  CHECK(r.guillotine_parts == 4);
+  CHECK(r.best.score <= trees.front().score);
+}
+
+TEST_CASE("search: guillotine cuts share the slack, no cap is left at the end", "[search]") {
+  // A bar 205 mm long on a 100 mm printer takes three pieces; cut one printer side from its end
+  // it leaves a 5 mm cap that no connector holds. The best of the guillotine trees shares the
+  // slack (a row's cells between the greedy from either end).
+  Fixture f(test::box_mesh({0, 0, 0}, {205, 60, 60}), 2.5, "100x100x100");
+  const std::vector<BspTree> trees = guillotine_partitions(*f.ctx, root_tree(*f.ctx));
+  REQUIRE_FALSE(trees.empty());
+  const BspTree& t = *std::min_element(trees.begin(), trees.end(), better_tree);
+  REQUIRE(t.at_goal());
+  REQUIRE(t.leaves.size() == 3);
+  for (const auto& p : t.leaves) CHECK(p->world_box.size().x >= 50);
+  CHECK(t.terms.connector == 0);
 }
 
 TEST_CASE("search: trees that cannot beat the best grid partition are not grown", "[search]") {
@@ -390,7 +442,7 @@ TEST_CASE("search: k copies searched part by part take k times the parts of one"
   for (const BspTree& t : whole.beam)
     if (t.grid && !grid) grid = &t;
   REQUIRE(grid);
-  const IndependentSearch ind = independent_search(*f.ctx, root_tree(*f.ctx), 5, grid);
+  const IndependentSearch ind = independent_search(*f.ctx, root_tree(*f.ctx), 5, {grid});
   REQUIRE(ind.result.best.at_goal());
   CHECK(ind.subproblems >= 3);
   CHECK(ind.result.best.leaves.size() == 3 * single.best.leaves.size());
