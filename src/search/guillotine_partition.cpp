@@ -48,10 +48,19 @@ struct Lattice {
   double step = 1;
   std::array<int, 3> n{};
   std::vector<MaterialBox> cells;  ///< x fastest
+  size_t index(int i, int j, int k) const { return (size_t(k) * n[1] + j) * n[0] + i; }
   const MaterialBox& at(const std::array<int, 3>& c) const {
-    return cells[(size_t(c[2]) * n[1] + c[1]) * n[0] + c[0]];
+    return cells[index(c[0], c[1], c[2])];
   }
   double face(int axis, int i) const { return origin[axis] + i * step; }
+  /// The cell holding @p p (the nearest one for a point outside).
+  std::array<int, 3> cell_of(const vdbops::Vec3f& p) const {
+    const std::array<float, 3> q{p.x, p.y, p.z};
+    std::array<int, 3> c{};
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::clamp(int(std::floor((q[a] - origin[a]) / step)), 0, n[a] - 1);
+    return c;
+  }
 };
 
 /// A part's box also holds the points of its cut edges within half a search voxel of the
@@ -63,21 +72,16 @@ struct Lattice {
 void add_cut_edge_reach(const SearchContext& ctx, const Part& part, Lattice& L) {
   const double h = ctx.grid.voxel_size();
   const std::array<int, 3> n = L.n;
-  auto index = [&](int i, int j, int k) { return (size_t(k) * n[1] + j) * n[0] + i; };
   std::vector<char> near(L.cells.size(), 0);
   for (uint32_t s : part.surface) {
-    const vdbops::Vec3f& p = ctx.samples.surface.points[s];
-    const std::array<float, 3> q{p.x, p.y, p.z};
-    std::array<int, 3> c{};
-    for (int a = 0; a < 3; ++a)
-      c[a] = std::clamp(int(std::floor((q[a] - L.origin[a]) / L.step)), 0, n[a] - 1);
+    const std::array<int, 3> c = L.cell_of(ctx.samples.surface.points[s]);
     // Two cells around: a cell's far edges are its neighbours' own.
     for (int dk = -2; dk <= 2; ++dk)
       for (int dj = -2; dj <= 2; ++dj)
         for (int di = -2; di <= 2; ++di) {
           const int i = c[0] + di, j = c[1] + dj, k = c[2] + dk;
           if (i >= 0 && j >= 0 && k >= 0 && i < n[0] && j < n[1] && k < n[2])
-            near[index(i, j, k)] = 1;
+            near[L.index(i, j, k)] = 1;
         }
   }
   // Each near cell's three edges from its low corner, marked every half voxel from the
@@ -93,7 +97,7 @@ void add_cut_edge_reach(const SearchContext& ctx, const Part& part, Lattice& L) 
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j)
       for (int i = 0; i < n[0]; ++i) {
-        if (!near[index(i, j, k)]) continue;
+        if (!near[L.index(i, j, k)]) continue;
         const vdbops::Vec3 corner(L.face(0, i), L.face(1, j), L.face(2, k));
         marks.push_back({corner, {i, j, k}, -1});
         for (int a = 0; a < 3; ++a) {
@@ -120,7 +124,7 @@ void add_cut_edge_reach(const SearchContext& ctx, const Part& part, Lattice& L) 
           if (mk.axis >= 0 && d[mk.axis] != 0) continue;
           const int i = mk.vertex[0] + di, j = mk.vertex[1] + dj, k = mk.vertex[2] + dk;
           if (i < 0 || j < 0 || k < 0) continue;
-          MaterialBox& b = L.cells[index(i, j, k)];
+          MaterialBox& b = L.cells[L.index(i, j, k)];
           for (int a = 0; a < 3; ++a) {
             b.lo[a] = std::min(b.lo[a], float(mk.p[a]) - reach);
             b.hi[a] = std::max(b.hi[a], float(mk.p[a]) + reach);
@@ -160,10 +164,8 @@ Lattice lattice_of(const SearchContext& ctx, const Part& part) {
   L.cells.assign(size_t(L.n[0]) * L.n[1] * L.n[2], MaterialBox{});
   auto add = [&](const vdbops::Vec3f& p, double reach, bool solid) {
     const std::array<float, 3> q{p.x, p.y, p.z};
-    std::array<int, 3> c{};
-    for (int a = 0; a < 3; ++a)
-      c[a] = std::clamp(int(std::floor((q[a] - L.origin[a]) / L.step)), 0, L.n[a] - 1);
-    MaterialBox& b = L.cells[(size_t(c[2]) * L.n[1] + c[1]) * L.n[0] + c[0]];
+    const std::array<int, 3> c = L.cell_of(p);
+    MaterialBox& b = L.cells[L.index(c[0], c[1], c[2])];
     b.solid = b.solid || solid;
     for (int a = 0; a < 3; ++a) {
       b.lo[a] = std::min(b.lo[a], float(q[a] - reach));

@@ -49,8 +49,9 @@ def run(exe, path, size_mm, printer, tmp):
     row["cells"] = rep["search"]["occupied_grid_cells"]
     s = rep["search"]
     ind = s.get("independent")
-    row["won"] = "%s (%d/%d/%s)" % (s["chosen"], s["beam_parts"], s["grid_parts"],
-                                    ind["parts"] if ind else "-")
+    row["won"] = "%s (%d/%d/%s/%s)" % (s["chosen"], s["beam_parts"], s["grid_parts"],
+                                       s.get("guillotine_parts") or "-",
+                                       ind["parts"] if ind else "-")
     grid = s.get("grid_objective")
     row["seam"] = "%.3f / %s" % (s["objective"]["f_seam"],
                                  "%.3f" % grid["f_seam"] if grid else "-")
@@ -68,7 +69,7 @@ def run(exe, path, size_mm, printer, tmp):
 
 def table(title, rows):
     print(f"\n### {title}\n")
-    print("| model | triangles | mm | voxel (model) | parts | chosen (beam/grid/independent) | "
+    print("| model | triangles | mm | voxel (model) | parts | chosen (beam/grid/guillotine/independent) | "
           "f_seam (chosen / grid) | cells | closed | " +
           " | ".join(STAGES) + " | wall s | s/part | peak GB | page MB |")
     print("| --- | ---: | ---: | ---: | ---: | --- | --- | ---: | :---: | " +
