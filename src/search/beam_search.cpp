@@ -173,8 +173,14 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start,
     PhaseTimer timer(result.stats.guillotine_seconds);
     double theta = 0;
     for (const auto& p : start.leaves) theta = std::max(theta, p->fits ? 0.0 : p->theta);
-    if (options.guillotines && theta > ctx.params.guillotine_theta)
-      guillotines = guillotine_partitions(ctx, start);
+    if (options.guillotines && theta > ctx.params.guillotine_theta) {
+      // Seconds on a large model, before the beam's first step: the bar's clock runs.
+      const bool shown = options.progress && ctx.params.progress;
+      if (shown && ctx.params.progress_note) ctx.params.progress_note("guillotine partitions");
+      guillotines = guillotine_partitions(
+          ctx, start, shown ? std::function<void()>([&] { ctx.params.progress(0); }) : nullptr);
+      if (shown && ctx.params.progress_note) ctx.params.progress_note("");
+    }
   }
   auto too_many = [&](const BspTree& g) { return g.leaves.size() > max_parts; };
   grids.erase(std::remove_if(grids.begin(), grids.end(), too_many), grids.end());

@@ -263,8 +263,8 @@ Pieces balanced_pieces(int n, const std::vector<char>& has, const std::vector<in
 class Solver {
  public:
   Solver(const Lattice& L, std::array<int, 3> axes, const FitTest& fit,
-         const std::vector<int>& widths)
-      : L_(L), axes_(axes), fit_(fit), widths_(widths) {}
+         const std::vector<int>& widths, const std::function<void()>& tick)
+      : L_(L), axes_(axes), fit_(fit), widths_(widths), tick_(tick) {}
 
   /// The fewest boxes over the slabs' choice, and the pieces.
   Guillotine solve() const {
@@ -283,6 +283,7 @@ class Solver {
         slab_cost[i0][k] = w.rows(bounds(0, i0, i1, layers), nullptr, nullptr);
         if (i1 == na) break;
       }
+      if (tick_) tick_();
     });
     Guillotine g;
     g.axes = axes_;
@@ -500,6 +501,7 @@ class Solver {
   std::array<int, 3> axes_;
   const FitTest& fit_;
   const std::vector<int>& widths_;
+  const std::function<void()>& tick_;
 };
 
 /// @p tree's leaf @p node cut into @p pieces across @p axis, at both faces of every piece (a
@@ -544,7 +546,8 @@ BspTree tree_of(const SearchContext& ctx, const Lattice& L, const BspTree& start
 
 }  // namespace
 
-std::vector<BspTree> guillotine_partitions(const SearchContext& ctx, const BspTree& start) {
+std::vector<BspTree> guillotine_partitions(const SearchContext& ctx, const BspTree& start,
+                                           const std::function<void()>& tick) {
   // One printer box or two need no dynamic programme: the beam's one cut is as good.
   if (start.leaves.size() != 1 || start.leaves[0]->fits || start.leaves[0]->theta <= 2) return {};
   const Lattice L = lattice_of(ctx, *start.leaves[0]);
@@ -568,7 +571,7 @@ std::vector<BspTree> guillotine_partitions(const SearchContext& ctx, const BspTr
     fits[k].rotate = ctx.params.rotate;
     fits[k].sorted_printer = sorted_printer;
     for (int a = 0; a < 3; ++a) fits[k].printer_along[a] = P[axes[a]] - kShort;
-    found[k] = Solver(L, axes, fits[k], widths).solve();
+    found[k] = Solver(L, axes, fits[k], widths, tick).solve();
   });
   std::stable_sort(found.begin(), found.end(),
                    [](const Guillotine& a, const Guillotine& b) { return a.boxes < b.boxes; });

@@ -10,6 +10,7 @@
 /// independent search's first stage.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "bsp_tree.h"
@@ -20,6 +21,9 @@ namespace chopper {
 /// The guillotine partitions of @p start's one part (the best over the axis orders, best
 /// first; empty when @p start has fixed cuts); a tree is at goal unless a part could not be
 /// made to fit.
-std::vector<BspTree> guillotine_partitions(const SearchContext& ctx, const BspTree& start);
+/// @p tick is called now and then (from any thread) while the programme runs: a progress bar's
+/// clock.
+std::vector<BspTree> guillotine_partitions(const SearchContext& ctx, const BspTree& start,
+                                           const std::function<void()>& tick = {});
 
 }  // namespace chopper
