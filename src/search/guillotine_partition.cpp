@@ -225,8 +225,9 @@ struct Layers {
 /// piece begins at material, empty layers between pieces are passed), given each piece's boxes
 /// @p cost[i0][k] for [i0, min(i0 + widths[k], n)); each piece ends in the middle of the ends
 /// that still allow the fewest, so the slack is shared rather than left to the last piece.
+/// Their boxes in @p boxes (kUnreachable, and no pieces, when none cover the axis).
 Pieces balanced_pieces(int n, const std::vector<char>& has, const std::vector<int>& widths,
-                       const std::vector<std::vector<int>>& cost) {
+                       const std::vector<std::vector<int>>& cost, int& boxes) {
   std::vector<int> rest(n + 1, kUnreachable);  // fewest boxes for [i, n)
   rest[n] = 0;
   auto end_of = [&](int i, size_t k) { return std::min(i + widths[k], n); };
@@ -240,7 +241,8 @@ Pieces balanced_pieces(int n, const std::vector<char>& has, const std::vector<in
         rest[i] = std::min(rest[i], cost[i][k] + rest[end_of(i, k)]);
   }
   Pieces out;
-  if (rest[0] >= kUnreachable) return out;
+  boxes = rest[0];
+  if (boxes >= kUnreachable) return out;
   for (int p = 0; p < n;) {
     if (!has[p]) {
       ++p;
@@ -287,15 +289,7 @@ class Solver {
     });
     Guillotine g;
     g.axes = axes_;
-    g.slabs = balanced_pieces(na, has, widths_, slab_cost);
-    if (g.slabs.empty()) return g;
-    g.boxes = 0;
-    for (const auto& slab : g.slabs)
-      for (size_t k = 0; k < widths_.size(); ++k)
-        if (std::min(slab[0] + widths_[k], na) == slab[1]) {
-          g.boxes += slab_cost[slab[0]][k];
-          break;
-        }
+    g.slabs = balanced_pieces(na, has, widths_, slab_cost, g.boxes);
     for (const auto& slab : g.slabs) {
       SlabWork w(*this);
       for (int i = slab[0]; i < slab[1]; ++i) w.add_layer(i);
@@ -347,42 +341,39 @@ class Solver {
         for (int k = 0; k < nc; ++k) layers.add(j, column[size_t(j) * nc + k]);
       const std::vector<char>& has = layers.has;
       if (layers.solid[0] < 0) return kUnreachable;  // nothing a cut could part from the rest
-      std::vector<int> best(nb + 1, kUnreachable);   // fewest boxes for [0, j)
-      best[0] = 0;
       std::vector<MaterialBox> layer(nc);
-      for (int j0 = 0; j0 < nb; ++j0) {
-        if (best[j0] >= kUnreachable) continue;
-        if (!has[j0]) {
-          best[j0 + 1] = std::min(best[j0 + 1], best[j0]);
-          continue;
-        }
-        std::fill(layer.begin(), layer.end(), MaterialBox{});
-        int at = j0;
-        for (int w : s.widths_) {
-          const int j1 = std::min(j0 + w, nb);
-          for (; at < j1; ++at)
-            for (int k = 0; k < nc; ++k) layer[k].unite(column[size_t(at) * nc + k]);
-          const int c = cells(layer, slab, s.bounds(1, j0, j1, layers), nullptr);
-          if (c < kUnreachable) best[j1] = std::min(best[j1], best[j0] + c);
-          if (j1 == nb) break;
-        }
-      }
-      if (best[nb] >= kUnreachable || !rows) return best[nb];
-      // Every row's boxes, for the balanced choice among the rows of fewest boxes.
-      std::vector<std::vector<int>> cost(nb, std::vector<int>(s.widths_.size(), kUnreachable));
-      for (int j0 = 0; j0 < nb; ++j0) {
-        if (!has[j0]) continue;
+      // The boxes of every row from @p j0, one per width, passed to @p take(k, j1, boxes).
+      auto rows_from = [&](int j0, const auto& take) {
         std::fill(layer.begin(), layer.end(), MaterialBox{});
         int at = j0;
         for (size_t k = 0; k < s.widths_.size(); ++k) {
           const int j1 = std::min(j0 + s.widths_[k], nb);
           for (; at < j1; ++at)
             for (int c = 0; c < nc; ++c) layer[c].unite(column[size_t(at) * nc + c]);
-          cost[j0][k] = cells(layer, slab, s.bounds(1, j0, j1, layers), nullptr);
+          take(k, j1, cells(layer, slab, s.bounds(1, j0, j1, layers), nullptr));
           if (j1 == nb) break;
         }
+      };
+      // The count alone from the low end, rows only from where some rows reach.
+      std::vector<int> best(nb + 1, kUnreachable);  // fewest boxes for [0, j)
+      best[0] = 0;
+      for (int j0 = 0; j0 < nb; ++j0) {
+        if (best[j0] >= kUnreachable) continue;
+        if (!has[j0]) {
+          best[j0 + 1] = std::min(best[j0 + 1], best[j0]);
+          continue;
+        }
+        rows_from(j0, [&](size_t, int j1, int c) {
+          if (c < kUnreachable) best[j1] = std::min(best[j1], best[j0] + c);
+        });
       }
-      *rows = balanced_pieces(nb, has, s.widths_, cost);
+      if (best[nb] >= kUnreachable || !rows) return best[nb];
+      // Every row's boxes, for the balanced choice among the rows of fewest boxes.
+      std::vector<std::vector<int>> cost(nb, std::vector<int>(s.widths_.size(), kUnreachable));
+      for (int j0 = 0; j0 < nb; ++j0)
+        if (has[j0]) rows_from(j0, [&](size_t k, int, int c) { cost[j0][k] = c; });
+      int boxes = 0;
+      *rows = balanced_pieces(nb, has, s.widths_, cost, boxes);
       for (const auto& row : *rows) {
         std::fill(layer.begin(), layer.end(), MaterialBox{});
         for (int j = row[0]; j < row[1]; ++j)
@@ -410,6 +401,17 @@ class Solver {
         const Bounds along = s.bounds(2, k0, k1, layers);
         return s.fit_(extent(box, a, slab), extent(box, b, row), extent(box, c, along));
       };
+      // The furthest end, up to @p limit, of a cell from @p k0 that fits; its material in @p box.
+      auto reach = [&](int k0, int limit, MaterialBox& box) {
+        int k1 = k0;
+        for (; k1 < limit; ++k1) {
+          MaterialBox grown = box;
+          grown.unite(layer[k1]);
+          if (!fits(k0, k1 + 1, grown)) break;
+          box = grown;
+        }
+        return k1;
+      };
       Pieces forward;
       for (int k = 0; k < nc;) {
         if (layer[k].empty()) {
@@ -418,13 +420,7 @@ class Solver {
         }
         const int k0 = k;
         MaterialBox box;
-        int k1 = k0;
-        for (; k1 < nc; ++k1) {
-          MaterialBox grown = box;
-          grown.unite(layer[k1]);
-          if (!fits(k0, k1 + 1, grown)) break;
-          box = grown;
-        }
+        const int k1 = reach(k0, nc, box);
         // One layer's material does not fit at all, or a cell holds no interior sample (no
         // cut parts it from the next).
         if (k1 == k0 || !box.solid) return kUnreachable;
@@ -465,17 +461,10 @@ class Solver {
       int from = forward[0][0];
       for (int i = 0; i + 1 < count; ++i) {
         const int lo = backward[i + 1][0];
-        int reach = from;
         MaterialBox box;
-        while (reach < forward[i][1]) {
-          MaterialBox grown = box;
-          grown.unite(layer[reach]);
-          if (!fits(from, reach + 1, grown)) break;
-          box = grown;
-          ++reach;
-        }
-        if (reach < lo || reach <= from) return count;  // not as the argument says: keep greedy
-        const int cut = std::max(lo, (lo + reach + 1) / 2);
+        const int hi = reach(from, forward[i][1], box);
+        if (hi < lo || hi <= from) return count;  // not as the argument says: keep greedy
+        const int cut = std::max(lo, (lo + hi + 1) / 2);
         balanced.push_back({from, cut});
         from = cut;
       }
