@@ -10,8 +10,6 @@ namespace chopper {
 
 namespace {
 
-/// Cuts stop this far short of a printer side, for the rounding of the files (mm).
-constexpr double kShort = 0.05;
 /// How far short of a printer side a cut may slide for better connectors (× the side).
 constexpr double kSlide = 0.25;
 
@@ -44,7 +42,7 @@ BspTree grid_partition(const SearchContext& ctx, BspTree tree, const vdbops::Vec
       // for one), and for the even split as far the other way, as long as the rest still
       // takes no more slabs.
       const double spacing = std::max(ctx.params.plane_spacing, ctx.grid.voxel_size());
-      const double side = pitch[a] - kShort;
+      const double side = pitch[a] - kPrinterShort;
       const int slabs = int(std::ceil(size[a] / side));
       const double first = spacing_rule == GridSpacing::even ? size[a] / slabs : side;
       const double lowest = std::max(first - kSlide * pitch[a], spacing);

@@ -14,6 +14,10 @@
 
 namespace chopper {
 
+/// Grid and guillotine cuts stop this far short of a printer side, for the rounding of the
+/// files (mm).
+constexpr double kPrinterShort = 0.05;
+
 /// The grid partitions of @p start (one per printer orientation that tiles the model's box in
 /// the fewest printer boxes), each at goal unless some part could not be cut.
 std::vector<BspTree> grid_partitions(const SearchContext& ctx, const BspTree& start);

@@ -9,13 +9,12 @@
 
 #include "beam_search.h"
 #include "cut_evaluation.h"
+#include "grid_partition.h"
 
 namespace chopper {
 
 namespace {
 
-/// Boxes stop this far short of a printer side, for the rounding of the files (mm).
-constexpr double kShort = 0.05;
 /// Slab and row widths tried below each printer side, in lattice steps: a narrower slab only
 /// pays where it lets the next one start better, a few steps back at most.
 constexpr int kWidthSteps = 4;
@@ -542,7 +541,8 @@ std::vector<BspTree> guillotine_partitions(const SearchContext& ctx, const BspTr
   const Lattice L = lattice_of(ctx, *start.leaves[0]);
   if (L.cells.empty()) return {};
   const vdbops::Vec3& P = ctx.params.printer.size;
-  std::array<double, 3> sorted_printer{P.x - kShort, P.y - kShort, P.z - kShort};
+  std::array<double, 3> sorted_printer{P.x - kPrinterShort, P.y - kPrinterShort,
+                                       P.z - kPrinterShort};
   std::sort(sorted_printer.begin(), sorted_printer.end());
   std::vector<int> widths;
   for (double side : sorted_printer) {
@@ -559,7 +559,7 @@ std::vector<BspTree> guillotine_partitions(const SearchContext& ctx, const BspTr
     const std::array<int, 3> axes{kPermutations[k][0], kPermutations[k][1], kPermutations[k][2]};
     fits[k].rotate = ctx.params.rotate;
     fits[k].sorted_printer = sorted_printer;
-    for (int a = 0; a < 3; ++a) fits[k].printer_along[a] = P[axes[a]] - kShort;
+    for (int a = 0; a < 3; ++a) fits[k].printer_along[a] = P[axes[a]] - kPrinterShort;
     found[k] = Solver(L, axes, fits[k], widths, tick).solve();
   });
   std::stable_sort(found.begin(), found.end(),
