@@ -19,6 +19,7 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -64,9 +65,16 @@ std::vector<Sample> sample_surface(const vdbops::TriangleMesh& m, size_t n, uint
 
 /// How far the ray from @p p (on the surface) along @p dir runs before it meets the surface
 /// again, up to @p limit: sphere tracing on the exact distance (each step the distance to the
-/// nearest triangle, which the ray cannot cross within).
-double ray_reach(const vdbops::TriangleIndex& index, const Vec3& p, const Vec3& dir, double limit) {
+/// nearest triangle, which the ray cannot cross within). @p outward (±1) turns the triangles'
+/// normals outward; @p own is the sample's outward normal.
+double ray_reach(const vdbops::TriangleIndex& index, const Vec3& p, const Vec3& dir, double limit,
+                 double outward, const Vec3& own) {
   double t = 1e-2 * limit;  // off its own face (whose distance is then t itself)
+  // A knife edge thinner than that first step (a low-poly fin) is crossed by it: the start then
+  // lies on the wrong side of its nearest triangle.
+  const vdbops::TriangleIndex::Hit start = index.closest(p + dir * t, limit);
+  const double side = vdbops::dot(p + dir * t - start.point, index.face_normal(start.triangle));
+  if (side * outward * vdbops::dot(dir, own) < 0) return t;
   for (int step = 0; step < 200 && t < limit; ++step) {
     const double d = index.closest(p + dir * t, limit).distance;
     if (d < 1e-3 * limit) return t;
@@ -74,6 +82,9 @@ double ray_reach(const vdbops::TriangleIndex& index, const Vec3& p, const Vec3& 
   }
   return limit;
 }
+
+/// mm: samples nearer than this are not tested for a rim (the maximum cannot be there).
+constexpr double kRimFrom = 0.05;
 
 struct Stats {
   size_t points = 0, excluded = 0;
@@ -83,8 +94,13 @@ struct Stats {
   /// maximum over the others; −1 when not classified (parts → input, or an open input).
   long thin = -1;
   long gaps = -1;  ///< of them, in a gap narrower than two voxels (the rest in a thin wall)
-  double max_thick = -1;
+  /// Not thin by their own ray, farther than kRimFrom, but within a voxel of a thin point of the
+  /// input: the rim of a thin plate (a feather's edge: its ray runs along the plate) and the
+  /// last voxel of a thin tip.
+  long rims = -1;
+  double max_thick = -1;  ///< over the samples neither thin nor on a rim
   Vec3 worst_thick;
+  double max_ray_thick = -1;  ///< over the samples not thin by their own ray (rims included)
 };
 
 nlohmann::json to_json(const Stats& s) {
@@ -96,7 +112,9 @@ nlohmann::json to_json(const Stats& s) {
           {"worst_mm", {s.worst.x, s.worst.y, s.worst.z}},
           {"thin_points", s.thin},
           {"gap_points", s.gaps},
+          {"rim_points", s.rims},
           {"max_thick_mm", s.max_thick},
+          {"max_ray_thick_mm", s.max_ray_thick},
           {"worst_thick_mm", {s.worst_thick.x, s.worst_thick.y, s.worst_thick.z}}};
 }
 
@@ -167,8 +185,10 @@ int main(int argc, char** argv) {
     auto measure = [&](const vdbops::TriangleMesh& from, const vdbops::TriangleIndex& dist,
                        uint64_t seed, bool thin_test) {
       Stats s;
-      if (thin_test) s.thin = 0, s.gaps = 0, s.max_thick = 0;
+      if (thin_test) s.thin = 0, s.gaps = 0, s.rims = 0, s.max_thick = 0, s.max_ray_thick = 0;
       std::vector<double> d;
+      std::vector<std::tuple<Vec3, Vec3, double>>
+          others;  // not thin by ray: where, normal, how far
       for (const Sample& sample : sample_surface(from, samples, seed)) {
         const Vec3& p = sample.p;
         if (excluded(p)) {
@@ -179,13 +199,39 @@ int main(int argc, char** argv) {
         if (d.back() >= s.max) s.max = d.back(), s.worst = p;
         if (!thin_test) continue;
         const Vec3 out = sample.normal * outward;
-        if (ray_reach(input_index, p, out * -1.0, 2 * voxel) < 2 * voxel) {
+        if (ray_reach(input_index, p, out * -1.0, 2 * voxel, outward, out) < 2 * voxel) {
           ++s.thin;
-        } else if (ray_reach(input_index, p, out, 2 * voxel) < 2 * voxel) {
+        } else if (ray_reach(input_index, p, out, 2 * voxel, outward, out) < 2 * voxel) {
           ++s.thin;
           ++s.gaps;
-        } else if (d.back() >= s.max_thick) {
-          s.max_thick = d.back();
+        } else {
+          others.emplace_back(p, out, d.back());
+        }
+      }
+      // Rims: a sample the maximum could come from (farther than kRimFrom) whose neighbours on
+      // the input within a voxel include a thin one (16 points around it in its tangent plane,
+      // put onto the input, tested as the samples are).
+      auto thin_near = [&](const Vec3& p, const Vec3& n) {
+        const Vec3 u = vdbops::normalized(
+            vdbops::cross(n, std::abs(n.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0)));
+        const Vec3 w = vdbops::cross(n, u);
+        for (double r : {0.5 * voxel, voxel})
+          for (int k = 0; k < 8; ++k) {
+            const double a = k * M_PI / 4;
+            const auto hit = input_index.closest(p + (u * std::cos(a) + w * std::sin(a)) * r);
+            const Vec3 o = input_index.face_normal(hit.triangle) * outward;
+            if (ray_reach(input_index, hit.point, o * -1.0, 2 * voxel, outward, o) < 2 * voxel ||
+                ray_reach(input_index, hit.point, o, 2 * voxel, outward, o) < 2 * voxel)
+              return true;
+          }
+        return false;
+      };
+      for (const auto& [p, n, dp] : others) {
+        s.max_ray_thick = std::max(s.max_ray_thick, dp);
+        if (dp > kRimFrom && thin_near(p, n)) {
+          ++s.rims;
+        } else if (dp >= s.max_thick) {
+          s.max_thick = dp;
           s.worst_thick = p;
         }
       }

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Surface benchmark (the print-resolution issue): every benchmark model through two
 executables (a baseline and this build) at default options, one row per model and executable:
-parts, the input -> parts and parts -> input distances (chopper-fidelity beside each executable:
+parts, the input -> parts and parts -> input distances (this build's chopper-fidelity for both:
 mean / p95 / max mm, cut faces and connectors excluded), STL bytes and triangles of the print
 files, the parts stage and total seconds, peak memory, and where the outer surface came from.
 
@@ -19,7 +19,7 @@ from search import benchmark_jobs, fidelity, longest_side  # noqa: E402
 QUICK = ("sculpture", "bunny", "rocker", "max-planck", "scan_holes")
 
 
-def measure(exe, path, printer, scale):
+def measure(exe, path, printer, scale, fid):
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "o")
         cmd = [exe, path, "--printer", printer, "--scale", repr(scale), "-q", "-o", out]
@@ -31,7 +31,6 @@ def measure(exe, path, printer, scale):
         if not os.path.exists(os.path.join(out, "report.json")):
             return {"error": err[-1:] or ["no report"]}
         rep = json.load(open(os.path.join(out, "report.json")))
-        fid = os.path.join(os.path.dirname(os.path.abspath(exe)), "chopper-fidelity")
         f = subprocess.run([fid, out, "--samples", "100000"], capture_output=True, text=True)
         measured = json.loads(f.stdout) if f.returncode == 0 else None
         stl = [os.path.join(out, p["file"]) for p in rep["parts"]]
@@ -49,11 +48,13 @@ def measure(exe, path, printer, scale):
 
 
 def thick(r):
-    """The input -> parts maximum away from features thinner than two voxels, and their count."""
+    """The input -> parts maximum away from features thinner than two voxels (and their rims),
+    the thin and rim sample counts, and the maximum with the rims counted in."""
     f = (r.get("fidelity") or {}).get("input_to_parts", {})
     if f.get("thin_points", -1) < 0:
         return "-"
-    return f"{f['max_thick_mm']:.3f} ({f['thin_points']})"
+    return (f"{f['max_thick_mm']:.3f} ({f['thin_points']} + {f['rim_points']}; "
+            f"rims in {f['max_ray_thick_mm']:.3f})")
 
 
 def main():
@@ -68,15 +69,17 @@ def main():
         jobs = [j for j in jobs if any(q in j[0] for q in QUICK)]
     if a.only:
         jobs = [j for j in jobs if a.only in j[0]]
+    # One measurement for both runs: the chopper-fidelity beside this build's executable.
+    fid = os.path.join(os.path.dirname(os.path.abspath(a.exe)), "chopper-fidelity")
     print("| model | run | parts | input → parts mm (mean / p95 / max) | max where ≥ 2 voxels "
-          "thick mm (thin samples) | parts → input mm | STL MB | triangles | parts s | total s | "
+          "thick mm (thin + rim samples; with rims) | parts → input mm | STL MB | triangles | parts s | total s | "
           "peak MB | outer surface |")
     print("| --- | --- | ---: | --- | --- | --- | ---: | ---: | ---: | ---: | ---: | --- |")
     for name, path, printer, size in jobs:
         longest, _ = longest_side(a.exe, path)
         scale = size / longest if size else 1.0
         for label, exe in (("before", a.baseline), ("after", a.exe)):
-            r = measure(exe, path, printer, scale)
+            r = measure(exe, path, printer, scale, fid)
             if "error" in r:
                 print(f"| {name} | {label} | FAILED: {r['error']} |||||||||")
                 continue
