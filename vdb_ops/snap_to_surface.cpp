@@ -84,6 +84,7 @@ class Snapper {
       frozen_[v] = p_.frozen && p_.frozen(m_.vertices[v]);
     });
     snap_vertices(stats);
+    if (p_.cover_tolerance > 0) gather_coverage();
     dirty_.assign(nv, 1);
     for (int round = 0; round < p_.refine_rounds; ++round)
       if (refine(stats) == 0) break;
@@ -277,6 +278,81 @@ class Snapper {
     }
   }
 
+  /// The input's points the outer surface must come near: its vertices and, every half voxel,
+  /// its creases, inside the part's box, a voxel inside every cut plane and off the frozen
+  /// geometry.
+  void gather_coverage() {
+    Box3 box = bounds(m_);
+    const double h = p_.reach;
+    box.lo -= Vec3(h, h, h);
+    box.hi += Vec3(h, h, h);
+    const auto in_box = [&](const Vec3& q) {
+      return q.x >= box.lo.x && q.y >= box.lo.y && q.z >= box.lo.z && q.x <= box.hi.x &&
+             q.y <= box.hi.y && q.z <= box.hi.z;
+    };
+    const auto take = [&](const Vec3& q) {
+      if (in_box(q) &&
+          std::all_of(cell_.begin(), cell_.end(),
+                      [&](const HalfSpace& hs) { return hs.distance(q) <= -h; }) &&
+          !(p_.frozen && p_.frozen(q)))
+        cover_.push_back(q);
+    };
+    for (const Vec3& v : input_.mesh().vertices) take(v);
+    if (!p_.creases) return;
+    for (const auto& [a, b] : *p_.creases) {
+      if (!in_box(a) && !in_box(b) && !in_box((a + b) * 0.5)) continue;
+      const int n = int(std::ceil(norm(b - a) / (0.5 * h)));
+      for (int i = 1; i < n; ++i) take(a + (b - a) * (double(i) / n));
+    }
+  }
+
+  /// Coverage: each outer face (or edge) that is the nearest of the surface to an input point
+  /// it misses by more than cover_tolerance gets a new vertex there, the farthest such point:
+  /// a ridge or a tip that no vertex came near (a chord only sees the input below itself).
+  /// Points reached are dropped; the others are looked at again next round.
+  void add_coverage(const Edges& e, const std::vector<Mask>& face_mask, std::vector<char>& split,
+                    std::vector<Vec3>& at, std::vector<char>& cap, std::vector<Vec3>& cap_at) {
+    if (cover_.empty()) return;
+    const TriangleIndex surface(m_);
+    std::vector<TriangleIndex::Hit> hit(cover_.size());
+    tbb::parallel_for(size_t(0), cover_.size(),
+                      [&](size_t i) { hit[i] = surface.closest(cover_[i], p_.reach); });
+    std::vector<double> worst_edge(split.size(), 0), worst_face(cap.size(), 0);
+    std::vector<Vec3> kept;
+    for (size_t i = 0; i < cover_.size(); ++i) {
+      const TriangleIndex::Hit& h = hit[i];
+      if (!(h.distance > p_.cover_tolerance) || !std::isfinite(h.distance)) continue;
+      kept.push_back(cover_[i]);
+      const uint32_t t = h.triangle;
+      const auto& tri = m_.triangles[t];
+      if (face_mask[t] != 0 || frozen_[tri[0]] || frozen_[tri[1]] || frozen_[tri[2]]) continue;
+      // Not the far side of a thin wall: the input faces the way the surface does.
+      const TriangleIndex::Hit on = input_.closest(cover_[i], p_.reach);
+      if (dot(input_.face_normal(on.triangle), face_cross(m_, tri)) * p_.input_orientation <= 0)
+        continue;
+      const auto& eid = e.of_face[t];
+      if (h.feature >= 4) {
+        const uint32_t k = eid[size_t(h.feature - 4)];
+        const uint32_t f0 = e.faces[k][0], f1 = e.faces[k][1];
+        if (face_mask[f0] || face_mask[f1] || cap[f0] || cap[f1]) continue;
+        if (split[k] && worst_edge[k] == 0) continue;  // split for its chord already
+        if (h.distance > worst_edge[k]) worst_edge[k] = h.distance, at[k] = cover_[i], split[k] = 1;
+      } else {
+        if (split[eid[0]] || split[eid[1]] || split[eid[2]]) continue;
+        if (cap[t] && worst_face[t] == 0) continue;
+        if (h.distance > worst_face[t])
+          worst_face[t] = h.distance, cap_at[t] = cover_[i], cap[t] = 1;
+      }
+    }
+    // A face that takes a coverage vertex keeps no split edge of its own (as caps).
+    for (size_t t = 0; t < cap.size(); ++t)
+      if (cap[t] && worst_face[t] > 0) {
+        const auto& eid = e.of_face[t];
+        if (split[eid[0]] || split[eid[1]] || split[eid[2]]) cap[t] = 0;
+      }
+    cover_ = std::move(kept);
+  }
+
   /// One round: split every edge whose midpoint misses the input by more than the tolerance.
   /// @return edges split
   size_t refine(SnapStats& stats) {
@@ -338,6 +414,7 @@ class Snapper {
       cap_at[t] = q;
       cap[t] = 1;
     });
+    add_coverage(e, face_mask, split, at, cap, cap_at);
     // Faces with a split edge are cut into two, three or four, capped ones into three; a child
     // that turns over against its parent cancels the splits of the parent, and the round is
     // redone.
@@ -472,6 +549,7 @@ class Snapper {
   std::vector<Mask> mask_;
   std::vector<char> frozen_;
   std::vector<char> dirty_;  ///< new in the last round: its edges are weighed in the next
+  std::vector<Vec3> cover_;  ///< input points not yet reached (gather_coverage)
 };
 
 }  // namespace
@@ -497,6 +575,20 @@ std::vector<Vec3> sharp_corners(const TriangleMesh& input) {
     double det = 0;
     for (const Vec3& n : ns) det = std::max(det, std::abs(dot(ab, n)));
     if (det > 0.25) out.push_back(mesh.vertices[v]);
+  }
+  return out;
+}
+
+std::vector<std::array<Vec3, 2>> sharp_creases(const TriangleMesh& input, double min_angle_deg) {
+  const TriangleMesh mesh = weld_exact(input);
+  const Edges e = edges_of(mesh);
+  const double min_cos = std::cos(min_angle_deg * M_PI / 180);
+  std::vector<std::array<Vec3, 2>> out;
+  for (size_t k = 0; k < e.ends.size(); ++k) {
+    const Vec3 n0 = normalized(face_cross(mesh, mesh.triangles[e.faces[k][0]]));
+    const Vec3 n1 = normalized(face_cross(mesh, mesh.triangles[e.faces[k][1]]));
+    if (is_finite(n0) && is_finite(n1) && dot(n0, n1) < min_cos)
+      out.push_back({mesh.vertices[e.ends[k][0]], mesh.vertices[e.ends[k][1]]});
   }
   return out;
 }

@@ -8,6 +8,7 @@
 /// stay on their planes and whatever a predicate marks (connectors, labels) stays as meshed.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <functional>
 #include <vector>
@@ -21,6 +22,9 @@ namespace vdbops {
 struct SnapParams {
   double reach = 1;         ///< mm: a vertex farther than this from the input stays (a voxel)
   double tolerance = 0.01;  ///< mm: an edge whose midpoint misses the input by more is split
+  /// mm: an input vertex or crease point the surface misses by more pulls the nearest face or
+  /// edge onto it (0: no coverage step)
+  double cover_tolerance = 0;
   int refine_rounds = 4;
   /// −1 when the input's triangles wind inward (its normals are flipped for the tests).
   double plane_tolerance = 1e-5;  ///< mm: a vertex this close to a cell's plane is on it
@@ -29,6 +33,9 @@ struct SnapParams {
   std::function<bool(const Vec3&)> frozen;
   /// The input's sharp corners (sharp_corners): the nearest outer vertex of each goes there.
   const std::vector<Vec3>* corners = nullptr;
+  /// The input's creases (sharp_creases): with cover_tolerance, points along them pull the
+  /// surface in as the input's vertices do.
+  const std::vector<std::array<Vec3, 2>>* creases = nullptr;
 };
 
 /// The vertices of @p mesh (welded here by position) where three of its faces meet at
@@ -36,11 +43,15 @@ struct SnapParams {
 /// nearest vertex of a part onto each, which chords and creases alone never reach.
 std::vector<Vec3> sharp_corners(const TriangleMesh& mesh);
 
+/// The edges of @p mesh (welded here by position; closed and manifold) whose two faces' normals
+/// differ by more than @p min_angle_deg.
+std::vector<std::array<Vec3, 2>> sharp_creases(const TriangleMesh& mesh, double min_angle_deg = 20);
+
 struct SnapStats {
   size_t moved = 0;        ///< vertices put onto the input
   size_t corners = 0;      ///< of them, onto a sharp corner
   size_t rim_moved = 0;    ///< of them, on a cut face's rim
-  size_t split_edges = 0;  ///< refinement
+  size_t split_edges = 0;  ///< refinement (coverage vertices included)
   size_t reverted = 0;     ///< moves undone because a face would have turned over
 };
 

@@ -73,6 +73,10 @@ bool on_edit(const std::vector<vdbops::ShapeEdit>& edits, const vdbops::Vec3& v,
 /// where the input has edges and corners.
 constexpr double kSplitSag = 0.03;
 
+/// mm: an input vertex or crease point that the snapped surface misses by more gets a vertex:
+/// ridges and tips the level set rounded off, which no chord of the snapped surface runs near.
+constexpr double kCoverMiss = 0.05;
+
 /// The remeshed part's outer surface put onto the input's and then simplified within the
 /// tolerance; each step kept only if the mesh stays closed, manifold and outward.
 void refine_surface(RemeshedPart& out, const std::vector<vdbops::HalfSpace>& bounds,
@@ -84,10 +88,12 @@ void refine_surface(RemeshedPart& out, const std::vector<vdbops::HalfSpace>& bou
   vdbops::SnapParams sp;
   sp.reach = h;
   sp.tolerance = std::max(refine.tolerance, kSplitSag);
+  sp.cover_tolerance = kCoverMiss;
   sp.plane_tolerance = plane_tol;
   sp.input_orientation = refine.input_orientation;
   sp.frozen = frozen;
   sp.corners = &refine.input_corners;
+  sp.creases = &refine.input_creases;
   vdbops::SnapStats stats;
   vdbops::TriangleMesh snapped =
       vdbops::snap_to_surface(out.mesh, bounds, *refine.input, sp, &stats);
@@ -191,6 +197,7 @@ SurfaceRefinement surface_refinement(const vdbops::TriangleMesh& input,
   } else {
     r.input = std::make_shared<const vdbops::TriangleIndex>(input);
     r.input_corners = vdbops::sharp_corners(input);
+    r.input_creases = vdbops::sharp_creases(input);
     r.input_orientation = topology.signed_volume < 0 ? -1 : 1;
   }
   return r;

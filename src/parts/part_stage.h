@@ -5,6 +5,7 @@
 /// independent and built in parallel.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -37,8 +38,9 @@ struct SurfaceRefinement {
   /// The input's triangles, where they can be trusted (closed, oriented): the outer surface
   /// is put onto them. Null: the level set's surface stays.
   std::shared_ptr<const vdbops::TriangleIndex> input;
-  std::vector<vdbops::Vec3> input_corners;  ///< vdbops::sharp_corners of the input
-  double input_orientation = 1;             ///< −1: the input winds inward
+  std::vector<vdbops::Vec3> input_corners;                 ///< vdbops::sharp_corners of the input
+  std::vector<std::array<vdbops::Vec3, 2>> input_creases;  ///< vdbops::sharp_creases of the input
+  double input_orientation = 1;                            ///< −1: the input winds inward
   double tolerance = 0;         ///< mm: snapping's refinement and the decimation; 0 = neither
   std::string why_not_snapped;  ///< when input is null
 };

@@ -146,3 +146,41 @@ TEST_CASE("snapping: cut faces stay on their planes and frozen vertices stay put
   INFO(on_input << " of " << outer << " outer vertices on the input; reverted " << stats.reverted);
   CHECK(double(on_input) > 0.99 * double(outer));
 }
+
+TEST_CASE("snapping: the ridges and apex of a slender pyramid are covered, closed and manifold",
+          "[vdb_ops][snap_to_surface]") {
+  // A 12 mm square base, apex 30 mm up: marching cubes at 1 mm cuts off the tip and rounds
+  // the ridges, and the chords of the snapped surface run along the faces, not the ridges.
+  TriangleMesh pyramid;
+  pyramid.vertices = {
+      {-6.1, -5.9, 0.3}, {5.9, -6.1, 0.3}, {6.1, 5.9, 0.3}, {-5.9, 6.1, 0.3}, {0.17, -0.23, 30.3}};
+  pyramid.triangles = {{0, 2, 1}, {0, 3, 2}, {0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}};
+  REQUIRE(analyze_topology(pyramid).closed_manifold_oriented());
+  const TriangleMesh mc = remeshed(pyramid, 1.0);
+  // Points along the four ridges where the pyramid is two voxels wide (5 mm below the apex)
+  // down to 1 mm above the base.
+  std::vector<Vec3> ridge;
+  for (int k = 0; k < 4; ++k)
+    for (double t = 5.0 / 30; t <= 29.0 / 30; t += 0.01)
+      ridge.push_back(pyramid.vertices[4] + (pyramid.vertices[k] - pyramid.vertices[4]) * t);
+  const std::vector<Vec3> sharp = sharp_corners(pyramid);
+  const std::vector<std::array<Vec3, 2>> creases = sharp_creases(pyramid);
+  CHECK(creases.size() == 8);  // the 4 ridges and the base's rim (not its diagonal)
+  SnapParams p;
+  p.reach = 1.0;
+  p.tolerance = 0.03;
+  p.corners = &sharp;
+  const TriangleIndex input(pyramid);
+  const TriangleMesh plain = snap_to_surface(mc, {}, input, p);
+  p.creases = &creases;
+  p.cover_tolerance = 0.05;
+  SnapStats stats;
+  const TriangleMesh covered = snap_to_surface(mc, {}, input, p, &stats);
+  CHECK(analyze_topology(covered).closed_manifold_oriented());
+  const double before = max_distance(ridge, plain), after = max_distance(ridge, covered);
+  INFO("ridge deviation without coverage " << before << " mm, with " << after << " mm; split "
+                                           << stats.split_edges);
+  CHECK(before > 0.2);
+  CHECK(after < 0.1);  // (two points low on the ridges miss by 0.09: a split there turned a face)
+  CHECK(signed_volume(covered) == Approx(signed_volume(pyramid)).epsilon(0.01));
+}
