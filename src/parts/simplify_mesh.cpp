@@ -9,7 +9,9 @@
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
+#include <queue>
 
 #include "vdb_ops/closest_point.h"
 
@@ -80,9 +82,10 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
   double drift_after(const CollapseInfo& ci) {
     const MeshT& m = Base::mesh();
     double bound = 0, nearest = 1e300;
+    for (const auto f : m.vf_range(ci.v0)) bound = std::max(bound, double(m.property(drift_, f)));
+    if (bound > tolerance_) return 1e300;  // past it already: no need for the geometry
     const vdbops::Vec3 p0 = vec(ci.p0), p1 = vec(ci.p1);
     for (const auto f : m.vf_range(ci.v0)) {
-      bound = std::max(bound, double(m.property(drift_, f)));
       if (f == ci.fl || f == ci.fr) continue;
       vdbops::Vec3 c[3];
       int k = 0, moved = 0;
@@ -113,6 +116,82 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
   double min_cos_ = 0.5;
   double pending_ = 0;
   std::vector<typename MeshT::FaceHandle> fan_;
+};
+
+/// OpenMesh's heap decimater (DecimaterT) tests every halfedge's legality — the one-ring test
+/// TriConnectivity::is_collapse_ok, its costliest step — before asking the modules' priority.
+/// On a snapped part most collapses fail the drift bound, which is cheaper; this one asks the
+/// priority first and the legality only of a candidate that would win. Otherwise as
+/// DecimaterT: each vertex's best collapse on a heap, re-tested when popped, its one-ring
+/// re-weighed after each collapse (here a lazy heap: an entry whose vertex was re-weighed since
+/// is skipped). Ties go to the lower vertex index: the same result with any thread count.
+class LazyDecimater : public OpenMesh::Decimater::BaseDecimaterT<OMesh> {
+ public:
+  explicit LazyDecimater(OMesh& mesh) : BaseDecimaterT(mesh), m_(mesh) {}
+
+  size_t decimate() {
+    if (!is_initialized()) return 0;
+    stamp_.assign(m_.n_vertices(), 0);
+    for (const auto v : m_.vertices())
+      if (!m_.status(v).deleted()) weigh(v);
+    size_t collapses = 0;
+    std::vector<OMesh::VertexHandle> ring;
+    while (!heap_.empty()) {
+      const Entry top = heap_.top();
+      heap_.pop();
+      if (m_.status(m_.edge_handle(top.target)).deleted()) continue;
+      const OMesh::VertexHandle v0 = top.vertex;
+      if (top.stamp != stamp_[size_t(v0.idx())] || m_.from_vertex_handle(top.target) != v0)
+        continue;
+      CollapseInfo ci(m_, top.target);
+      if (!is_collapse_legal(ci)) {
+        weigh(v0);
+        continue;
+      }
+      ring.clear();
+      for (const auto w : m_.vv_range(ci.v0)) ring.push_back(w);
+      preprocess_collapse(ci);
+      m_.collapse(top.target);
+      ++collapses;
+      for (const auto f : m_.vf_range(ci.v1)) m_.set_normal(f, m_.calc_face_normal(f));
+      postprocess_collapse(ci);
+      ++stamp_[size_t(ci.v0.idx())];
+      for (const auto w : ring) weigh(w);
+    }
+    return collapses;
+  }
+
+ private:
+  struct Entry {
+    float priority;
+    uint32_t stamp;
+    OMesh::VertexHandle vertex;
+    OMesh::HalfedgeHandle target;
+    bool operator<(const Entry& o) const {  // std::priority_queue: the largest on top
+      if (priority != o.priority) return priority > o.priority;
+      return target.idx() > o.target.idx();
+    }
+  };
+
+  /// Vertex @p v's cheapest legal collapse onto the heap (a new stamp retires its old entry).
+  void weigh(OMesh::VertexHandle v) {
+    const uint32_t stamp = ++stamp_[size_t(v.idx())];
+    if (m_.status(v).locked()) return;
+    float best = FLT_MAX;
+    OMesh::HalfedgeHandle target;
+    for (const auto h : m_.voh_range(v)) {
+      CollapseInfo ci(m_, h);
+      const float prio = collapse_priority(ci);
+      if (prio < 0 || prio >= best || !is_collapse_legal(ci)) continue;
+      best = prio;
+      target = h;
+    }
+    if (target.is_valid()) heap_.push({best, stamp, v, target});
+  }
+
+  OMesh& m_;
+  std::vector<uint32_t> stamp_;
+  std::priority_queue<Entry> heap_;
 };
 
 /// How far @p v stands off the mean of its neighbours along its normal: removing it moves the
@@ -226,12 +305,12 @@ vdbops::TriangleMesh simplify_within(const vdbops::TriangleMesh& mesh,
   }
   // Halfedge collapses, the least drift first (no new positions: every vertex kept stays where
   // it was, on the input).
-  OpenMesh::Decimater::DecimaterT<OMesh> decimater(m);
+  LazyDecimater decimater(m);
   ModDriftT<OMesh>::Handle drift;
   decimater.add(drift);
   decimater.module(drift).set_tolerance(params.tolerance);
   decimater.module(drift).set_max_normal_change_deg(params.max_normal_change_deg);
-  if (!decimater.initialize() || decimater.decimate(0) == 0) return mesh;
+  if (!decimater.initialize() || decimater.decimate() == 0) return mesh;
   return from_openmesh(m);
 }
 

@@ -5,7 +5,8 @@ parts, the input -> parts and parts -> input distances (this build's chopper-fid
 mean / p95 / max mm, cut faces and connectors excluded), STL bytes and triangles of the print
 files, the parts stage and total seconds, peak memory, and where the outer surface came from.
 
-    python3 tools/bench/surface.py --baseline OLD/chopper-vdb [--exe build/chopper-vdb]
+    python3 tools/bench/surface.py --baseline OLD/chopper-vdb [--baseline OLDER/chopper-vdb]
+                                   [--exe build/chopper-vdb]
                                    [--quick] [--only NAME_SUBSTRING]
 
 Scans and soups read high by construction: the input itself has holes and inner faces.
@@ -60,7 +61,9 @@ def thick(r):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--exe", default=os.path.join(HERE, "..", "..", "build", "chopper-vdb"))
-    ap.add_argument("--baseline", required=True, help="the executable to compare against")
+    ap.add_argument("--baseline", required=True, action="append",
+                    help="an executable to compare against (repeatable: each is a row, labelled "
+                    "by its folder's name)")
     ap.add_argument("--quick", action="store_true", help=f"only {', '.join(QUICK)}")
     ap.add_argument("--only", default=None)
     a = ap.parse_args()
@@ -78,7 +81,8 @@ def main():
     for name, path, printer, size in jobs:
         longest, _ = longest_side(a.exe, path)
         scale = size / longest if size else 1.0
-        for label, exe in (("before", a.baseline), ("after", a.exe)):
+        runs = [(os.path.basename(os.path.dirname(os.path.abspath(b))), b) for b in a.baseline]
+        for label, exe in runs + [("after", a.exe)]:
             r = measure(exe, path, printer, scale, fid)
             if "error" in r:
                 print(f"| {name} | {label} | FAILED: {r['error']} |||||||||")
