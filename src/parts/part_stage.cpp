@@ -73,6 +73,13 @@ bool on_edit(const std::vector<vdbops::ShapeEdit>& edits, const vdbops::Vec3& v,
 /// where the input has edges and corners.
 constexpr double kSplitSag = 0.03;
 
+/// A tongue's two parts are built at the joint's 0.4 mm voxel for its groove walls; away from
+/// the tongue and groove (four voxels beyond the edits' boxes) they are meshed at this
+/// adaptivity (OpenVDB merges voxels whose normals differ by less than acos(1 − A), here 5.7°):
+/// fewer triangles to snap and decimate (fertility at 375 mm: parts stage 10.0 → 8.0 s; at 0.01,
+/// 7.2 s, but the airplane's surface missed the input by 0.154 mm).
+constexpr double kJointFarAdaptivity = 0.005;
+
 /// mm: an input vertex or crease point that the snapped surface misses by more gets a vertex:
 /// ridges and tips the level set rounded off, which no chord of the snapped surface runs near.
 constexpr double kCoverMiss = 0.05;
@@ -127,7 +134,8 @@ void refine_surface(RemeshedPart& out, const std::vector<vdbops::HalfSpace>& bou
 RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops::HalfSpace>& bounds,
                          const vdbops::HollowSpec* hollow,
                          const std::vector<vdbops::ShapeEdit>& connectors, double adaptivity,
-                         double light_adaptivity, const SurfaceRefinement& refine) {
+                         double light_adaptivity, double far_adaptivity,
+                         const SurfaceRefinement& refine) {
   if (model.empty()) return {};
   vdbops::SdfGrid part = vdbops::clip_by_planes(model, bounds);
   if (part.empty()) return {};
@@ -136,7 +144,13 @@ RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops:
   if (!connectors.empty()) part = vdbops::apply_shapes(part, connectors);
   vdbops::SdfToMeshParams mp;
   mp.adaptivity = adaptivity;
-  RemeshedPart out{vdbops::sdf_to_mesh(part, mp), {}, {}, hollowed, false, {}};
+  std::vector<vdbops::Box3> fine;
+  const double grow = 4 * model.voxel_size();
+  for (const vdbops::ShapeEdit& e : connectors)
+    fine.push_back(
+        {e.box.lo - vdbops::Vec3(grow, grow, grow), e.box.hi + vdbops::Vec3(grow, grow, grow)});
+  RemeshedPart out{
+      vdbops::sdf_to_mesh(part, mp, far_adaptivity, fine), {}, {}, hollowed, false, {}};
   if (out.mesh.triangles.empty()) return out;  // a sliver below the output resolution
   if (light_adaptivity > 0) {
     mp.adaptivity = light_adaptivity;
@@ -228,11 +242,13 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
     }
     // A tongue's groove walls are two joint voxels thick: its two parts are built at that.
     const vdbops::PartLevelSets* grids = src.part_grids;
+    double far_adaptivity = 0;
     for (const Connector& c : recipe.connectors)
       if (c.tongue && (c.parts[0] == leaf.id || c.parts[1] == leaf.id) &&
           c.tongue->voxel_mm() < f.voxel && src.joint_grids) {
         grids = src.joint_grids;
         f.voxel = c.tongue->voxel_mm();
+        far_adaptivity = kJointFarAdaptivity;
       }
     const vdbops::SdfGrid near =
         grids ? grids->around(leaf.bounds, f.voxel, src.interior_band_mm) : src.model;
@@ -241,8 +257,9 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
     const SurfaceRefinement as_meshed;
     const SurfaceRefinement* refine = &recipe.surface;
     auto build = [&](const std::vector<vdbops::HalfSpace>& bounds) {
-      RemeshedPart r = remesh_part(near, bounds, shell ? &*shell : nullptr, edits,
-                                   recipe.adaptivity, recipe.light_adaptivity, *refine);
+      RemeshedPart r =
+          remesh_part(near, bounds, shell ? &*shell : nullptr, edits, recipe.adaptivity,
+                      recipe.light_adaptivity, far_adaptivity, *refine);
       f.mesh = std::move(r.mesh);
       f.light = std::move(r.light);
       f.topo = r.topo;
