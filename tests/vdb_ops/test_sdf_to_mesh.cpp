@@ -49,3 +49,30 @@ TEST_CASE("sdf_to_mesh: the default adaptivity (0.001) merges flat faces, keeps 
 TEST_CASE("sdf_to_mesh: empty grid gives an empty mesh", "[vdb_ops]") {
   CHECK(sdf_to_mesh(SdfGrid{}).triangles.empty());
 }
+
+TEST_CASE("sdf_to_mesh: fine boxes keep the base adaptivity, the rest is meshed coarser",
+          "[vdb_ops]") {
+  MeshToSdfParams p;
+  p.voxel_size = 0.4;
+  const SdfGrid torus = mesh_to_sdf(test::torus_mesh(20, 8), p);
+  const Box3 fine{{10, -10, -10}, {30, 10, 10}};  // one side of the ring
+  const auto inside = [&](const TriangleMesh& m) {
+    size_t n = 0;
+    for (const auto& t : m.triangles) {
+      const Vec3 c = (m.vertices[t[0]] + m.vertices[t[1]] + m.vertices[t[2]]) * (1.0 / 3);
+      n += c.x > fine.lo.x + 1 && c.x < fine.hi.x - 1 && c.y > fine.lo.y + 1 && c.y < fine.hi.y - 1;
+    }
+    return n;
+  };
+  const TriangleMesh base = sdf_to_mesh(torus, {0.001});
+  const TriangleMesh mixed = sdf_to_mesh(torus, {0.001}, 0.05, {fine});
+  const MeshTopology t = analyze_topology(mixed);
+  CHECK(t.closed_manifold_oriented());
+  CHECK(t.signed_volume == Approx(analyze_topology(base).signed_volume).epsilon(0.01));
+  INFO("triangles " << base.triangles.size() << " -> " << mixed.triangles.size() << ", in the box "
+                    << inside(base) << " -> " << inside(mixed));
+  CHECK(mixed.triangles.size() < 0.8 * double(base.triangles.size()));
+  CHECK(double(inside(mixed)) > 0.95 * double(inside(base)));
+  // Without boxes, or with a far adaptivity no larger, it is the plain meshing.
+  CHECK(sdf_to_mesh(torus, {0.001}, 0.05, {}).triangles.size() == base.triangles.size());
+}
