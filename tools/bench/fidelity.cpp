@@ -4,13 +4,12 @@
 // evenly by area (seeded) on the parts and on the input and takes each one's exact distance to
 // the other surface (vdbops::TriangleIndex). Excluded: points within
 // `band` of a cut plane (cut faces, labels, and the input where the seams run) and points on or
-// near a connector (its peg, pocket or pin hole). Input samples of a closed, oriented input on a
-// feature thinner than two output voxels are counted — a wall (the ray from the sample along
-// its inward normal meets the input again within two voxels) or a gap (the same ray outward: a
-// slot, the inside of a fold) — and the maximum over the others reported too, with where it
-// is. (A ray, not a nearest point: beside an edge or a crease the nearest point is on the
-// neighbouring face, which is no thin feature.)
-// Prints one JSON object.
+// near a connector (its peg, pocket or pin hole; a tongue's and groove's slab along its cut). Input
+// samples of a closed, oriented input on a feature thinner than two output voxels are counted — a
+// wall (the ray from the sample along its inward normal meets the input again within two voxels) or
+// a gap (the same ray outward: a slot, the inside of a fold) — and the maximum over the others
+// reported too, with where it is. (A ray, not a nearest point: beside an edge or a crease the
+// nearest point is on the neighbouring face, which is no thin feature.) Prints one JSON object.
 //   build/chopper-fidelity OUTDIR [--samples N] [--band MM]
 #include <algorithm>
 #include <cmath>
@@ -148,7 +147,7 @@ int main(int argc, char** argv) {
           parts, chopper::read_mesh((dir / p["assembled_file"].get<std::string>()).string()).mesh);
     struct Plane {
       Vec3 n;
-      double d;
+      double d, band;
     };
     struct Peg {
       Vec3 p, axis;
@@ -157,16 +156,25 @@ int main(int argc, char** argv) {
     std::vector<Plane> planes;
     std::vector<Peg> pegs;
     for (const auto& c : r["tree"]["cuts"]) {
-      planes.push_back({Vec3(c["normal"][0], c["normal"][1], c["normal"][2]), c["offset_mm"]});
+      // A tongue runs along the whole section: the slab it and its groove (0.2 mm deeper)
+      // stand in is left out, not a cylinder.
+      double slab = band;
       for (const auto& k : c["connectors"])
-        pegs.push_back({Vec3(k["position_mm"][0], k["position_mm"][1], k["position_mm"][2]),
-                        Vec3(k["axis"][0], k["axis"][1], k["axis"][2]),
-                        k["radius_mm"].get<double>() + k["clearance_mm"].get<double>() + voxel,
-                        k["depth_mm"].get<double>() + k["clearance_mm"].get<double>() + voxel});
+        if (k.contains("tongue"))
+          slab = std::max(
+              slab, k["depth_mm"].get<double>() + k["clearance_mm"].get<double>() + 0.2 + voxel);
+      planes.push_back(
+          {Vec3(c["normal"][0], c["normal"][1], c["normal"][2]), c["offset_mm"], slab});
+      for (const auto& k : c["connectors"])
+        if (!k.contains("tongue"))
+          pegs.push_back({Vec3(k["position_mm"][0], k["position_mm"][1], k["position_mm"][2]),
+                          Vec3(k["axis"][0], k["axis"][1], k["axis"][2]),
+                          k["radius_mm"].get<double>() + k["clearance_mm"].get<double>() + voxel,
+                          k["depth_mm"].get<double>() + k["clearance_mm"].get<double>() + voxel});
     }
     auto excluded = [&](const Vec3& p) {
       for (const Plane& q : planes)
-        if (std::abs(vdbops::dot(q.n, p) - q.d) < band) return true;
+        if (std::abs(vdbops::dot(q.n, p) - q.d) < q.band) return true;
       for (const Peg& g : pegs) {
         const Vec3 v = p - g.p;
         const double along = vdbops::dot(v, g.axis);
