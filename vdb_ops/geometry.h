@@ -88,6 +88,11 @@ struct Box3 {
     lo = cwise_min(lo, b.lo);
     hi = cwise_max(hi, b.hi);
   }
+  bool contains(const Vec3& p) const {
+    return p.x >= lo.x && p.y >= lo.y && p.z >= lo.z && p.x <= hi.x && p.y <= hi.y && p.z <= hi.z;
+  }
+  /// Every side moved out by @p d.
+  Box3 grown(double d) const { return {lo - Vec3(d, d, d), hi + Vec3(d, d, d)}; }
   Vec3 size() const { return empty() ? Vec3{} : hi - lo; }
   Vec3 center() const { return (lo + hi) * 0.5; }
   double diagonal() const { return norm(size()); }

@@ -92,9 +92,7 @@ std::unique_ptr<PartLevelSets> PartLevelSets::create(const TriangleMesh& input, 
 }
 
 Box3 PartLevelSets::cell_box(const std::vector<HalfSpace>& keep, double grow) const {
-  Box3 box = impl_->box;
-  box.lo -= Vec3(grow, grow, grow);
-  box.hi += Vec3(grow, grow, grow);
+  const Box3 box = impl_->box.grown(grow);
   std::vector<Bound> bounds;
   for (const HalfSpace& hs : keep)
     bounds.push_back({hs.plane.normal * double(hs.side), hs.plane.offset * hs.side});
@@ -139,9 +137,7 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h,
   // of such a voxel in the cell lies within `reach`, so its closest triangle is among those kept.
   const Box3 cell = cell_box(keep, margin);
   if (cell.empty()) return {};
-  Box3 reach = cell;
-  reach.lo -= Vec3(margin, margin, margin);
-  reach.hi += Vec3(margin, margin, margin);
+  const Box3 reach = cell.grown(margin);
 
   // The triangles that can be within the band of the cell's box.
   std::vector<uint32_t> tris;

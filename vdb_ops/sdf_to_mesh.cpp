@@ -70,8 +70,8 @@ TriangleMesh sdf_to_mesh(const SdfGrid& sdf, const SdfToMeshParams& params, doub
   // The multiplier of far_adaptivity: 1, and adaptivity / far_adaptivity over the fine boxes.
   openvdb::FloatGrid::Ptr scale = openvdb::FloatGrid::create(1.0f);
   scale->setTransform(grid.transform().copy());
+  const openvdb::math::Transform& x = grid.transform();
   for (const Box3& b : fine) {
-    const openvdb::math::Transform& x = grid.transform();
     const openvdb::Vec3d lo = x.worldToIndex(openvdb::Vec3d(b.lo.x, b.lo.y, b.lo.z));
     const openvdb::Vec3d hi = x.worldToIndex(openvdb::Vec3d(b.hi.x, b.hi.y, b.hi.z));
     scale->fill(openvdb::CoordBBox(openvdb::Coord::floor(lo), openvdb::Coord::ceil(hi)),

@@ -259,12 +259,9 @@ class Snapper {
   /// face, not frozen).
   void snap_corners(const std::vector<Vec3>& normal, const std::vector<bool>& outer,
                     SnapStats& stats) {
-    Box3 box = bounds(m_);
-    const Vec3 r(p_.reach, p_.reach, p_.reach);
+    const Box3 box = bounds(m_).grown(p_.reach);
     for (const Vec3& c : *p_.corners) {
-      if (c.x < box.lo.x - r.x || c.y < box.lo.y - r.y || c.z < box.lo.z - r.z ||
-          c.x > box.hi.x + r.x || c.y > box.hi.y + r.y || c.z > box.hi.z + r.z || !in_cell(c))
-        continue;
+      if (!box.contains(c) || !in_cell(c)) continue;
       size_t best = SIZE_MAX;
       double best_d = 2 * p_.reach;  // the vertex may have moved off toward a face already
       for (size_t v = 0; v < m_.vertices.size(); ++v) {
@@ -282,16 +279,10 @@ class Snapper {
   /// its creases, inside the part's box, a voxel inside every cut plane and off the frozen
   /// geometry.
   void gather_coverage() {
-    Box3 box = bounds(m_);
     const double h = p_.reach;
-    box.lo -= Vec3(h, h, h);
-    box.hi += Vec3(h, h, h);
-    const auto in_box = [&](const Vec3& q) {
-      return q.x >= box.lo.x && q.y >= box.lo.y && q.z >= box.lo.z && q.x <= box.hi.x &&
-             q.y <= box.hi.y && q.z <= box.hi.z;
-    };
+    const Box3 box = bounds(m_).grown(h);
     const auto take = [&](const Vec3& q) {
-      if (in_box(q) &&
+      if (box.contains(q) &&
           std::all_of(cell_.begin(), cell_.end(),
                       [&](const HalfSpace& hs) { return hs.distance(q) <= -h; }) &&
           !(p_.frozen && p_.frozen(q)))
@@ -300,7 +291,7 @@ class Snapper {
     for (const Vec3& v : input_.mesh().vertices) take(v);
     if (!p_.creases) return;
     for (const auto& [a, b] : *p_.creases) {
-      if (!in_box(a) && !in_box(b) && !in_box((a + b) * 0.5)) continue;
+      if (!box.contains(a) && !box.contains(b) && !box.contains((a + b) * 0.5)) continue;
       const int n = int(std::ceil(norm(b - a) / (0.5 * h)));
       for (int i = 1; i < n; ++i) take(a + (b - a) * (double(i) / n));
     }

@@ -226,9 +226,7 @@ Vec3 tongue_axis(const TongueSite& site, const vdbops::TriangleMesh& mesh, const
   vdbops::Box3 window;
   for (const auto& [i, j] : site.pixels)
     window.add(site.origin + site.u * (i * site.pixel) + site.v * (j * site.pixel));
-  const double grow = 2 * site.pixel;
-  window.lo -= Vec3(grow, grow, grow);
-  window.hi += Vec3(grow, grow, grow);
+  window = window.grown(2 * site.pixel);
   // The tongue must run along every wall the section crosses: perpendicular to their normals.
   // Σ ℓ m mᵀ over the crossing faces (ℓ the length of their trace on the plane): its smallest
   // eigenvector is the direction nearest perpendicular to them all (a plate: along the plate
@@ -238,9 +236,7 @@ Vec3 tongue_axis(const TongueSite& site, const vdbops::TriangleMesh& mesh, const
     Vec3 ends[2];
     if (!vdbops::plane_crossing(mesh, tri, site.plane, ends)) continue;
     const Vec3 mid = (ends[0] + ends[1]) * 0.5;
-    if (mid.x < window.lo.x || mid.x > window.hi.x || mid.y < window.lo.y || mid.y > window.hi.y ||
-        mid.z < window.lo.z || mid.z > window.hi.z)
-      continue;
+    if (!window.contains(mid)) continue;
     const Vec3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
     const Vec3 m = vdbops::normalized(vdbops::cross(b - a, c - a));
     const double length = vdbops::norm(ends[1] - ends[0]);

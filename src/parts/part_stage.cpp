@@ -59,10 +59,7 @@ bool sound(const vdbops::MeshTopology& topo) {
 /// Is @p v on the geometry an edit made (a peg, a pocket, a label's letters)?
 bool on_edit(const std::vector<vdbops::ShapeEdit>& edits, const vdbops::Vec3& v, double h) {
   for (const vdbops::ShapeEdit& e : edits) {
-    const vdbops::Box3& b = e.box;
-    if (v.x < b.lo.x - 2 * h || v.y < b.lo.y - 2 * h || v.z < b.lo.z - 2 * h ||
-        v.x > b.hi.x + 2 * h || v.y > b.hi.y + 2 * h || v.z > b.hi.z + 2 * h)
-      continue;
+    if (!e.box.grown(2 * h).contains(v)) continue;
     if (std::abs(e.sdf(v)) < 1.5 * h) return true;
   }
   return false;
@@ -146,9 +143,7 @@ RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops:
   mp.adaptivity = adaptivity;
   std::vector<vdbops::Box3> fine;
   const double grow = 4 * model.voxel_size();
-  for (const vdbops::ShapeEdit& e : connectors)
-    fine.push_back(
-        {e.box.lo - vdbops::Vec3(grow, grow, grow), e.box.hi + vdbops::Vec3(grow, grow, grow)});
+  for (const vdbops::ShapeEdit& e : connectors) fine.push_back(e.box.grown(grow));
   RemeshedPart out{
       vdbops::sdf_to_mesh(part, mp, far_adaptivity, fine), {}, {}, hollowed, false, {}};
   if (out.mesh.triangles.empty()) return out;  // a sliver below the output resolution

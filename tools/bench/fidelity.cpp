@@ -18,7 +18,7 @@
 #include <fstream>
 #include <random>
 #include <string>
-#include <unordered_map>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -190,6 +190,13 @@ int main(int argc, char** argv) {
     const bool classify = input_topo.closed_manifold_oriented();
     const vdbops::TriangleIndex input_index(input);
     const vdbops::TriangleIndex parts_index(parts);
+    // Where the rays along the outward normal @p out of input point @p p meet the input again
+    // within two voxels: 1 inward (a thin wall), 2 outward only (a narrow gap), else 0.
+    auto thin_by_ray = [&](const Vec3& p, const Vec3& out) {
+      if (ray_reach(input_index, p, out * -1.0, 2 * voxel, outward, out) < 2 * voxel) return 1;
+      if (ray_reach(input_index, p, out, 2 * voxel, outward, out) < 2 * voxel) return 2;
+      return 0;
+    };
     auto measure = [&](const vdbops::TriangleMesh& from, const vdbops::TriangleIndex& dist,
                        uint64_t seed, bool thin_test) {
       Stats s;
@@ -207,14 +214,10 @@ int main(int argc, char** argv) {
         if (d.back() >= s.max) s.max = d.back(), s.worst = p;
         if (!thin_test) continue;
         const Vec3 out = sample.normal * outward;
-        if (ray_reach(input_index, p, out * -1.0, 2 * voxel, outward, out) < 2 * voxel) {
-          ++s.thin;
-        } else if (ray_reach(input_index, p, out, 2 * voxel, outward, out) < 2 * voxel) {
-          ++s.thin;
-          ++s.gaps;
-        } else {
-          others.emplace_back(p, out, d.back());
-        }
+        const int thin = thin_by_ray(p, out);
+        s.thin += thin != 0;
+        s.gaps += thin == 2;
+        if (thin == 0) others.emplace_back(p, out, d.back());
       }
       // Rims: a sample the maximum could come from (farther than kRimFrom) whose neighbours on
       // the input within a voxel include a thin one (16 points around it in its tangent plane,
@@ -227,9 +230,7 @@ int main(int argc, char** argv) {
           for (int k = 0; k < 8; ++k) {
             const double a = k * M_PI / 4;
             const auto hit = input_index.closest(p + (u * std::cos(a) + w * std::sin(a)) * r);
-            const Vec3 o = input_index.face_normal(hit.triangle) * outward;
-            if (ray_reach(input_index, hit.point, o * -1.0, 2 * voxel, outward, o) < 2 * voxel ||
-                ray_reach(input_index, hit.point, o, 2 * voxel, outward, o) < 2 * voxel)
+            if (thin_by_ray(hit.point, input_index.face_normal(hit.triangle) * outward))
               return true;
           }
         return false;
