@@ -205,7 +205,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
 
   const KitMeshes kit = stage("parts", report, progress, [&] {
     SurfaceRefinement surface =
-        surface_refinement(model.mesh, model.topology, opt.surface_tolerance);
+        surface_refinement(model.mesh, model.topology, level_set.sdf, opt.surface_tolerance);
     record_surface(report, surface);
     // Tongues need their parts rebuilt finer than the model grid: from the input's triangles.
     std::unique_ptr<vdbops::PartLevelSets> joint_grids;

@@ -72,10 +72,21 @@ void record_settings(RunReport& report, const RunOptions& opt, const RunSettings
 
 void record_surface(RunReport& report, const SurfaceRefinement& surface) {
   report.surface_tolerance = surface.tolerance;
-  report.surface_source = surface.input
-                              ? "the input's triangles (snapped; cut faces, connectors and labels "
-                                "from the level set)"
-                              : "the level set (" + surface.why_not_snapped + ")";
+  if (!surface.input) {
+    report.surface_source = "the level set (" + surface.why_not_snapped + ")";
+  } else if (!surface.trust) {
+    report.surface_source =
+        "the input's triangles (snapped; cut faces, connectors and labels from the level set)";
+  } else {
+    char share[64];
+    std::snprintf(share, sizeof share, "%.1f %%",
+                  100.0 * double(surface.trust->trusted) / double(surface.trust->side.size()));
+    report.surface_source = "the input's triangles where the level set runs along them (" +
+                            std::string(share) +
+                            " of them; snapped), the level set elsewhere (the input is open or "
+                            "broken: holes, inner sheets; cut faces, connectors and labels from "
+                            "the level set)";
+  }
 }
 
 void record_grids(RunReport& report, const GridPlan& plan, const ModelLevelSet& level_set) {

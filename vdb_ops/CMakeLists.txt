@@ -15,6 +15,7 @@ add_library(chopper_vdb_ops STATIC
   plane_section.cpp
   closest_point.cpp
   snap_to_surface.cpp
+  surface_sides.cpp
 )
 add_library(chopper::vdb_ops ALIAS chopper_vdb_ops)
 target_include_directories(chopper_vdb_ops PUBLIC ${PROJECT_SOURCE_DIR})

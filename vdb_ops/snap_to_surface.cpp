@@ -99,12 +99,20 @@ class Snapper {
                        [&](const HalfSpace& h) { return h.distance(p) <= p_.plane_tolerance; });
   }
 
+  double side(uint32_t t) const { return p_.trust ? p_.trust->side[t] : p_.input_orientation; }
+  /// May the closest point @p h be snapped to by a vertex facing @p normal: its triangle
+  /// trusted and facing that way (not the far side of a thin wall), the point not beyond a rim?
+  bool agrees(const TriangleIndex::Hit& h, const Vec3& normal) const {
+    if (p_.trust && !p_.trust->on_sheet(h.triangle, h.feature)) return false;
+    return dot(input_.face_normal(h.triangle), normal) * side(h.triangle) > 0;
+  }
+
   /// The input's closest point to @p p whose face agrees with @p normal (not the far side of a
   /// thin wall), in the cell; false when none is within reach.
   bool on_surface(const Vec3& p, const Vec3& normal, Vec3& out) const {
     const TriangleIndex::Hit h = input_.closest(p, p_.reach);
     if (!std::isfinite(h.distance)) return false;
-    if (dot(input_.face_normal(h.triangle), normal) * p_.input_orientation <= 0) return false;
+    if (!agrees(h, normal)) return false;
     if (!in_cell(h.point)) return false;
     out = h.point;
     return true;
@@ -117,7 +125,7 @@ class Snapper {
     for (int it = 0; it < 8; ++it) {
       const TriangleIndex::Hit h = input_.closest(q, p_.reach);
       if (!std::isfinite(h.distance)) return false;
-      if (dot(input_.face_normal(h.triangle), normal) * p_.input_orientation <= 0) return false;
+      if (!agrees(h, normal)) return false;
       const Vec3 next = h.point - plane.normal * plane.signed_distance(h.point);
       const bool still = norm(next - q) < 1e-3 * p_.tolerance;
       q = next;
@@ -139,6 +147,9 @@ class Snapper {
     const TriangleIndex::Hit ha = input_.closest(pa + (pb - pa) * 0.05, p_.reach);
     const TriangleIndex::Hit hb = input_.closest(pb + (pa - pb) * 0.05, p_.reach);
     if (!std::isfinite(ha.distance) || !std::isfinite(hb.distance)) return false;
+    if (p_.trust && !(side(ha.triangle) != 0 && p_.trust->on_sheet(ha.triangle, ha.feature) &&
+                      side(hb.triangle) != 0 && p_.trust->on_sheet(hb.triangle, hb.feature)))
+      return false;
     const Vec3 &na = input_.face_normal(ha.triangle), &nb = input_.face_normal(hb.triangle);
     const Vec3 dir = cross(na, nb);
     const double s2 = dot(dir, dir);
@@ -319,8 +330,7 @@ class Snapper {
       if (face_mask[t] != 0 || frozen_[tri[0]] || frozen_[tri[1]] || frozen_[tri[2]]) continue;
       // Not the far side of a thin wall: the input faces the way the surface does.
       const TriangleIndex::Hit on = input_.closest(cover_[i], p_.reach);
-      if (dot(input_.face_normal(on.triangle), face_cross(m_, tri)) * p_.input_orientation <= 0)
-        continue;
+      if (!agrees(on, face_cross(m_, tri))) continue;
       const auto& eid = e.of_face[t];
       if (h.feature >= 4) {
         const uint32_t k = eid[size_t(h.feature - 4)];

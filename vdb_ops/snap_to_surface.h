@@ -15,6 +15,7 @@
 
 #include "closest_point.h"
 #include "geometry.h"
+#include "surface_sides.h"
 #include "triangle_mesh.h"
 
 namespace vdbops {
@@ -26,9 +27,13 @@ struct SnapParams {
   /// edge onto it (0: no coverage step)
   double cover_tolerance = 0;
   int refine_rounds = 4;
-  /// −1 when the input's triangles wind inward (its normals are flipped for the tests).
   double plane_tolerance = 1e-5;  ///< mm: a vertex this close to a cell's plane is on it
+  /// −1 when the input's triangles wind inward (its normals are flipped for the tests).
   double input_orientation = 1;
+  /// Where an open input may be snapped to (surface_sides): a closest point on an untrusted
+  /// triangle or beyond a rim leaves the vertex where it is. Null: everywhere, every triangle
+  /// facing input_orientation.
+  const SurfaceTrust* trust = nullptr;
   /// Vertices this returns true for are never moved, nor their edges split.
   std::function<bool(const Vec3&)> frozen;
   /// The input's sharp corners (sharp_corners): the nearest outer vertex of each goes there.

@@ -16,6 +16,7 @@
 #include "vdb_ops/hollow.h"
 #include "vdb_ops/sdf_to_mesh.h"
 #include "vdb_ops/snap_to_surface.h"
+#include "vdb_ops/surface_sides.h"
 
 namespace chopper {
 namespace {
@@ -92,9 +93,10 @@ void refine_surface(RemeshedPart& out, const std::vector<vdbops::HalfSpace>& bou
   vdbops::SnapParams sp;
   sp.reach = h;
   sp.tolerance = std::max(refine.tolerance, kSplitSag);
-  sp.cover_tolerance = kCoverMiss;
+  sp.cover_tolerance = refine.trust ? 0 : kCoverMiss;
   sp.plane_tolerance = plane_tol;
   sp.input_orientation = refine.input_orientation;
+  sp.trust = refine.trust.get();
   sp.frozen = frozen;
   sp.corners = &refine.input_corners;
   sp.creases = &refine.input_creases;
@@ -195,14 +197,22 @@ vdbops::HollowSpec hollow_spec(double wall, double label_depth, const Part& leaf
 }  // namespace
 
 SurfaceRefinement surface_refinement(const vdbops::TriangleMesh& input,
-                                     const vdbops::MeshTopology& topology, double tolerance) {
+                                     const vdbops::MeshTopology& topology,
+                                     const vdbops::SdfGrid& level_set, double tolerance) {
   SurfaceRefinement r;
   r.tolerance = tolerance;
   if (tolerance <= 0) {
     r.why_not_snapped = "--surface-tolerance 0";
   } else if (!vdbops::PartLevelSets::signable(topology)) {
-    // Holes, inner faces and flipped shells: no surface to trust more than the level set's.
-    r.why_not_snapped = "the input is not closed, manifold and consistently oriented";
+    // Holes, inner faces and flipped shells: trusted only where the level set runs along them.
+    r.input = std::make_shared<const vdbops::TriangleIndex>(input);
+    r.trust =
+        std::make_shared<const vdbops::SurfaceTrust>(vdbops::surface_sides(*r.input, level_set));
+    if (r.trust->trusted == 0) {
+      r.input = nullptr;
+      r.trust = nullptr;
+      r.why_not_snapped = "no sheet of the input has the level set along it alone";
+    }
   } else {
     r.input = std::make_shared<const vdbops::TriangleIndex>(input);
     r.input_corners = vdbops::sharp_corners(input);

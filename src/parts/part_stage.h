@@ -19,6 +19,7 @@
 #include "vdb_ops/mesh_topology.h"
 #include "vdb_ops/part_level_set.h"
 #include "vdb_ops/sdf_grid.h"
+#include "vdb_ops/surface_sides.h"
 
 namespace chopper {
 
@@ -35,9 +36,13 @@ struct PartSources {
 
 /// How the remeshed surface is refined (none of it when both are off).
 struct SurfaceRefinement {
-  /// The input's triangles, where they can be trusted (closed, oriented): the outer surface
-  /// is put onto them. Null: the level set's surface stays.
+  /// The input's triangles: the outer surface is put onto them where they can be trusted.
+  /// Null: the level set's surface stays.
   std::shared_ptr<const vdbops::TriangleIndex> input;
+  /// Null for a closed, oriented input (all of it trusted, input_orientation). Else where the
+  /// open input is trusted (vdbops::surface_sides): only there is it snapped to, and no
+  /// corners, creases or coverage (a scan's noise would be all corners).
+  std::shared_ptr<const vdbops::SurfaceTrust> trust;
   std::vector<vdbops::Vec3> input_corners;                 ///< vdbops::sharp_corners of the input
   std::vector<std::array<vdbops::Vec3, 2>> input_creases;  ///< vdbops::sharp_creases of the input
   double input_orientation = 1;                            ///< −1: the input winds inward
@@ -45,9 +50,11 @@ struct SurfaceRefinement {
   std::string why_not_snapped;  ///< when input is null
 };
 
-/// The refinement for an input mesh of this topology (mm) at @p tolerance (0: none).
+/// The refinement for an input mesh of this topology (mm) at @p tolerance (0: none);
+/// @p level_set, the input's, tells where an open or broken input can be trusted.
 SurfaceRefinement surface_refinement(const vdbops::TriangleMesh& input,
-                                     const vdbops::MeshTopology& topology, double tolerance);
+                                     const vdbops::MeshTopology& topology,
+                                     const vdbops::SdfGrid& level_set, double tolerance);
 
 /// What refinement did to one part.
 struct SurfaceSteps {

@@ -622,6 +622,78 @@ TEST_CASE("kit: a sharp-edged bar comes out with its edges and corners, in small
   for (const auto& p : snapped["parts"]) CHECK(p["surface"]["on_input"].get<bool>());
 }
 
+TEST_CASE(
+    "kit: an open scan is snapped where its sheet is trusted, its hole capped by the level "
+    "set, closed parts",
+    "[e2e]") {
+  test::TempDir dir;
+  // A faceted sphere (edges ~8 mm, 14° between faces) with a hole of radius 25 mm, on a 1.5 mm
+  // voxel: the level set rounds every crease between facets.
+  const vdbops::Vec3 hole(0, 0, 55);
+  const vdbops::TriangleMesh scan = test::punch_hole(test::icosphere(55, 3), hole, 25);
+  chopper::write_stl(dir / "scan.stl", scan);
+  auto run = [&](const std::string& out, const std::string& extra) {
+    const auto r =
+        test::run_chopper((dir / "scan.stl") + " --printer 100x100x100 --voxel-size 1.5" +
+                          " -q -o " + (dir / out) + extra);
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    std::ifstream in(dir / (out + "/report.json"));
+    return nlohmann::json::parse(in);
+  };
+  // Points of the input away from the hole's rim and from the cuts: its vertices (corners of
+  // five or six facets) and its facets' centres.
+  std::vector<vdbops::Vec3> corners = scan.vertices, centres;
+  for (const auto& t : scan.triangles)
+    centres.push_back((scan.vertices[t[0]] + scan.vertices[t[1]] + scan.vertices[t[2]]) / 3.0);
+  auto worst = [&](const nlohmann::json& report, const std::string& out,
+                   const std::vector<vdbops::Vec3>& points) {
+    vdbops::TriangleMesh parts;
+    for (const auto& p : report["parts"]) {
+      const auto mesh =
+          chopper::read_mesh(dir / (out + "/" + p["assembled_file"].get<std::string>())).mesh;
+      CHECK(vdbops::analyze_topology(mesh).closed_manifold_oriented());
+      vdbops::append(parts, mesh);
+    }
+    REQUIRE(report["parts"].size() > 1);
+    const vdbops::TriangleIndex index(parts);
+    double w = 0;
+    size_t used = 0;
+    for (const vdbops::Vec3& v : points) {
+      bool near_cut = vdbops::norm(v - hole) < 40;
+      for (const auto& c : report["tree"]["cuts"]) {
+        const vdbops::Vec3 n(c["normal"][0], c["normal"][1], c["normal"][2]);
+        near_cut |= std::abs(vdbops::dot(n, v) - c["offset_mm"].get<double>()) < 4;
+      }
+      if (near_cut) continue;
+      ++used;
+      w = std::max(w, index.closest(v).distance);
+    }
+    CHECK(used > 100);
+    return w;
+  };
+  const nlohmann::json snapped = run("snap", ""), meshed = run("meshed", " --surface-tolerance 0");
+  const double c_snapped = worst(snapped, "snap", corners),
+               c_meshed = worst(meshed, "meshed", corners);
+  const double f_snapped = worst(snapped, "snap", centres),
+               f_meshed = worst(meshed, "meshed", centres);
+  INFO("corners: level set " << c_meshed << " mm, snapped " << c_snapped << " mm; facets "
+                             << f_meshed << " -> " << f_snapped << " mm");
+  // (No corner snapping for open inputs: a scan's noise would be all corners.)
+  CHECK(c_meshed > 0.1);
+  CHECK(c_snapped < 0.5 * c_meshed);
+  CHECK(f_snapped < 0.015);  // the decimation's 0.01 mm and a little
+  CHECK(f_snapped < f_meshed);
+  CHECK(snapped["surface"]["outer_surface"].get<std::string>().rfind(
+            "the input's triangles where the level set runs along them", 0) == 0);
+  CHECK(meshed["surface"]["outer_surface"].get<std::string>().rfind("the level set", 0) == 0);
+  // The cap over the hole is the level set's: its parts' volume matches the level set's run.
+  double v_snapped = 0, v_meshed = 0;
+  for (const auto& p : snapped["parts"]) v_snapped += p["volume_mm3"].get<double>();
+  for (const auto& p : meshed["parts"]) v_meshed += p["volume_mm3"].get<double>();
+  CHECK(v_snapped == Approx(v_meshed).epsilon(0.01));
+}
+
 TEST_CASE("kit: a thin-walled tube is joined by a tongue and groove, closed parts that fit",
           "[e2e]") {
   test::TempDir dir;

@@ -7,7 +7,7 @@ files, the parts stage and total seconds, peak memory, and where the outer surfa
 
     python3 tools/bench/surface.py --baseline OLD/chopper-vdb [--baseline OLDER/chopper-vdb]
                                    [--exe build/chopper-vdb]
-                                   [--quick] [--only NAME_SUBSTRING]
+                                   [--quick | --scans] [--only NAME_SUBSTRING]
 
 Scans and soups read high by construction: the input itself has holes and inner faces.
 """
@@ -15,9 +15,19 @@ import argparse, json, os, subprocess, sys, tempfile, time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from search import benchmark_jobs, fidelity, longest_side  # noqa: E402
+from search import MODELS, benchmark_jobs, fidelity, longest_side  # noqa: E402
 
 QUICK = ("sculpture", "bunny", "rocker", "max-planck", "scan_holes")
+# --scans: real open scans (holes, inner sheets, overlapping shells) under ../shared/models.
+SCANS = (("scan/bunny_zipper_holes.ply @375mm", "scan/bunny_zipper_holes.ply", "150x150x150", 375),
+         ("scan/lionstatue_open.obj @375mm", "scan/lionstatue_open.obj", "150x150x150", 375),
+         ("scan/demosthenes_photoscan.obj @375mm", "scan/demosthenes_photoscan.obj",
+          "150x150x150", 375),
+         ("scan/kitten_holes.off @375mm", "scan/kitten_holes.off", "150x150x150", 375),
+         ("scan/bunny_rangescan_top2.ply @300mm", "scan/bunny_rangescan_top2.ply", "150x150x150",
+          300),
+         ("scan/bunny_rangescans_merged.ply @600mm, 250 x 210 x 210 printer",
+          "scan/bunny_rangescans_merged.ply", "250x210x210", 600))
 
 
 def measure(exe, path, printer, scale, fid):
@@ -66,8 +76,13 @@ def main():
                     "by its folder's name)")
     ap.add_argument("--quick", action="store_true", help=f"only {', '.join(QUICK)}")
     ap.add_argument("--only", default=None)
+    ap.add_argument("--scans", action="store_true", help="the real scans instead (open inputs)")
     a = ap.parse_args()
-    jobs = [j for j in benchmark_jobs() if os.path.exists(j[1])]
+    jobs = benchmark_jobs()
+    if a.scans:
+        jobs = [(name, os.path.join(MODELS, file), printer, size)
+                for name, file, printer, size in SCANS]
+    jobs = [j for j in jobs if os.path.exists(j[1])]
     if a.quick:
         jobs = [j for j in jobs if any(q in j[0] for q in QUICK)]
     if a.only:
