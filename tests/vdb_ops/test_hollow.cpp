@@ -52,7 +52,7 @@ TEST_CASE("hollow: a shell under the surface, a cap under the cut, solid around 
   CHECK(t.signed_volume == Approx(20.0 * 40 * 40 - cavity).epsilon(0.02));
 }
 
-TEST_CASE("hollow: a part thinner than two walls stays solid; too thin a band is refused",
+TEST_CASE("hollow: a part thinner than two walls stays solid, too thin a band is refused",
           "[vdb_ops][hollow]") {
   MeshToSdfParams p;
   p.voxel_size = 0.5;

@@ -62,7 +62,7 @@ TEST_CASE("part level sets: a torus rebuilt at a quarter of the model voxel matc
   CHECK(parts->around({HalfSpace{Plane{{1, 0, 0}, 50}, -1}}, 0.5, 0).empty());
 }
 
-TEST_CASE("part level sets: an interior band for hollowing; open meshes are refused",
+TEST_CASE("part level sets: an interior band for hollowing, open meshes are refused",
           "[vdb_ops][part_level_set]") {
   const TriangleMesh cube = test::box_mesh({0, 0, 0}, {40, 40, 40});
   const auto parts = PartLevelSets::create(cube, level_set(cube, 2.0));

@@ -54,7 +54,7 @@ Vec3 centroid(const TriangleMesh& m, size_t t) {
 }  // namespace
 
 TEST_CASE(
-    "surface sides: the outer sheet is trusted with its own orientation; the hole's rim "
+    "surface sides: the outer sheet is trusted with its own orientation, the hole's rim "
     "and an inner sheet are not",
     "[vdb_ops][surface_sides]") {
   const OpenScan s = open_scan();
@@ -131,7 +131,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "surface sides: an open box's big faces are trusted to their rim; its bottom edges "
+    "surface sides: an open box's big faces are trusted to their rim, its bottom edges "
     "come back sharp and the cap over its open top stays",
     "[vdb_ops][surface_sides][snap_to_surface]") {
   const Vec3 lo(-20.3, -15.7, -10.2), hi(19.6, 14.9, 12.45);  // off the lattice
