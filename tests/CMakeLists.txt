@@ -41,10 +41,12 @@ set(CHOPPER_TEST_ENV "")
 if(CHOPPER_SANITIZE)
   set(CHOPPER_TEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_suppressions.txt")
 endif()
-catch_discover_tests(chopper_tests TEST_SPEC "~[slow]" PROPERTIES LABELS "unit"
-                     ENVIRONMENT "${CHOPPER_TEST_ENV}")
-catch_discover_tests(chopper_tests TEST_SPEC "[slow]" TEST_PREFIX "slow:" PROPERTIES LABELS "slow"
-                     ENVIRONMENT "${CHOPPER_TEST_ENV}")
+# --warn NoTests: a CTest test whose name matches no Catch test fails instead of passing with
+# nothing run (a ';' in a test's name splits it in two for CTest).
+catch_discover_tests(chopper_tests TEST_SPEC "~[slow]" EXTRA_ARGS --warn NoTests
+                     PROPERTIES LABELS "unit" ENVIRONMENT "${CHOPPER_TEST_ENV}")
+catch_discover_tests(chopper_tests TEST_SPEC "[slow]" TEST_PREFIX "slow:" EXTRA_ARGS --warn NoTests
+                     PROPERTIES LABELS "slow" ENVIRONMENT "${CHOPPER_TEST_ENV}")
 
 # Every model of ../shared/models through the real executable (label "models"; CI runs it).
 add_executable(chopper_model_tests test_main.cpp models/test_shared_models.cpp)
