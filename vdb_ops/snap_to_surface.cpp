@@ -100,11 +100,15 @@ class Snapper {
   }
 
   double side(uint32_t t) const { return p_.trust ? p_.trust->side[t] : p_.input_orientation; }
-  /// May the closest point @p h be snapped to by a vertex facing @p normal: its triangle
-  /// trusted and facing that way (not the far side of a thin wall), the point not beyond a rim?
+  /// May the snap use the closest point @p h: always on a closed input; on an open one when
+  /// its triangle is trusted and the point is not beyond a rim?
+  bool usable(const TriangleIndex::Hit& h) const {
+    return !p_.trust || (side(h.triangle) != 0 && p_.trust->on_sheet(h.triangle, h.feature));
+  }
+  /// ... by a vertex facing @p normal: usable, and the input faces that way too (not the far
+  /// side of a thin wall)?
   bool agrees(const TriangleIndex::Hit& h, const Vec3& normal) const {
-    if (p_.trust && !p_.trust->on_sheet(h.triangle, h.feature)) return false;
-    return dot(input_.face_normal(h.triangle), normal) * side(h.triangle) > 0;
+    return usable(h) && dot(input_.face_normal(h.triangle), normal) * side(h.triangle) > 0;
   }
 
   /// The input's closest point to @p p whose face agrees with @p normal (not the far side of a
@@ -147,9 +151,7 @@ class Snapper {
     const TriangleIndex::Hit ha = input_.closest(pa + (pb - pa) * 0.05, p_.reach);
     const TriangleIndex::Hit hb = input_.closest(pb + (pa - pb) * 0.05, p_.reach);
     if (!std::isfinite(ha.distance) || !std::isfinite(hb.distance)) return false;
-    if (p_.trust && !(side(ha.triangle) != 0 && p_.trust->on_sheet(ha.triangle, ha.feature) &&
-                      side(hb.triangle) != 0 && p_.trust->on_sheet(hb.triangle, hb.feature)))
-      return false;
+    if (!usable(ha) || !usable(hb)) return false;
     const Vec3 &na = input_.face_normal(ha.triangle), &nb = input_.face_normal(hb.triangle);
     const Vec3 dir = cross(na, nb);
     const double s2 = dot(dir, dir);

@@ -68,8 +68,10 @@ bool on_edit(const std::vector<vdbops::ShapeEdit>& edits, const vdbops::Vec3& v,
 
 /// mm: a chord of the snapped surface that misses the input by more is split. A smooth surface
 /// meshed at the output voxel sags less than this, an edge of the input more: the splits go
-/// where the input has edges and corners.
-constexpr double kSplitSag = 0.03;
+/// where the input has edges and corners. (0.03 left the falcon's input → parts p95 at 0.0202
+/// mm and the 1 m bust's at 0.0219; 0.025 brings them to 0.018 and 0.0195 for 1-6 % larger
+/// files and 0-8 % more time.)
+constexpr double kSplitSag = 0.025;
 
 /// A tongue's two parts are built at the joint's 0.4 mm voxel for its groove walls; away from
 /// the tongue and groove (four voxels beyond the edits' boxes) they are meshed at this
