@@ -9,9 +9,14 @@
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 
 #include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cmath>
 #include <queue>
+#include <unordered_map>
+#include <utility>
+
+#include <tbb/parallel_for.h>
 
 #include "vdb_ops/closest_point.h"
 
@@ -262,10 +267,13 @@ vdbops::TriangleMesh simplify_mesh(const vdbops::TriangleMesh& mesh, const Simpl
   return from_openmesh(m);
 }
 
-vdbops::TriangleMesh simplify_within(const vdbops::TriangleMesh& mesh,
-                                     const std::vector<vdbops::HalfSpace>& cell,
-                                     const BoundedSimplifyParams& params) {
-  if (cell.size() > 64 || mesh.triangles.empty()) return mesh;
+namespace {
+
+/// simplify_within on one slab: @p seam marks the vertices it shares with other slabs (kept).
+vdbops::TriangleMesh simplify_block(const vdbops::TriangleMesh& mesh,
+                                    const std::vector<vdbops::HalfSpace>& cell,
+                                    const BoundedSimplifyParams& params,
+                                    const std::vector<char>& seam) {
   OMesh m;
   if (!to_openmesh(mesh, m)) return mesh;
   // Which cut planes each vertex and face lies on (bit k: cell[k]).
@@ -290,7 +298,7 @@ vdbops::TriangleMesh simplify_within(const vdbops::TriangleMesh& mesh,
     }
     const size_t i = size_t(v.idx());
     const bool corner = (planes & (planes - 1)) != 0;
-    if (corner || (params.frozen && params.frozen(mesh.vertices[i])))
+    if (corner || (!seam.empty() && seam[i]) || (params.frozen && params.frozen(mesh.vertices[i])))
       m.status(v).set_locked(true);
     else if (planes != 0 && off_plane)
       m.status(v).set_feature(true);
@@ -298,6 +306,7 @@ vdbops::TriangleMesh simplify_within(const vdbops::TriangleMesh& mesh,
       m.status(v).set_locked(true);  // no collapse (or hardly any) takes it within the tolerance
   }
   for (const auto e : m.edges()) {
+    if (m.is_boundary(e)) continue;  // a slab's edge (its ends are on the seam: kept)
     const auto h = m.halfedge_handle(e, 0);
     const uint64_t a = fmask[size_t(m.face_handle(h).idx())];
     const uint64_t b = fmask[size_t(m.face_handle(m.opposite_halfedge_handle(h)).idx())];
@@ -312,6 +321,88 @@ vdbops::TriangleMesh simplify_within(const vdbops::TriangleMesh& mesh,
   decimater.module(drift).set_max_normal_change_deg(params.max_normal_change_deg);
   if (!decimater.initialize() || decimater.decimate() == 0) return mesh;
   return from_openmesh(m);
+}
+
+}  // namespace
+
+vdbops::TriangleMesh simplify_within(const vdbops::TriangleMesh& mesh,
+                                     const std::vector<vdbops::HalfSpace>& cell,
+                                     const BoundedSimplifyParams& params) {
+  if (cell.size() > 64 || mesh.triangles.empty()) return mesh;
+  const size_t nf = mesh.triangles.size();
+  const size_t blocks = (nf + params.block_faces - 1) / std::max<size_t>(params.block_faces, 1);
+  if (blocks <= 1) return simplify_block(mesh, cell, params, {});
+  // Slabs across the longest side, by face centre (ties by index: one order for any threads).
+  const vdbops::Box3 box = vdbops::bounds(mesh);
+  const vdbops::Vec3 size = box.hi - box.lo;
+  const int axis = size.x >= size.y && size.x >= size.z ? 0 : size.y >= size.z ? 1 : 2;
+  std::vector<std::pair<double, uint32_t>> order(nf);
+  for (size_t f = 0; f < nf; ++f) {
+    const auto& t = mesh.triangles[f];
+    order[f] = {mesh.vertices[t[0]][axis] + mesh.vertices[t[1]][axis] + mesh.vertices[t[2]][axis],
+                uint32_t(f)};
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<uint32_t> block_of(nf);
+  for (size_t i = 0; i < nf; ++i) block_of[order[i].second] = uint32_t(i * blocks / nf);
+  // A vertex is on the seam when faces of two slabs use it.
+  constexpr uint32_t kNone = UINT32_MAX, kSeam = UINT32_MAX - 1;
+  std::vector<uint32_t> owner(mesh.vertices.size(), kNone);
+  for (size_t f = 0; f < nf; ++f)
+    for (uint32_t v : mesh.triangles[f]) {
+      uint32_t& o = owner[v];
+      o = o == kNone || o == block_of[f] ? block_of[f] : kSeam;
+    }
+  std::vector<vdbops::TriangleMesh> slab(blocks), done(blocks);
+  std::vector<std::vector<char>> seam(blocks);
+  {
+    std::vector<std::vector<int32_t>> local(blocks);
+    for (auto& l : local) l.assign(mesh.vertices.size(), -1);
+    for (size_t f = 0; f < nf; ++f) {
+      const uint32_t b = block_of[f];
+      std::array<uint32_t, 3> tri{};
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t v = mesh.triangles[f][size_t(k)];
+        int32_t& l = local[b][v];
+        if (l < 0) {
+          l = int32_t(slab[b].vertices.size());
+          slab[b].vertices.push_back(mesh.vertices[v]);
+          seam[b].push_back(owner[v] == kSeam);
+        }
+        tri[size_t(k)] = uint32_t(l);
+      }
+      slab[b].triangles.push_back(tri);
+    }
+  }
+  tbb::parallel_for(size_t(0), blocks,
+                    [&](size_t b) { done[b] = simplify_block(slab[b], cell, params, seam[b]); });
+  // Seam vertices were kept where they were: joined again by position.
+  struct Key {
+    double x, y, z;
+    bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
+  };
+  struct KeyHash {
+    size_t operator()(const Key& k) const {
+      return std::hash<double>()(k.x) ^ std::hash<double>()(k.y) * 31 ^
+             std::hash<double>()(k.z) * 1031;
+    }
+  };
+  std::unordered_map<Key, uint32_t, KeyHash> seam_index;
+  vdbops::TriangleMesh out;
+  for (size_t b = 0; b < blocks; ++b) {
+    std::vector<uint32_t> index(done[b].vertices.size());
+    for (size_t v = 0; v < done[b].vertices.size(); ++v) {
+      const vdbops::Vec3& p = done[b].vertices[v];
+      const uint32_t fresh = uint32_t(out.vertices.size());
+      // (Only seam vertices recur across slabs; a slab's own are new.)
+      const auto [it, inserted] = seam_index.try_emplace(Key{p.x, p.y, p.z}, fresh);
+      index[v] = it->second;
+      if (inserted) out.vertices.push_back(p);
+    }
+    for (const auto& t : done[b].triangles)
+      out.triangles.push_back({index[t[0]], index[t[1]], index[t[2]]});
+  }
+  return out;
 }
 
 }  // namespace chopper

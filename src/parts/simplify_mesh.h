@@ -27,12 +27,16 @@ struct BoundedSimplifyParams {
   double plane_tolerance = 1e-5;      ///< mm: a vertex this close to a cut plane is on it
   double max_normal_change_deg = 60;  ///< a collapse may not turn any face further
   std::function<bool(const vdbops::Vec3&)> frozen;  ///< vertices never removed
+  /// A larger mesh is decimated in slabs of about this many faces, in parallel, the vertices
+  /// two slabs share kept (a part decimates serially: one large part would use one core).
+  size_t block_faces = 200000;
 };
 
 /// @p mesh (closed and manifold; a part of @p cell) with every collapse the bounds allow:
 /// vertices are removed, never moved, so those kept stay where they were; cut faces stay on
 /// their planes with their outlines; vertices on two planes and those @p frozen stay. The mesh
-/// itself when OpenMesh cannot take it or nothing collapses.
+/// itself (or, in slabs, that slab) when OpenMesh cannot take it or nothing collapses. The same
+/// result with any number of threads.
 vdbops::TriangleMesh simplify_within(const vdbops::TriangleMesh& mesh,
                                      const std::vector<vdbops::HalfSpace>& cell,
                                      const BoundedSimplifyParams& params);

@@ -70,6 +70,59 @@ TEST_CASE("bounded simplification: a finely tessellated cube keeps its 8 corners
   }
 }
 
+namespace {
+
+/// @p sphere remeshed at voxel @p h with everything above z = 0 pressed onto that plane: a
+/// marching-cubes part with a cut face.
+TriangleMesh remeshed_hemisphere(const TriangleMesh& sphere, double h) {
+  MeshToSdfParams mp;
+  mp.voxel_size = h;
+  TriangleMesh half = sdf_to_mesh(mesh_to_sdf(sphere, mp), {});
+  for (Vec3& v : half.vertices) v.z = std::min(v.z, 0.0);
+  return collapse_short_edges(half, 1e-6);
+}
+
+}  // namespace
+
+TEST_CASE(
+    "bounded simplification in slabs: closed, within the tolerance, nearly as light as "
+    "in one piece, the same with any slab order",
+    "[parts][simplify]") {
+  // A remeshed sphere (marching cubes: many collapses to make) with a cut face on z = 0.
+  const TriangleMesh half = remeshed_hemisphere(test::icosphere(25, 6), 0.5);
+  REQUIRE(analyze_topology(half).closed_manifold_oriented());
+  HalfSpace cut;
+  cut.plane = {Vec3(0, 0, 1), 0.0};
+  cut.side = 1;
+  BoundedSimplifyParams p;
+  p.tolerance = 0.01;
+  p.plane_tolerance = 1e-9;
+  const TriangleMesh whole = simplify_within(half, {cut}, p);
+  p.block_faces = half.triangles.size() / 2 + 1;  // two slabs
+  const TriangleMesh slabs = simplify_within(half, {cut}, p);
+  auto farthest = [&](const TriangleMesh& m) {
+    const TriangleIndex result(m);
+    double worst = 0;
+    for (const Vec3& v : half.vertices) worst = std::max(worst, result.closest(v).distance);
+    return worst;
+  };
+  const double worst_whole = farthest(whole), worst = farthest(slabs);
+  INFO(half.triangles.size() << " triangles -> " << whole.triangles.size() << " in one piece ("
+                             << worst_whole << " mm), " << slabs.triangles.size() << " in slabs ("
+                             << worst << " mm)");
+  CHECK(analyze_topology(slabs).closed_manifold_oriented());
+  CHECK(slabs.triangles.size() < half.triangles.size() * 3 / 4);
+  CHECK(double(slabs.triangles.size()) < 1.06 * double(whole.triangles.size()));
+  CHECK(signed_volume(slabs) == Approx(signed_volume(half)).epsilon(1e-3));
+  // (The drift bound is an estimate, not a guarantee: the seam may not make it worse.)
+  CHECK(worst <= std::max(worst_whole, 0.0101) + 1e-4);
+  for (const Vec3& v : slabs.vertices) CHECK(v.z <= 1e-9);
+  // The same again (the slabs run in parallel).
+  const TriangleMesh again = simplify_within(half, {cut}, p);
+  CHECK(again.vertices == slabs.vertices);
+  CHECK(again.triangles == slabs.triangles);
+}
+
 TEST_CASE("bounded simplification: a sphere stays within the tolerance, its cut face flat",
           "[parts][simplify]") {
   const TriangleMesh sphere = test::icosphere(25, 6);
@@ -89,11 +142,7 @@ TEST_CASE("bounded simplification: a sphere stays within the tolerance, its cut 
 
   // A hemisphere remeshed with its cut face on z = 0: the face's vertices stay on the plane,
   // frozen vertices stay.
-  MeshToSdfParams mp;
-  mp.voxel_size = 0.8;
-  TriangleMesh half = sdf_to_mesh(mesh_to_sdf(sphere, mp), {});
-  for (Vec3& v : half.vertices) v.z = std::min(v.z, 0.0);
-  half = collapse_short_edges(half, 1e-6);
+  const TriangleMesh half = remeshed_hemisphere(sphere, 0.8);
   REQUIRE(analyze_topology(half).closed_manifold_oriented());
   cut.plane = {Vec3(0, 0, 1), 0.0};
   cut.side = 1;
