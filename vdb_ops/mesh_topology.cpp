@@ -321,22 +321,43 @@ TriangleMesh orient_consistently(const TriangleMesh& welded) {
 
 namespace vdbops {
 
-std::vector<std::array<uint32_t, 2>> open_edges(const TriangleMesh& welded) {
+namespace {
+
+/// @p fn(a, b, faces) for every edge of @p mesh (its ends by index, a < b) with the number of
+/// its faces, in edge order; a face's edge between two equal indices is no edge.
+template <typename Fn>
+void for_each_edge(const TriangleMesh& mesh, Fn&& fn) {
   std::vector<uint64_t> keys;
-  keys.reserve(welded.triangles.size() * 3);
-  for (const auto& t : welded.triangles)
+  keys.reserve(mesh.triangles.size() * 3);
+  for (const auto& t : mesh.triangles)
     for (int i = 0; i < 3; ++i) {
       const uint32_t a = t[i], b = t[(i + 1) % 3];
-      keys.push_back((uint64_t(std::min(a, b)) << 32) | std::max(a, b));
+      if (a != b) keys.push_back((uint64_t(std::min(a, b)) << 32) | std::max(a, b));
     }
   std::sort(keys.begin(), keys.end());
-  std::vector<std::array<uint32_t, 2>> out;
   for (size_t i = 0; i < keys.size();) {
     size_t j = i;
     while (j < keys.size() && keys[j] == keys[i]) ++j;
-    if ((j - i) % 2 == 1) out.push_back({uint32_t(keys[i] >> 32), uint32_t(keys[i] & 0xffffffffu)});
+    fn(uint32_t(keys[i] >> 32), uint32_t(keys[i] & 0xffffffffu), j - i);
     i = j;
   }
+}
+
+}  // namespace
+
+std::vector<std::array<uint32_t, 2>> open_edges(const TriangleMesh& welded) {
+  std::vector<std::array<uint32_t, 2>> out;
+  for_each_edge(welded, [&](uint32_t a, uint32_t b, size_t faces) {
+    if (faces % 2 == 1) out.push_back({a, b});
+  });
+  return out;
+}
+
+std::vector<std::array<uint32_t, 2>> rough_edges(const TriangleMesh& mesh) {
+  std::vector<std::array<uint32_t, 2>> out;
+  for_each_edge(mesh, [&](uint32_t a, uint32_t b, size_t faces) {
+    if (faces != 2) out.push_back({a, b});
+  });
   return out;
 }
 

@@ -63,4 +63,8 @@ TriangleMesh orient_consistently(const TriangleMesh& welded);
 /// winding number can pass 0.5 away from the surface.
 std::vector<std::array<uint32_t, 2>> open_edges(const TriangleMesh& welded);
 
+/// Edges of @p mesh (by vertex index, as given: weld first for edges by position) that do not
+/// have exactly two faces: open and non-manifold ones.
+std::vector<std::array<uint32_t, 2>> rough_edges(const TriangleMesh& mesh);
+
 }  // namespace vdbops

@@ -10,30 +10,6 @@
 #include "mesh_topology.h"
 
 namespace vdbops {
-namespace {
-
-/// Vertices (by weld_map's representative) on an edge that does not have exactly two faces.
-std::vector<char> on_rough_edge(const TriangleMesh& mesh, const std::vector<uint32_t>& rep) {
-  std::vector<uint64_t> edges;
-  edges.reserve(3 * mesh.triangles.size());
-  for (const auto& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) {
-      const uint64_t a = rep[t[k]], b = rep[t[(k + 1) % 3]];
-      if (a != b) edges.push_back(std::min(a, b) << 32 | std::max(a, b));
-    }
-  std::sort(edges.begin(), edges.end());
-  std::vector<char> rough(mesh.vertices.size(), 0);
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    if (j - i != 2) rough[edges[i] >> 32] = rough[edges[i] & 0xffffffffu] = 1;
-    i = j;
-  }
-  return rough;
-}
-
-}  // namespace
-
 SurfaceTrust surface_sides(const TriangleIndex& input, const SdfGrid& sdf) {
   const TriangleMesh& mesh = input.mesh();
   const size_t nt = mesh.triangles.size();
@@ -41,8 +17,14 @@ SurfaceTrust surface_sides(const TriangleIndex& input, const SdfGrid& sdf) {
   trust.side.assign(nt, 0);
   trust.rim_corners.assign(nt, 0);
   if (sdf.empty()) return trust;
+  // Rim corners: ends of edges without exactly two faces, the vertices welded by position.
   const std::vector<uint32_t> rep = weld_map(mesh);
-  const std::vector<char> rough = on_rough_edge(mesh, rep);
+  TriangleMesh welded;
+  welded.triangles.reserve(nt);
+  for (const auto& t : mesh.triangles)
+    welded.triangles.push_back({rep[t[0]], rep[t[1]], rep[t[2]]});
+  std::vector<char> rough(mesh.vertices.size(), 0);
+  for (const auto& [a, b] : rough_edges(welded)) rough[a] = rough[b] = 1;
   for (size_t t = 0; t < nt; ++t)
     for (int k = 0; k < 3; ++k)
       if (rough[rep[mesh.triangles[t][k]]]) trust.rim_corners[t] |= uint8_t(1 << k);

@@ -13,12 +13,12 @@
 #include <cfloat>
 #include <cmath>
 #include <queue>
-#include <unordered_map>
 #include <utility>
 
 #include <tbb/parallel_for.h>
 
 #include "vdb_ops/closest_point.h"
+#include "vdb_ops/mesh_topology.h"
 
 namespace chopper {
 namespace {
@@ -376,32 +376,22 @@ vdbops::TriangleMesh simplify_within(const vdbops::TriangleMesh& mesh,
   }
   tbb::parallel_for(size_t(0), blocks,
                     [&](size_t b) { done[b] = simplify_block(slab[b], cell, params, seam[b]); });
-  // Seam vertices were kept where they were: joined again by position.
-  struct Key {
-    double x, y, z;
-    bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
-  };
-  struct KeyHash {
-    size_t operator()(const Key& k) const {
-      return std::hash<double>()(k.x) ^ std::hash<double>()(k.y) * 31 ^
-             std::hash<double>()(k.z) * 1031;
+  // Seam vertices were kept where they were: the slabs join again by position, each position
+  // one vertex, in the slabs' order.
+  vdbops::TriangleMesh all, out;
+  for (const vdbops::TriangleMesh& d : done) vdbops::append(all, d);
+  const std::vector<uint32_t> first = vdbops::weld_map(all);
+  std::vector<uint32_t> index(all.vertices.size());
+  for (size_t v = 0; v < all.vertices.size(); ++v) {
+    if (first[v] != v) {
+      index[v] = index[first[v]];
+      continue;
     }
-  };
-  std::unordered_map<Key, uint32_t, KeyHash> seam_index;
-  vdbops::TriangleMesh out;
-  for (size_t b = 0; b < blocks; ++b) {
-    std::vector<uint32_t> index(done[b].vertices.size());
-    for (size_t v = 0; v < done[b].vertices.size(); ++v) {
-      const vdbops::Vec3& p = done[b].vertices[v];
-      const uint32_t fresh = uint32_t(out.vertices.size());
-      // (Only seam vertices recur across slabs; a slab's own are new.)
-      const auto [it, inserted] = seam_index.try_emplace(Key{p.x, p.y, p.z}, fresh);
-      index[v] = it->second;
-      if (inserted) out.vertices.push_back(p);
-    }
-    for (const auto& t : done[b].triangles)
-      out.triangles.push_back({index[t[0]], index[t[1]], index[t[2]]});
+    index[v] = uint32_t(out.vertices.size());
+    out.vertices.push_back(all.vertices[v]);
   }
+  for (const auto& t : all.triangles)
+    out.triangles.push_back({index[t[0]], index[t[1]], index[t[2]]});
   return out;
 }
 
