@@ -1,5 +1,7 @@
 #include "clip_by_planes.h"
 
+#include <functional>
+
 #include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/Prune.h>
 #include <tbb/parallel_for.h>
@@ -11,6 +13,15 @@ namespace vdbops {
 
 using openvdb::Coord;
 using openvdb::FloatGrid;
+
+namespace {
+
+/// The tree level whose tiles span @p dim voxels (FloatTree: 8³ at level 1, 128³ at 2).
+openvdb::Index tile_level(int dim) {
+  return dim <= 8 ? 1 : dim <= 128 ? 2 : 3;
+}
+
+}  // namespace
 
 SdfGrid clip_by_planes(const SdfGrid& model, const std::vector<HalfSpace>& keep) {
   FloatGrid::Ptr grid = vdb_grid(model).deepCopy();
@@ -35,7 +46,47 @@ SdfGrid clip_by_planes(const SdfGrid& model, const std::vector<HalfSpace>& keep)
     for (const HalfSpace& hs : keep) near |= std::abs(hs.distance(centre)) < reach;
     return near && cut(centre) <= reach;
   });
-  // 2. Every leaf voxel: max with the half-spaces, clamped to the bands.
+  // 2. Inside tiles: beyond a cut they become outside; across a cut they are split into
+  // blocks, each decided the same way, and the blocks that straddle a face become leaves.
+  std::vector<openvdb::CoordBBox> tiles;
+  for (auto it = grid->tree().cbeginValueOff(); it; ++it)
+    if (it.isTileValue() && *it < 0) tiles.push_back(it.getBoundingBox());
+  auto acc = grid->getAccessor();
+  std::function<void(const openvdb::CoordBBox&)> settle = [&](const openvdb::CoordBBox& b) {
+    // Outside the kept region when all 8 corners are beyond one cut (half-spaces are convex);
+    // inside it when all are inside every one.
+    bool inside = true;
+    for (const HalfSpace& hs : keep) {
+      int beyond = 0;
+      for (int k = 0; k < 8; ++k) {
+        const Coord c(k & 1 ? b.max().x() : b.min().x(), k & 2 ? b.max().y() : b.min().y(),
+                      k & 4 ? b.max().z() : b.min().z());
+        beyond += hs.distance(world(c)) > 0;
+      }
+      if (beyond == 8) {
+        acc.addTile(tile_level(b.dim().x()), b.min(), bg, false);
+        return;
+      }
+      inside &= beyond == 0;
+    }
+    if (inside) return;
+    // Across a cut, and not wholly beyond any single one: a wedge between two cuts can miss
+    // the kept region without one cut separating it, so it is decided block by block (an
+    // inside tile left there would be a solid without a surface, which the next edit that
+    // touches it would open).
+    const int d = b.dim().x();
+    if (d <= 8) {
+      acc.touchLeaf(b.min());
+      return;
+    }
+    const int child = d > 128 ? 128 : 8;
+    for (int x = b.min().x(); x <= b.max().x(); x += child)
+      for (int y = b.min().y(); y <= b.max().y(); y += child)
+        for (int z = b.min().z(); z <= b.max().z(); z += child)
+          settle(openvdb::CoordBBox::createCube(Coord(x, y, z), child));
+  };
+  for (const openvdb::CoordBBox& b : tiles) settle(b);
+  // 3. Every leaf voxel: max with the half-spaces, clamped to the bands.
   std::vector<FloatGrid::TreeType::LeafNodeType*> leaves;
   grid->tree().getNodes(leaves);
   tbb::parallel_for(size_t(0), leaves.size(), [&](size_t i) {
@@ -43,25 +94,6 @@ SdfGrid clip_by_planes(const SdfGrid& model, const std::vector<HalfSpace>& keep)
       set_band_value(it, std::max(band_value(it, interior), cut(world(it.getCoord()))), bg,
                      interior);
   });
-  // 3. Inside tiles beyond a cut become outside.
-  for (auto it = grid->tree().beginValueAll(); it; ++it) {
-    if (!it.isTileValue() || *it > 0) continue;
-    // A tile lies beyond a cut when all 8 corners are beyond that same cut (half-spaces are
-    // convex); tiles that straddle a face were voxelised in step 1.
-    const openvdb::CoordBBox b = it.getBoundingBox();
-    for (const HalfSpace& hs : keep) {
-      bool all_out = true;
-      for (int k = 0; k < 8 && all_out; ++k) {
-        const Coord c(k & 1 ? b.max().x() : b.min().x(), k & 2 ? b.max().y() : b.min().y(),
-                      k & 4 ? b.max().z() : b.min().z());
-        all_out = hs.distance(world(c)) > 0;
-      }
-      if (all_out) {
-        it.setValue(bg);
-        break;
-      }
-    }
-  }
   openvdb::tools::pruneLevelSet(grid->tree());
   return wrap_grid(grid, model.exterior_band(), model.interior_band());
 }
