@@ -1,5 +1,6 @@
 #include "part_stage.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -7,6 +8,7 @@
 #include <stdexcept>
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "simplify_mesh.h"
 #include "src/connectors/connector_shapes.h"
@@ -196,6 +198,34 @@ vdbops::HollowSpec hollow_spec(double wall, double label_depth, const Part& leaf
   return h;
 }
 
+/// How a leaf is built: the voxel of its surface, the grids it is made from (null: clipped from
+/// the model-wide grid) and OpenVDB's adaptivity away from its joints.
+struct PartGrid {
+  double voxel = 0;
+  const vdbops::PartLevelSets* grids = nullptr;
+  double far_adaptivity = 0;
+};
+
+PartGrid part_grid(const Part& leaf, const PartSources& src, const PartRecipe& recipe) {
+  PartGrid g;
+  g.voxel = src.part_grids ? src.voxel : src.model.voxel_size();
+  if (src.part_grids && !src.voxel_given) {
+    // Small parts get a finer voxel: 150 across, as a printer-sized part has.
+    const vdbops::Box3 cell = src.part_grids->cell_box(leaf.bounds);
+    if (!cell.empty()) g.voxel = std::max(0.3, std::min(g.voxel, cell.max_side() / 150));
+  }
+  // A tongue's groove walls are two joint voxels thick: its two parts are built at that.
+  g.grids = src.part_grids;
+  for (const Connector& c : recipe.connectors)
+    if (c.tongue && (c.parts[0] == leaf.id || c.parts[1] == leaf.id) &&
+        c.tongue->voxel_mm() < g.voxel && src.joint_grids) {
+      g.grids = src.joint_grids;
+      g.voxel = c.tongue->voxel_mm();
+      g.far_adaptivity = kJointFarAdaptivity;
+    }
+  return g;
+}
+
 }  // namespace
 
 SurfaceRefinement surface_refinement(const vdbops::TriangleMesh& input,
@@ -230,7 +260,21 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
   BuiltParts out;
   out.parts.resize(leaves.size());
   std::atomic<size_t> finished{0};
-  tbb::parallel_for(size_t(0), leaves.size(), [&](size_t k) {
+  std::vector<PartGrid> how(leaves.size());
+  std::vector<size_t> order(leaves.size());
+  for (size_t k = 0; k < leaves.size(); ++k) {
+    how[k] = part_grid(*leaves[k], src, recipe);
+    order[k] = k;
+  }
+  // The costliest parts first (the cost of one goes with its surface in output voxels): the
+  // last part to start is a small one, not the 0.4 mm tongue part the others wait for.
+  auto cost = [&](size_t k) {
+    return double(leaves[k]->surface.size() + 1) / (how[k].voxel * how[k].voxel);
+  };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return cost(a) > cost(b); });
+  std::atomic<size_t> next{0};
+  auto build_one = [&](size_t k) {
     const Part& leaf = *leaves[k];
     BuiltPart& f = out.parts[k];
     f.leaf = &leaf;
@@ -241,22 +285,10 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
     if (recipe.hollow_wall > 0)
       shell =
           hollow_spec(recipe.hollow_wall, recipe.label_depth, leaf, recipe.connectors, recipe.spec);
-    f.voxel = src.part_grids ? src.voxel : src.model.voxel_size();
-    if (src.part_grids && !src.voxel_given) {
-      // Small parts get a finer voxel: 150 across, as a printer-sized part has.
-      const vdbops::Box3 cell = src.part_grids->cell_box(leaf.bounds);
-      if (!cell.empty()) f.voxel = std::max(0.3, std::min(f.voxel, cell.max_side() / 150));
-    }
-    // A tongue's groove walls are two joint voxels thick: its two parts are built at that.
-    const vdbops::PartLevelSets* grids = src.part_grids;
-    double far_adaptivity = 0;
-    for (const Connector& c : recipe.connectors)
-      if (c.tongue && (c.parts[0] == leaf.id || c.parts[1] == leaf.id) &&
-          c.tongue->voxel_mm() < f.voxel && src.joint_grids) {
-        grids = src.joint_grids;
-        f.voxel = c.tongue->voxel_mm();
-        far_adaptivity = kJointFarAdaptivity;
-      }
+    const PartGrid& g = how[k];
+    f.voxel = g.voxel;
+    const vdbops::PartLevelSets* grids = g.grids;
+    const double far_adaptivity = g.far_adaptivity;
     const vdbops::SdfGrid near =
         grids ? grids->around(leaf.bounds, f.voxel, src.interior_band_mm) : src.model;
     // (A part clipped from the model-wide grid shares it: its own grid is the clip, made later.)
@@ -315,7 +347,17 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
       placed = settle_to_float(f.printable);
     }
     if (!placed.closed_manifold_oriented()) f.topo = placed;  // reported below
-  });
+  };
+  // Each worker takes the next part in that order; a part's own parallel loops are isolated,
+  // so a thread waiting in one never starts another part and holds the first one up.
+  const int workers = std::min<int>(tbb::this_task_arena::max_concurrency(), int(leaves.size()));
+  tbb::parallel_for(
+      0, workers,
+      [&](int) {
+        for (size_t i; (i = next++) < order.size();)
+          tbb::this_task_arena::isolate([&] { build_one(order[i]); });
+      },
+      tbb::simple_partitioner());
   for (size_t k = 0; k < leaves.size(); ++k) {
     const BuiltPart& f = out.parts[k];
     if (f.mesh.triangles.empty()) {
