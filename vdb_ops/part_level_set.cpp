@@ -123,8 +123,53 @@ Box3 PartLevelSets::cell_box(const std::vector<HalfSpace>& keep, double grow) co
   return out;
 }
 
-SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h,
-                              double interior_band_mm) const {
+namespace {
+
+/// Outside the exact boxes, @p grid's band from @p coarse: a leaf wherever a coarse band voxel
+/// within @p reach falls, its voxels the coarse grid's trilinear samples within the bands
+/// (ex_mm outside, in_mm inside), the rest ±ex_mm; inside them, the voxels beyond the
+/// triangles' band signed by the coarse grid.
+template <typename InExact>
+void resample_outside(FloatGrid& grid, const FloatGrid& coarse, const Box3& reach,
+                      const InExact& in_exact, float ex_mm, float in_mm) {
+  const auto& xf = grid.transform();
+  {
+    auto acc = grid.getAccessor();
+    const double half = 0.5 * coarse.voxelSize()[0];
+    for (auto it = coarse.cbeginValueOn(); it; ++it) {
+      const openvdb::Vec3d c = coarse.indexToWorld(it.getCoord());
+      if (!reach.contains(Vec3(c.x(), c.y(), c.z()))) continue;
+      for (int k = 0; k < 8; ++k) {
+        const openvdb::Vec3d corner =
+            c + openvdb::Vec3d(k & 1 ? half : -half, k & 2 ? half : -half, k & 4 ? half : -half);
+        acc.touchLeaf(Coord::round(xf.worldToIndex(corner)));
+      }
+    }
+  }
+  std::vector<LeafT*> leaves;
+  grid.tree().getNodes(leaves);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 8), [&](const auto& range) {
+    const FloatGrid::ConstAccessor acc = coarse.getConstAccessor();
+    openvdb::tools::GridSampler<FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> phi(
+        acc, coarse.transform());
+    for (size_t i = range.begin(); i < range.end(); ++i)
+      for (auto it = leaves[i]->beginValueAll(); it; ++it) {
+        const openvdb::Vec3d w = xf.indexToWorld(it.getCoord());
+        const bool exact = in_exact(Vec3(w.x(), w.y(), w.z()));
+        if (exact && it.isValueOn()) continue;  // the triangles' band
+        const float v = float(phi.wsSample(w));
+        if (exact || v >= ex_mm || v <= -in_mm)
+          leaves[i]->setValueOff(it.pos(), v < 0 ? -ex_mm : ex_mm);
+        else
+          leaves[i]->setValueOn(it.pos(), v);
+      }
+  });
+}
+
+}  // namespace
+
+SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, double interior_band_mm,
+                              const std::vector<Box3>& exact, const SdfGrid* coarse) const {
   const Impl& im = *impl_;
   const double hm = im.model.voxel_size();
   const float ex = 3.0f, in = float(std::max(3.0, interior_band_mm / h));
@@ -138,6 +183,18 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h,
   const Box3 cell = cell_box(keep, margin);
   if (cell.empty()) return {};
   const Box3 reach = cell.grown(margin);
+  // Only the triangles that can be within the band of an exact box's voxels, when there are any.
+  std::vector<Box3> exact_reach;
+  for (const Box3& b : exact) exact_reach.push_back(b.grown(margin));
+  auto overlaps = [](const Box3& a, const Box3& b) {
+    return !(a.hi.x < b.lo.x || a.lo.x > b.hi.x || a.hi.y < b.lo.y || a.lo.y > b.hi.y ||
+             a.hi.z < b.lo.z || a.lo.z > b.hi.z);
+  };
+  auto in_exact = [&](const Vec3& p) {
+    for (const Box3& b : exact)
+      if (b.contains(p)) return true;
+    return false;
+  };
 
   // The triangles that can be within the band of the cell's box.
   std::vector<uint32_t> tris;
@@ -149,8 +206,9 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h,
     const auto& tri = im.mesh.triangles[t];
     Box3 b;
     for (uint32_t v : tri) b.add(im.mesh.vertices[v]);
-    if (b.hi.x < reach.lo.x || b.lo.x > reach.hi.x || b.hi.y < reach.lo.y || b.lo.y > reach.hi.y ||
-        b.hi.z < reach.lo.z || b.lo.z > reach.hi.z)
+    if (!overlaps(b, reach)) continue;
+    if (!exact.empty() && std::none_of(exact_reach.begin(), exact_reach.end(),
+                                       [&](const Box3& e) { return overlaps(b, e); }))
       continue;
     openvdb::Vec3I f;
     for (int k = 0; k < 3; ++k) {
@@ -221,6 +279,9 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h,
         }
     });
   }
+  if (!exact.empty())
+    resample_outside(*grid, coarse ? vdb_grid(*coarse) : model, reach, in_exact, float(ex * h),
+                     float(in * h));
   // Tiles: the blocks the band left empty are at least two model voxels from the surface, where
   // the model grid's sign is right.
   const float bg = grid->background();

@@ -36,7 +36,13 @@ class PartLevelSets {
   /// the model's box), with 3 voxels of band outside and max(3 voxels, @p interior_band_mm)
   /// inside; not yet clipped by the cell's planes (clip_by_planes does that). Empty when the
   /// cell misses the model's box.
-  SdfGrid around(const std::vector<HalfSpace>& keep, double h, double interior_band_mm) const;
+  ///
+  /// With @p exact given, only the voxels inside those boxes come from the triangles; the
+  /// others are @p coarse (a level set of the same model, any voxel; null: the model-wide grid)
+  /// sampled trilinearly. A part that needs a fine voxel for one detail (a tongue's groove
+  /// walls) pays for the triangles' distances there only.
+  SdfGrid around(const std::vector<HalfSpace>& keep, double h, double interior_band_mm,
+                 const std::vector<Box3>& exact = {}, const SdfGrid* coarse = nullptr) const;
 
   /// The box of the convex cell @p keep within the model's box grown by @p grow on every side
   /// (empty when they do not meet).

@@ -86,16 +86,17 @@ constexpr double kJointFarAdaptivity = 0.005;
 /// ridges and tips the level set rounded off, which no chord of the snapped surface runs near.
 constexpr double kCoverMiss = 0.05;
 
-/// The remeshed part's outer surface put onto the input's and then simplified within the
-/// tolerance; each step kept only if the mesh stays closed, manifold and outward.
+/// The remeshed part's outer surface put onto the input's (vertices within @p reach) and then
+/// simplified within the tolerance; each step kept only if the mesh stays closed, manifold and
+/// outward.
 void refine_surface(RemeshedPart& out, const std::vector<vdbops::HalfSpace>& bounds,
                     const std::vector<vdbops::ShapeEdit>& edits, const SurfaceRefinement& refine,
-                    double h) {
+                    double h, double reach) {
   out.surface.meshed_triangles = out.mesh.triangles.size();
   const auto frozen = [&](const vdbops::Vec3& v) { return on_edit(edits, v, h); };
   const double plane_tol = 1e-3 * h;  // as cut_face_areas: float rounding, not geometry
   vdbops::SnapParams sp;
-  sp.reach = h;
+  sp.reach = reach;
   sp.tolerance = std::max(refine.tolerance, kSplitSag);
   sp.cover_tolerance = refine.trust ? 0 : kCoverMiss;
   sp.plane_tolerance = plane_tol;
@@ -134,10 +135,12 @@ void refine_surface(RemeshedPart& out, const std::vector<vdbops::HalfSpace>& bou
 /// remeshed, cut faces snapped flat, slivers collapsed; with the topology census the output
 /// check reads.
 /// @param model  the model's level set over (at least) the leaf's cell
+/// @param snap_reach  mm a vertex may move onto the input: the voxel its surface was resampled
+///                    from (a joint part's grid is the usual one away from its joints)
 RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops::HalfSpace>& bounds,
                          const vdbops::HollowSpec* hollow,
                          const std::vector<vdbops::ShapeEdit>& connectors, double adaptivity,
-                         double light_adaptivity, double far_adaptivity,
+                         double light_adaptivity, double far_adaptivity, double snap_reach,
                          const SurfaceRefinement& refine) {
   if (model.empty()) return {};
   vdbops::SdfGrid part = vdbops::clip_by_planes(model, bounds);
@@ -177,7 +180,7 @@ RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops:
     }
   }
   if (refine.input && sound(out.topo) && !out.unsnapped)
-    refine_surface(out, bounds, connectors, refine, h);
+    refine_surface(out, bounds, connectors, refine, h, snap_reach);
   return out;
 }
 
@@ -204,6 +207,8 @@ struct PartGrid {
   double voxel = 0;
   const vdbops::PartLevelSets* grids = nullptr;
   double far_adaptivity = 0;
+  bool joint = false;      ///< built at a tongue's joint voxel
+  double usual_voxel = 0;  ///< the voxel it would have without
 };
 
 PartGrid part_grid(const Part& leaf, const PartSources& src, const PartRecipe& recipe) {
@@ -216,12 +221,14 @@ PartGrid part_grid(const Part& leaf, const PartSources& src, const PartRecipe& r
   }
   // A tongue's groove walls are two joint voxels thick: its two parts are built at that.
   g.grids = src.part_grids;
+  g.usual_voxel = g.voxel;
   for (const Connector& c : recipe.connectors)
     if (c.tongue && (c.parts[0] == leaf.id || c.parts[1] == leaf.id) &&
         c.tongue->voxel_mm() < g.voxel && src.joint_grids) {
       g.grids = src.joint_grids;
       g.voxel = c.tongue->voxel_mm();
       g.far_adaptivity = kJointFarAdaptivity;
+      g.joint = true;
     }
   return g;
 }
@@ -289,8 +296,19 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
     f.voxel = g.voxel;
     const vdbops::PartLevelSets* grids = g.grids;
     const double far_adaptivity = g.far_adaptivity;
-    const vdbops::SdfGrid near =
-        grids ? grids->around(leaf.bounds, f.voxel, src.interior_band_mm) : src.model;
+    vdbops::SdfGrid near;
+    if (g.joint) {
+      // From the triangles only around the joints, connectors and labels; elsewhere the part at
+      // its usual voxel, resampled (its outer surface is snapped onto the input anyway).
+      std::vector<vdbops::Box3> exact;
+      for (const vdbops::ShapeEdit& e : edits) exact.push_back(e.box.grown(8 * f.voxel));
+      const vdbops::SdfGrid usual =
+          src.part_grids ? src.part_grids->around(leaf.bounds, g.usual_voxel, src.interior_band_mm)
+                         : src.model;
+      near = grids->around(leaf.bounds, f.voxel, src.interior_band_mm, exact, &usual);
+    } else {
+      near = grids ? grids->around(leaf.bounds, f.voxel, src.interior_band_mm) : src.model;
+    }
     // (A part clipped from the model-wide grid shares it: its own grid is the clip, made later.)
     f.grid_bytes = grids ? near.memory_bytes() : 0;
     const SurfaceRefinement as_meshed;
@@ -298,7 +316,7 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
     auto build = [&](const std::vector<vdbops::HalfSpace>& bounds) {
       RemeshedPart r =
           remesh_part(near, bounds, shell ? &*shell : nullptr, edits, recipe.adaptivity,
-                      recipe.light_adaptivity, far_adaptivity, *refine);
+                      recipe.light_adaptivity, far_adaptivity, g.usual_voxel, *refine);
       f.mesh = std::move(r.mesh);
       f.light = std::move(r.light);
       f.topo = r.topo;

@@ -113,3 +113,48 @@ TEST_CASE("part level sets: a cell that is all inside at one end still closes",
   CHECK(ti.closed_manifold_oriented());
   CHECK(ti.signed_volume == Approx(1e6).epsilon(0.002));
 }
+
+TEST_CASE("part level sets: exact from the triangles only in the given boxes, resampled elsewhere",
+          "[vdb_ops][part_level_set]") {
+  // A tongue part is built at the 0.4 mm joint voxel; only around its joint do the distances
+  // need the triangles, elsewhere the 1 mm grid resampled is as good once snapped.
+  const TriangleMesh torus = test::torus_mesh(30, 8, 192, 96);
+  const SdfGrid usual = level_set(torus, 1.0);
+  const auto parts = PartLevelSets::create(torus, usual);
+  REQUIRE(parts);
+  const std::vector<HalfSpace> keep{HalfSpace{Plane{{1, 0, 0}, 0.3}, 1}};
+  const Box3 joint{{-45, -6, -12}, {-25, 6, 12}};  // across the ring at x ≈ −30
+  const SdfGrid all = parts->around(keep, 0.4, 0);
+  const SdfGrid mixed = parts->around(keep, 0.4, 0, {joint}, &usual);
+  CHECK(mixed.voxel_size() == Approx(0.4));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-40, 0.3), uz(-10, 10);
+  int in_joint = 0, same = 0, elsewhere = 0, close = 0;
+  for (int i = 0; i < 40000; ++i) {
+    const Vec3 p(u(rng), 1.4 * u(rng) + 28, uz(rng));
+    const double a = all.sample(p);
+    if (std::abs(a) > 1.0) continue;
+    if (joint.grown(-1.0).contains(p)) {
+      ++in_joint;
+      same += mixed.sample(p) == a;  // the same voxels, the same triangles
+    } else if (!joint.grown(1.0).contains(p)) {
+      ++elsewhere;
+      close += std::abs(mixed.sample(p) - a) < 0.05;  // the 1 mm grid: smooth ring, close
+    }
+  }
+  REQUIRE(in_joint > 200);
+  REQUIRE(elsewhere > 2000);
+  CHECK(same == in_joint);
+  CHECK(close > 0.99 * elsewhere);
+  // It clips and meshes closed, with the volume of the exact grid (within the 1 mm grid's
+  // trilinear shrinking of an 8 mm tube: 0.23 %).
+  const TriangleMesh half = sdf_to_mesh(clip_by_planes(mixed, keep), {});
+  const MeshTopology t = analyze_topology(half);
+  CHECK(t.closed_manifold_oriented());
+  CHECK(t.shells == 1);
+  CHECK(t.signed_volume ==
+        Approx(analyze_topology(sdf_to_mesh(clip_by_planes(all, keep), {})).signed_volume)
+            .epsilon(0.004));
+  // Both cover the same band: about as many active voxels.
+  CHECK(mixed.active_voxels() == Approx(all.active_voxels()).epsilon(0.05));
+}
