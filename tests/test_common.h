@@ -21,16 +21,9 @@ namespace test {
 using vdbops::TriangleMesh;
 using vdbops::Vec3;
 
-/// Icosphere of radius @p r (subdivided @p levels times), outward oriented.
-inline TriangleMesh icosphere(double r, int levels, const Vec3& c = {}) {
-  const double t = (1 + std::sqrt(5.0)) / 2;
-  TriangleMesh m;
-  m.vertices = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
-                {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
-  m.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                 {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                 {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                 {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+/// @p m with every triangle cut into four at its edges' midpoints, @p levels times (flat: the
+/// new vertices stay on the old faces), welded.
+inline TriangleMesh subdivided(TriangleMesh m, int levels) {
   for (int l = 0; l < levels; ++l) {
     std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
     auto midpoint = [&](uint32_t a, uint32_t b) {
@@ -50,6 +43,20 @@ inline TriangleMesh icosphere(double r, int levels, const Vec3& c = {}) {
     }
     m.triangles = next;
   }
+  return m;
+}
+
+/// Icosphere of radius @p r (subdivided @p levels times), outward oriented.
+inline TriangleMesh icosphere(double r, int levels, const Vec3& c = {}) {
+  const double t = (1 + std::sqrt(5.0)) / 2;
+  TriangleMesh m;
+  m.vertices = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  m.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                 {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                 {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                 {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  m = subdivided(std::move(m), levels);
   for (auto& v : m.vertices) v = vdbops::normalized(v) * r + c;
   return m;
 }

@@ -74,6 +74,12 @@ int TriangleIndex::clamp_cell(int c, int a) const {
   return std::clamp(c, 0, n_[a] - 1);
 }
 
+Vec3 TriangleIndex::closest_on(uint32_t t, const Vec3& p, int& feature) const {
+  const auto& tri = mesh_.triangles[t];
+  return closest_on_triangle(p, mesh_.vertices[tri[0]], mesh_.vertices[tri[1]],
+                             mesh_.vertices[tri[2]], feature);
+}
+
 TriangleIndex::Hit TriangleIndex::closest(const Vec3& p, double reach) const {
   Hit best;
   if (items_.empty()) return best;
@@ -106,10 +112,8 @@ TriangleIndex::Hit TriangleIndex::closest(const Vec3& p, double reach) const {
           const size_t cell = index(i, j, k);
           for (uint32_t s = start_[cell]; s < start_[cell + 1]; ++s) {
             const uint32_t t = items_[s];
-            const auto& tri = mesh_.triangles[t];
             int feature = 0;
-            const Vec3 q = closest_on_triangle(p, mesh_.vertices[tri[0]], mesh_.vertices[tri[1]],
-                                               mesh_.vertices[tri[2]], feature);
+            const Vec3 q = closest_on(t, p, feature);
             const double d = norm(q - p);
             if (d < best.distance) best = {q, t, feature, d};
           }
@@ -119,6 +123,30 @@ TriangleIndex::Hit TriangleIndex::closest(const Vec3& p, double reach) const {
   }
   if (best.distance > reach) return Hit();
   return best;
+}
+
+void TriangleIndex::touching(const Vec3& p, double eps, std::vector<uint32_t>& out) const {
+  out.clear();
+  if (items_.empty()) return;
+  int c0[3], c1[3];
+  for (int a = 0; a < 3; ++a) {
+    if (p[a] + eps < lo_[a] || p[a] - eps > lo_[a] + n_[a] * cell_) return;
+    c0[a] = clamp_cell(int(std::floor((p[a] - eps - lo_[a]) / cell_)), a);
+    c1[a] = clamp_cell(int(std::floor((p[a] + eps - lo_[a]) / cell_)), a);
+  }
+  for (int k = c0[2]; k <= c1[2]; ++k)
+    for (int j = c0[1]; j <= c1[1]; ++j)
+      for (int i = c0[0]; i <= c1[0]; ++i) {
+        const size_t cell = index(i, j, k);
+        for (uint32_t s = start_[cell]; s < start_[cell + 1]; ++s) {
+          const uint32_t t = items_[s];
+          int feature = 0;
+          if (norm(closest_on(t, p, feature) - p) <= eps) out.push_back(t);
+        }
+      }
+  // A triangle spanning several of the cells was met in each.
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
 }
 
 }  // namespace vdbops

@@ -31,12 +31,17 @@ class TriangleIndex {
   /// The closest point of the set to @p p, if one lies within @p reach.
   Hit closest(const Vec3& p, double reach = std::numeric_limits<double>::infinity()) const;
 
+  /// The triangles within @p eps of @p p, in ascending order (appended to @p out, cleared first).
+  void touching(const Vec3& p, double eps, std::vector<uint32_t>& out) const;
+
   const TriangleMesh& mesh() const { return mesh_; }
   /// Unit normal of triangle @p t, as wound.
   const Vec3& face_normal(uint32_t t) const { return normals_[t]; }
 
  private:
   int clamp_cell(int c, int a) const;
+  /// The point of triangle @p t closest to @p p (closest_on_triangle's @p feature).
+  Vec3 closest_on(uint32_t t, const Vec3& p, int& feature) const;
   size_t index(int i, int j, int k) const { return (size_t(k) * n_[1] + j) * n_[0] + i; }
 
   TriangleMesh mesh_;

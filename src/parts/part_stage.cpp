@@ -114,6 +114,10 @@ void refine_surface(RemeshedPart& out, const std::vector<vdbops::HalfSpace>& bou
     bp.tolerance = refine.tolerance;
     bp.plane_tolerance = plane_tol;
     bp.frozen = frozen;
+    bp.input = refine.input.get();
+    // (Up to two voxels, as marching cubes and the splits make them: the drift bound alone, as
+    // ever. 3 left the sculpture sample's input 0.165 mm off a new face.)
+    bp.checked_edge = 2 * h;
     light = simplify_within(snapped, bounds, bp);
   }
   // The first of simplified, snapped that is closed, manifold and outward (one check when all

@@ -33,6 +33,27 @@ vdbops::Vec3 vec(const OMesh::Point& p) {
   return {p[0], p[1], p[2]};
 }
 
+/// The input triangles each vertex lies on (vertex i's: items[start[i] .. start[i + 1]),
+/// ascending), and the vertices only an exact collapse may remove.
+struct OnInput {
+  std::vector<uint32_t> start, items;
+  std::vector<char> exact_only;
+  bool empty() const { return start.empty(); }
+};
+
+/// Do the sorted triangle lists of @p a, @p b and @p c share one?
+bool share_one(const uint32_t* a, const uint32_t* a_end, const uint32_t* b, const uint32_t* b_end,
+               const uint32_t* c, const uint32_t* c_end) {
+  while (a < a_end && b < b_end && c < c_end) {
+    const uint32_t top = std::max({*a, *b, *c});
+    if (*a == top && *b == top && *c == top) return true;
+    while (a < a_end && *a < top) ++a;
+    while (b < b_end && *b < top) ++b;
+    while (c < c_end && *c < top) ++c;
+  }
+  return false;
+}
+
 /// The print meshes' decimation criterion, in one pass over the removed vertex's fan.
 /// An estimate of how far the simplified surface has drifted from the mesh it started as, kept
 /// per face: (the largest estimate of the old fan) + (the removed vertex's distance to the
@@ -45,7 +66,11 @@ vdbops::Vec3 vec(const OMesh::Point& p) {
 /// to the face replacing each old face) lets almost nothing go at 0.01-0.03 mm on a 1 mm mesh,
 /// as it adds up along collapse chains. (OpenMesh's ModHausdorffT keeps every removed point on the
 /// face it falls on and measures them all again at each collapse: on a flat face they pile up,
-/// and an 18,800-triangle box took 30 s.)
+/// and an 18,800-triangle box took 30 s.) An exact collapse (a flat fan, or a new fan whose
+/// every face lies on one input triangle) adds nothing and is allowed where the lock or the
+/// freeze stops the others: a faceted input's vertices beside its creases, connectors' and
+/// labels' flat walls. The faces it leaves can be long, so a collapse that is not exact and
+/// makes a long edge is checked against the old fan edge by edge too (checked_edge).
 template <typename MeshT>
 class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
  public:
@@ -56,6 +81,8 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
 
   void set_tolerance(double t) { tolerance_ = t; }
   void set_max_normal_change_deg(double deg) { min_cos_ = std::cos(deg * M_PI / 180); }
+  void set_on_input(const OnInput* on) { on_ = on; }
+  void set_checked_edge(double mm) { checked_edge_ = mm; }
 
   void initialize() override {
     for (const auto f : Base::mesh().faces()) Base::mesh().property(drift_, f) = 0;
@@ -83,13 +110,54 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
   }
 
  private:
-  /// The new fan's drift bound, or infinity when the collapse is not allowed.
+  /// Is the collapse exact: the fan flat (it stays the same plane), or every face of the new
+  /// fan with its three corners on one input triangle (it lies on the input)?
+  bool exact(const CollapseInfo& ci) {
+    const MeshT& m = Base::mesh();
+    if (planar_fan(ci.v0)) return true;
+    if (!on_ || on_->empty()) return false;
+    const uint32_t* items = on_->items.data();
+    for (const auto f : m.vf_range(ci.v0)) {
+      if (f == ci.fl || f == ci.fr) continue;
+      const uint32_t* span[6];
+      int k = 0;
+      for (const auto w : m.fv_range(f)) {
+        const size_t i = size_t(w == ci.v0 ? ci.v1.idx() : w.idx());
+        span[k++] = items + on_->start[i];
+        span[k++] = items + on_->start[i + 1];
+      }
+      if (!share_one(span[0], span[1], span[2], span[3], span[4], span[5])) return false;
+    }
+    return true;
+  }
+
+  /// Do all faces around @p v lie in one plane (so removing it in the plane changes nothing)?
+  bool planar_fan(typename MeshT::VertexHandle v) {
+    const MeshT& m = Base::mesh();
+    typename MeshT::Normal first(0, 0, 0);
+    for (const auto f : m.vf_range(v)) {
+      const auto& n = m.normal(f);
+      if (first.sqrnorm() == 0)
+        first = n;
+      else if (OpenMesh::dot(first, n) < kPlanarCos)
+        return false;
+    }
+    return first.sqrnorm() > 0;
+  }
+
+  /// The new fan's drift bound (0 for an exact collapse), or infinity when the collapse is not
+  /// allowed.
   double drift_after(const CollapseInfo& ci) {
     const MeshT& m = Base::mesh();
-    double bound = 0, nearest = 1e300;
-    for (const auto f : m.vf_range(ci.v0)) bound = std::max(bound, double(m.property(drift_, f)));
-    if (bound > tolerance_) return 1e300;  // past it already: no need for the geometry
+    const bool on_input = exact(ci);
+    if (!on_input && on_ && on_->exact_only[size_t(ci.v0.idx())]) return 1e300;
+    double bound = 0, nearest = on_input ? 0 : 1e300;
+    if (!on_input) {
+      for (const auto f : m.vf_range(ci.v0)) bound = std::max(bound, double(m.property(drift_, f)));
+      if (bound > tolerance_) return 1e300;  // past it already: no need for the geometry
+    }
     const vdbops::Vec3 p0 = vec(ci.p0), p1 = vec(ci.p1);
+    double longest_new = 0;
     for (const auto f : m.vf_range(ci.v0)) {
       if (f == ci.fl || f == ci.fr) continue;
       vdbops::Vec3 c[3];
@@ -107,15 +175,47 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
       if (vdbops::dot(after, before) < min_cos_ * na * vdbops::norm(before)) return 1e300;
       double longest = 0;
       for (int e = 0; e < 3; ++e) longest = std::max(longest, vdbops::norm(c[(e + 1) % 3] - c[e]));
+      longest_new = std::max(longest_new, longest);
       if (na < 1e-3 * longest * longest) return 1e300;
+      if (on_input) continue;
       int feature = 0;
       const vdbops::Vec3 q = vdbops::closest_on_triangle(p0, c[0], c[1], c[2], feature);
       nearest = std::min(nearest, vdbops::norm(q - p0));
     }
-    return bound + nearest;
+    if (on_input || longest_new <= checked_edge_) return bound + nearest;
+    // A long new face can cut across a crease of the old fan however near its removed vertex it
+    // passes: each new edge's midpoint must also lie near the old fan (its height over the
+    // nearest old face: beyond the fan's outline in that face's plane is no error).
+    double cross = nearest;
+    for (const auto w : m.vv_range(ci.v0)) {
+      if (w == ci.v1) continue;
+      const vdbops::Vec3 x = 0.5 * (p1 + vec(m.point(w)));
+      double best = 1e300, height = 0;
+      for (const auto f : m.vf_range(ci.v0)) {
+        vdbops::Vec3 c[3];
+        int k = 0;
+        for (const auto v : m.fv_range(f)) c[k++] = vec(m.point(v));
+        int feature = 0;
+        const double d =
+            vdbops::norm(vdbops::closest_on_triangle(x, c[0], c[1], c[2], feature) - x);
+        if (d >= best) continue;
+        best = d;
+        const vdbops::Vec3 n = vdbops::cross(c[1] - c[0], c[2] - c[0]);
+        const double nn = vdbops::norm(n);
+        height = nn > 0 ? std::abs(vdbops::dot(x - c[0], n)) / nn : d;
+      }
+      cross = std::max(cross, height);
+      if (bound + cross > tolerance_) return 1e300;
+    }
+    return bound + cross;
   }
 
   static constexpr size_t kMaxValence = 24;
+  /// Faces whose unit normals agree this closely are in one plane: 4.5e-5 rad, 0.002 mm over 50
+  /// mm (a flat level-set face meshes flat to float rounding, ~1e-7 rad).
+  static constexpr double kPlanarCos = 1 - 1e-9;
+  const OnInput* on_ = nullptr;
+  double checked_edge_ = 0;
   OpenMesh::FPropHandleT<float> drift_;
   double tolerance_ = 0;
   double min_cos_ = 0.5;
@@ -289,6 +389,17 @@ vdbops::TriangleMesh simplify_block(const vdbops::TriangleMesh& mesh,
   m.request_vertex_status();
   m.request_edge_status();
   m.request_face_status();
+  OnInput on;
+  on.exact_only.assign(mesh.vertices.size(), 0);
+  if (params.input) {
+    on.start.assign(mesh.vertices.size() + 1, 0);
+    std::vector<uint32_t> touching;
+    for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+      params.input->touching(mesh.vertices[v], params.on_input, touching);
+      on.items.insert(on.items.end(), touching.begin(), touching.end());
+      on.start[v + 1] = uint32_t(on.items.size());
+    }
+  }
   for (const auto v : m.vertices()) {
     uint64_t planes = 0;
     bool off_plane = false;
@@ -298,12 +409,20 @@ vdbops::TriangleMesh simplify_block(const vdbops::TriangleMesh& mesh,
     }
     const size_t i = size_t(v.idx());
     const bool corner = (planes & (planes - 1)) != 0;
-    if (corner || (!seam.empty() && seam[i]) || (params.frozen && params.frozen(mesh.vertices[i])))
+    if (corner || (!seam.empty() && seam[i]))
       m.status(v).set_locked(true);
+    else if (params.frozen && params.frozen(mesh.vertices[i]))
+      on.exact_only[i] = 1;  // connector and label geometry: only where it stays the same
     else if (planes != 0 && off_plane)
       m.status(v).set_feature(true);
-    else if (planes == 0 && height_above_ring(m, v) > 0.75 * params.tolerance)
-      m.status(v).set_locked(true);  // no collapse (or hardly any) takes it within the tolerance
+    else if (planes == 0 && height_above_ring(m, v) > 0.75 * params.tolerance) {
+      // No drift-bounded collapse (or hardly any) takes it within the tolerance; on the input,
+      // an exact one may.
+      if (on.empty() || on.start[i] == on.start[i + 1])
+        m.status(v).set_locked(true);
+      else
+        on.exact_only[i] = 1;
+    }
   }
   for (const auto e : m.edges()) {
     if (m.is_boundary(e)) continue;  // a slab's edge (its ends are on the seam: kept)
@@ -319,6 +438,8 @@ vdbops::TriangleMesh simplify_block(const vdbops::TriangleMesh& mesh,
   decimater.add(drift);
   decimater.module(drift).set_tolerance(params.tolerance);
   decimater.module(drift).set_max_normal_change_deg(params.max_normal_change_deg);
+  decimater.module(drift).set_on_input(&on);
+  decimater.module(drift).set_checked_edge(params.checked_edge);
   if (!decimater.initialize() || decimater.decimate() == 0) return mesh;
   return from_openmesh(m);
 }

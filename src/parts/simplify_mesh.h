@@ -9,6 +9,7 @@
 #include <functional>
 #include <vector>
 
+#include "vdb_ops/closest_point.h"
 #include "vdb_ops/triangle_mesh.h"
 
 namespace chopper {
@@ -26,7 +27,18 @@ struct BoundedSimplifyParams {
   double tolerance = 0.01;            ///< mm: no removed vertex farther than this from the result
   double plane_tolerance = 1e-5;      ///< mm: a vertex this close to a cut plane is on it
   double max_normal_change_deg = 60;  ///< a collapse may not turn any face further
-  std::function<bool(const vdbops::Vec3&)> frozen;  ///< vertices never removed
+  /// Vertices removed only where the surface stays the same (a flat fan, within its plane):
+  /// connector and label geometry.
+  std::function<bool(const vdbops::Vec3&)> frozen;
+  /// The input the outer surface was put onto (or null): a collapse whose every new face has
+  /// its three corners on one of its triangles moves the surface off the input by nothing, and
+  /// is allowed wherever the drift bound would stop it (a faceted input's creases and corners).
+  const vdbops::TriangleIndex* input = nullptr;
+  double on_input = 1e-5;  ///< mm: a vertex this close to an input triangle is on it
+  /// mm: a collapse that is not exact and makes an edge longer than this is also checked edge
+  /// by edge against the surface it replaces (0: every one). Exact collapses make long faces,
+  /// across which the removed vertex's distance alone misses a crease.
+  double checked_edge = 0;
   /// A larger mesh is decimated in slabs of about this many faces, in parallel, the vertices
   /// two slabs share kept (a part decimates serially: one large part would use one core).
   size_t block_faces = 200000;
@@ -34,7 +46,9 @@ struct BoundedSimplifyParams {
 
 /// @p mesh (closed and manifold; a part of @p cell) with every collapse the bounds allow:
 /// vertices are removed, never moved, so those kept stay where they were; cut faces stay on
-/// their planes with their outlines; vertices on two planes and those @p frozen stay. The mesh
+/// their planes with their outlines; vertices on two planes stay, and those frozen where their
+/// fan is not flat. A collapse that leaves the surface on the input is allowed wherever the
+/// others are not (params.input). The mesh
 /// itself (or, in slabs, that slab) when OpenMesh cannot take it or nothing collapses. The same
 /// result with any number of threads.
 vdbops::TriangleMesh simplify_within(const vdbops::TriangleMesh& mesh,

@@ -163,12 +163,49 @@ TEST_CASE("bounded simplification: a sphere stays within the tolerance, its cut 
   flat_before = area_on_plane(half);
   flat_area = area_on_plane(h);
   CHECK(flat_area == Approx(flat_before).epsilon(0.002));
+  // Frozen vertices off the cut face stay; those inside it may go only by collapses within its
+  // plane, so each still lies on the result.
+  const TriangleIndex frozen_result(h);
+  size_t gone = 0;
   for (const Vec3& v : half.vertices)
     if (v.x > 20) {
       bool kept = false;
       for (const Vec3& w : h.vertices) kept |= norm(w - v) == 0;
-      CHECK(kept);
+      if (v.z != 0) CHECK(kept);
+      CHECK(frozen_result.closest(v).distance < 1e-9);
+      gone += !kept;
     }
+  CHECK(gone > 0);
+}
+
+TEST_CASE("bounded simplification: a dense mesh on a faceted input comes back to about its facets",
+          "[parts][simplify]") {
+  // An 80-facet polyhedron, each facet cut flat into 256 triangles: every vertex on the input,
+  // the creases and corners among them, most of them standing far off their rings there.
+  const TriangleMesh facets = test::icosphere(25, 1);
+  const TriangleMesh dense = test::subdivided(facets, 4);
+  REQUIRE(dense.triangles.size() == 80 * 256);
+  BoundedSimplifyParams p;
+  p.tolerance = 0.01;
+  const TriangleMesh drift_only = simplify_within(dense, {}, p);
+  const TriangleIndex input(facets);
+  p.input = &input;
+  const TriangleMesh exact = simplify_within(dense, {}, p);
+  CHECK(analyze_topology(exact).closed_manifold_oriented());
+  INFO("drift only " << drift_only.triangles.size() << ", exact " << exact.triangles.size());
+  CHECK(exact.triangles.size() * 3 < drift_only.triangles.size());
+  CHECK(exact.triangles.size() <= 2 * 80);
+  // Nothing moved off the input, and its corners are all still there.
+  for (const Vec3& v : exact.vertices) CHECK(input.closest(v).distance < 1e-9);
+  const TriangleIndex result(exact);
+  for (const Vec3& v : facets.vertices) CHECK(result.closest(v).distance < 1e-9);
+  double area = 0, area_before = 0;
+  for (const TriangleMesh* m : {&exact, &facets})
+    for (const auto& t : m->triangles)
+      (m == &exact ? area : area_before) +=
+          0.5 *
+          norm(cross(m->vertices[t[1]] - m->vertices[t[0]], m->vertices[t[2]] - m->vertices[t[0]]));
+  CHECK(area == Approx(area_before).epsilon(1e-9));
 }
 
 TEST_CASE("fit re-check: a part 0.2 mm too big for the printer is trimmed to it", "[parts][fit]") {
