@@ -298,8 +298,6 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
           hollow_spec(recipe.hollow_wall, recipe.label_depth, leaf, recipe.connectors, recipe.spec);
     const PartGrid& g = how[k];
     f.voxel = g.voxel;
-    const vdbops::PartLevelSets* grids = g.grids;
-    const double far_adaptivity = g.far_adaptivity;
     vdbops::SdfGrid near;
     if (g.joint) {
       // From the triangles only around the joints, connectors and labels; elsewhere the part at
@@ -309,18 +307,18 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
       const vdbops::SdfGrid usual =
           src.part_grids ? src.part_grids->around(leaf.bounds, g.usual_voxel, src.interior_band_mm)
                          : src.model;
-      near = grids->around(leaf.bounds, f.voxel, src.interior_band_mm, exact, &usual);
+      near = g.grids->around(leaf.bounds, f.voxel, src.interior_band_mm, exact, &usual);
     } else {
-      near = grids ? grids->around(leaf.bounds, f.voxel, src.interior_band_mm) : src.model;
+      near = g.grids ? g.grids->around(leaf.bounds, f.voxel, src.interior_band_mm) : src.model;
     }
     // (A part clipped from the model-wide grid shares it: its own grid is the clip, made later.)
-    f.grid_bytes = grids ? near.memory_bytes() : 0;
+    f.grid_bytes = g.grids ? near.memory_bytes() : 0;
     const SurfaceRefinement as_meshed;
     const SurfaceRefinement* refine = &recipe.surface;
     auto build = [&](const std::vector<vdbops::HalfSpace>& bounds) {
       RemeshedPart r =
           remesh_part(near, bounds, shell ? &*shell : nullptr, edits, recipe.adaptivity,
-                      recipe.light_adaptivity, far_adaptivity, g.usual_voxel, *refine);
+                      recipe.light_adaptivity, g.far_adaptivity, g.usual_voxel, *refine);
       f.mesh = std::move(r.mesh);
       f.light = std::move(r.light);
       f.topo = r.topo;

@@ -107,6 +107,7 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
 
   void postprocess_collapse(const CollapseInfo&) override {
     for (const auto f : fan_) Base::mesh().property(drift_, f) = float(pending_);
+    ++collapses_;
   }
 
  private:
@@ -132,17 +133,25 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
   }
 
   /// Do all faces around @p v lie in one plane (so removing it in the plane changes nothing)?
+  /// Asked for each of a vertex's collapses in turn: the answer holds until the next collapse.
   bool planar_fan(typename MeshT::VertexHandle v) {
+    if (v == planar_vertex_ && planar_at_ == collapses_) return planar_;
     const MeshT& m = Base::mesh();
     typename MeshT::Normal first(0, 0, 0);
+    bool flat = true;
     for (const auto f : m.vf_range(v)) {
       const auto& n = m.normal(f);
-      if (first.sqrnorm() == 0)
+      if (first.sqrnorm() == 0) {
         first = n;
-      else if (OpenMesh::dot(first, n) < kPlanarCos)
-        return false;
+      } else if (OpenMesh::dot(first, n) < kPlanarCos) {
+        flat = false;
+        break;
+      }
     }
-    return first.sqrnorm() > 0;
+    planar_vertex_ = v;
+    planar_at_ = collapses_;
+    planar_ = flat && first.sqrnorm() > 0;
+    return planar_;
   }
 
   /// The new fan's drift bound (0 for an exact collapse), or infinity when the collapse is not
@@ -216,6 +225,10 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
   static constexpr double kPlanarCos = 1 - 1e-9;
   const OnInput* on_ = nullptr;
   double checked_edge_ = 0;
+  size_t collapses_ = 0;  ///< made so far: planar_fan's answer is for this many
+  typename MeshT::VertexHandle planar_vertex_;
+  size_t planar_at_ = 0;
+  bool planar_ = false;
   OpenMesh::FPropHandleT<float> drift_;
   double tolerance_ = 0;
   double min_cos_ = 0.5;
