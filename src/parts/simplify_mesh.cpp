@@ -35,7 +35,7 @@ vdbops::Vec3 vec(const OMesh::Point& p) {
 
 /// The input triangles each vertex lies on (vertex i's: items[start[i] .. start[i + 1]),
 /// ascending), and the vertices only an exact collapse may remove.
-struct OnInput {
+struct ExactCollapses {
   std::vector<uint32_t> start, items;
   std::vector<char> exact_only;
   bool empty() const { return start.empty(); }
@@ -81,7 +81,7 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
 
   void set_tolerance(double t) { tolerance_ = t; }
   void set_max_normal_change_deg(double deg) { min_cos_ = std::cos(deg * M_PI / 180); }
-  void set_on_input(const OnInput* on) { on_ = on; }
+  void set_exact_collapses(const ExactCollapses* e) { exact_ = e; }
   void set_checked_edge(double mm) { checked_edge_ = mm; }
 
   void initialize() override {
@@ -116,16 +116,16 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
   bool exact(const CollapseInfo& ci) {
     const MeshT& m = Base::mesh();
     if (planar_fan(ci.v0)) return true;
-    if (!on_ || on_->empty()) return false;
-    const uint32_t* items = on_->items.data();
+    if (!exact_ || exact_->empty()) return false;
+    const uint32_t* items = exact_->items.data();
     for (const auto f : m.vf_range(ci.v0)) {
       if (f == ci.fl || f == ci.fr) continue;
       const uint32_t* span[6];
       int k = 0;
       for (const auto w : m.fv_range(f)) {
         const size_t i = size_t(w == ci.v0 ? ci.v1.idx() : w.idx());
-        span[k++] = items + on_->start[i];
-        span[k++] = items + on_->start[i + 1];
+        span[k++] = items + exact_->start[i];
+        span[k++] = items + exact_->start[i + 1];
       }
       if (!share_one(span[0], span[1], span[2], span[3], span[4], span[5])) return false;
     }
@@ -158,10 +158,10 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
   /// allowed.
   double drift_after(const CollapseInfo& ci) {
     const MeshT& m = Base::mesh();
-    const bool on_input = exact(ci);
-    if (!on_input && on_ && on_->exact_only[size_t(ci.v0.idx())]) return 1e300;
-    double bound = 0, nearest = on_input ? 0 : 1e300;
-    if (!on_input) {
+    const bool is_exact = exact(ci);
+    if (!is_exact && exact_ && exact_->exact_only[size_t(ci.v0.idx())]) return 1e300;
+    double bound = 0, nearest = is_exact ? 0 : 1e300;
+    if (!is_exact) {
       for (const auto f : m.vf_range(ci.v0)) bound = std::max(bound, double(m.property(drift_, f)));
       if (bound > tolerance_) return 1e300;  // past it already: no need for the geometry
     }
@@ -186,12 +186,12 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
       for (int e = 0; e < 3; ++e) longest = std::max(longest, vdbops::norm(c[(e + 1) % 3] - c[e]));
       longest_new = std::max(longest_new, longest);
       if (na < 1e-3 * longest * longest) return 1e300;
-      if (on_input) continue;
+      if (is_exact) continue;
       int feature = 0;
       const vdbops::Vec3 q = vdbops::closest_on_triangle(p0, c[0], c[1], c[2], feature);
       nearest = std::min(nearest, vdbops::norm(q - p0));
     }
-    if (on_input || longest_new <= checked_edge_) return bound + nearest;
+    if (is_exact || longest_new <= checked_edge_) return bound + nearest;
     // A long new face can cut across a crease of the old fan however near its removed vertex it
     // passes: each new edge's midpoint must also lie near the old fan (its height over the
     // nearest old face: beyond the fan's outline in that face's plane is no error).
@@ -223,7 +223,7 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
   /// Faces whose unit normals agree this closely are in one plane: 4.5e-5 rad, 0.002 mm over 50
   /// mm (a flat level-set face meshes flat to float rounding, ~1e-7 rad).
   static constexpr double kPlanarCos = 1 - 1e-9;
-  const OnInput* on_ = nullptr;
+  const ExactCollapses* exact_ = nullptr;
   double checked_edge_ = 0;
   size_t collapses_ = 0;  ///< made so far: planar_fan's answer is for this many
   typename MeshT::VertexHandle planar_vertex_;
@@ -402,15 +402,15 @@ vdbops::TriangleMesh simplify_block(const vdbops::TriangleMesh& mesh,
   m.request_vertex_status();
   m.request_edge_status();
   m.request_face_status();
-  OnInput on;
-  on.exact_only.assign(mesh.vertices.size(), 0);
+  ExactCollapses exact;
+  exact.exact_only.assign(mesh.vertices.size(), 0);
   if (params.input) {
-    on.start.assign(mesh.vertices.size() + 1, 0);
+    exact.start.assign(mesh.vertices.size() + 1, 0);
     std::vector<uint32_t> touching;
     for (size_t v = 0; v < mesh.vertices.size(); ++v) {
       params.input->touching(mesh.vertices[v], params.on_input, touching);
-      on.items.insert(on.items.end(), touching.begin(), touching.end());
-      on.start[v + 1] = uint32_t(on.items.size());
+      exact.items.insert(exact.items.end(), touching.begin(), touching.end());
+      exact.start[v + 1] = uint32_t(exact.items.size());
     }
   }
   for (const auto v : m.vertices()) {
@@ -425,16 +425,16 @@ vdbops::TriangleMesh simplify_block(const vdbops::TriangleMesh& mesh,
     if (corner || (!seam.empty() && seam[i]))
       m.status(v).set_locked(true);
     else if (params.frozen && params.frozen(mesh.vertices[i]))
-      on.exact_only[i] = 1;  // connector and label geometry: only where it stays the same
+      exact.exact_only[i] = 1;  // connector and label geometry: only where it stays the same
     else if (planes != 0 && off_plane)
       m.status(v).set_feature(true);
     else if (planes == 0 && height_above_ring(m, v) > 0.75 * params.tolerance) {
       // No drift-bounded collapse (or hardly any) takes it within the tolerance; on the input,
       // an exact one may.
-      if (on.empty() || on.start[i] == on.start[i + 1])
+      if (exact.empty() || exact.start[i] == exact.start[i + 1])
         m.status(v).set_locked(true);
       else
-        on.exact_only[i] = 1;
+        exact.exact_only[i] = 1;
     }
   }
   for (const auto e : m.edges()) {
@@ -451,7 +451,7 @@ vdbops::TriangleMesh simplify_block(const vdbops::TriangleMesh& mesh,
   decimater.add(drift);
   decimater.module(drift).set_tolerance(params.tolerance);
   decimater.module(drift).set_max_normal_change_deg(params.max_normal_change_deg);
-  decimater.module(drift).set_on_input(&on);
+  decimater.module(drift).set_exact_collapses(&exact);
   decimater.module(drift).set_checked_edge(params.checked_edge);
   if (!decimater.initialize() || decimater.decimate() == 0) return mesh;
   return from_openmesh(m);
