@@ -5,6 +5,8 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <unordered_set>
 
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
@@ -84,10 +86,14 @@ class Snapper {
       frozen_[v] = p_.frozen && p_.frozen(m_.vertices[v]);
     });
     snap_vertices(stats);
+    onto_creases(stats);
     if (p_.cover_tolerance > 0) gather_coverage();
     dirty_.assign(nv, 1);
     for (int round = 0; round < p_.refine_rounds; ++round)
       if (refine(stats) == 0) break;
+    std::vector<char> weigh(m_.vertices.size(), 1);
+    for (int round = 0; round < 4; ++round)
+      if (flip_onto_input(weigh, stats) == 0) break;
     return m_;
   }
 
@@ -113,12 +119,14 @@ class Snapper {
 
   /// The input's closest point to @p p whose face agrees with @p normal (not the far side of a
   /// thin wall), in the cell; false when none is within reach.
-  bool on_surface(const Vec3& p, const Vec3& normal, Vec3& out) const {
+  bool on_surface(const Vec3& p, const Vec3& normal, Vec3& out,
+                  uint32_t* triangle = nullptr) const {
     const TriangleIndex::Hit h = input_.closest(p, p_.reach);
     if (!std::isfinite(h.distance)) return false;
     if (!agrees(h, normal)) return false;
     if (!in_cell(h.point)) return false;
     out = h.point;
+    if (triangle) *triangle = h.triangle;
     return true;
   }
 
@@ -204,18 +212,34 @@ class Snapper {
     const std::vector<bool> outer = outer_vertices();
     const std::vector<Vec3> before = m_.vertices;
     std::atomic<size_t> moved{0}, rim{0};
+    on_triangle_.assign(before.size(), kNoTriangle);
     tbb::parallel_for(size_t(0), before.size(), [&](size_t v) {
       if (frozen_[v] || !outer[v]) return;
       Vec3 q;
-      if (!target(before[v], mask_[v], normal[v], q)) return;
+      if (mask_[v] == 0 ? !on_surface(before[v], normal[v], q, &on_triangle_[v])
+                        : !target(before[v], mask_[v], normal[v], q))
+        return;
       m_.vertices[v] = q;
       ++moved;
       if (mask_[v] != 0) ++rim;
     });
+    const std::vector<Vec3> snapped = m_.vertices;
     if (p_.corners) snap_corners(normal, outer, stats);
-    // Several vertices can land on one point (a corner, a crease: the closest point of a whole
-    // neighbourhood); in single precision, as written, they would be one vertex with too many
-    // faces. The one that moved least keeps it.
+    const size_t reverted = settle(before);
+    // (A vertex sent back, or moved onto a corner, is off its triangle.)
+    for (size_t v = 0; v < before.size(); ++v)
+      if (!(m_.vertices[v] == snapped[v])) on_triangle_[v] = kNoTriangle;
+    stats.moved += moved - std::min<size_t>(moved, reverted);
+    stats.rim_moved += rim;
+    stats.reverted += reverted;
+  }
+
+  /// After moves from @p before: vertices that landed on one point (a corner, a crease: the
+  /// closest point of a whole neighbourhood) keep one, and faces that turned over get their
+  /// farthest-moved vertex back. @return vertices sent back for a face
+  size_t settle(const std::vector<Vec3>& before) {
+    // (In single precision, as written, two on one point would be one vertex with too many
+    // faces. The one that moved least keeps it.)
     {
       std::vector<uint32_t> order(before.size());
       for (uint32_t v = 0; v < order.size(); ++v) order[v] = v;
@@ -263,9 +287,160 @@ class Snapper {
       reverted += undone;
       if (undone == 0) break;
     }
-    stats.moved += moved - std::min<size_t>(moved, reverted);
-    stats.rim_moved += rim;
+    return reverted;
+  }
+
+  /// A vertex beside a crease of the input goes onto it: within half a voxel of the line where
+  /// the plane of its own input face meets a neighbour's across more than 20°, where that line
+  /// is on the input, it moves to the line's nearest point — in its own face's plane, so its
+  /// faces there stay on the input, and the faces to the neighbour stop cutting the crease off.
+  /// Marching cubes leaves vertices on the side of a convex edge, and a face from one of them
+  /// to the other side chamfers the edge (a board of the pychop3d shoe rack came out 0.15 mm
+  /// inside along its edge); the split on the crease that refine would make there turns a face
+  /// over and is cancelled.
+  void onto_creases(SnapStats& stats) {
+    const size_t nv = m_.vertices.size();
+    // Each outer vertex's input face normal, from the snap (zero: none).
+    std::vector<Vec3> face_normal(nv);
+    for (size_t v = 0; v < nv; ++v)
+      if (on_triangle_[v] != kNoTriangle) face_normal[v] = input_.face_normal(on_triangle_[v]);
+    const Edges e = edges_of(m_);
+    std::vector<Vec3> to(nv), across(nv);  // the point on the crease, the other face's normal
+    std::vector<double> how_far(nv, std::numeric_limits<double>::infinity());
+    const double limit = 0.5 * p_.reach;
+    for (size_t k = 0; k < e.ends.size(); ++k) {
+      const uint32_t a = e.ends[k][0], b = e.ends[k][1];
+      const Vec3 &na = face_normal[a], &nb = face_normal[b];
+      const Vec3 dir = cross(na, nb);
+      const double s2 = dot(dir, dir);
+      if (s2 < 0.117) continue;  // sin² 20° (and a vertex without a face: zero)
+      const Vec3 &pa = m_.vertices[a], &pb = m_.vertices[b];
+      const double da = dot(na, pa), db = dot(nb, pb);
+      const Vec3 base = (cross(nb, dir) * da + cross(dir, na) * db) * (1.0 / s2);
+      for (const uint32_t v : {a, b}) {
+        const Vec3& p = m_.vertices[v];
+        const Vec3 q = base + dir * (dot(p - base, dir) / s2);
+        const double d = norm(q - p);
+        if (d < 1e-6 || d > limit || d >= how_far[v]) continue;
+        // Toward the neighbour: the crease lies between them.
+        const Vec3& other = v == a ? pb : pa;
+        if (dot(q - p, other - p) <= 0) continue;
+        how_far[v] = d;
+        to[v] = q;
+        across[v] = v == a ? nb : na;
+      }
+    }
+    // The point is on an edge of the input between a triangle of each plane: a real crease
+    // (near a vertex where several faces meet, two of them that do not share an edge have a
+    // line that runs off the input, or onto a third face).
+    std::vector<char> move(nv, 0);
+    tbb::parallel_for(size_t(0), nv, [&](size_t v) {
+      if (!std::isfinite(how_far[v]) || !in_cell(to[v])) return;
+      if (!usable(input_.closest(to[v], p_.reach))) return;
+      std::vector<uint32_t> near;
+      input_.touching(to[v], 1e-4, near);
+      bool own = false, other = false;
+      for (uint32_t t : near) {
+        const Vec3& n = input_.face_normal(t);
+        own |= dot(n, face_normal[v]) > 1 - 1e-6;
+        other |= dot(n, across[v]) > 1 - 1e-6;
+      }
+      move[v] = own && other;
+    });
+    const std::vector<Vec3> before = m_.vertices;
+    size_t moved = 0;
+    for (size_t v = 0; v < nv; ++v)
+      if (move[v]) m_.vertices[v] = to[v], ++moved;
+    if (moved == 0) return;
+    const size_t reverted = settle(before);
+    stats.onto_creases += moved - std::min(moved, reverted);
     stats.reverted += reverted;
+  }
+
+  /// Edge flips that put faces onto the input: two faces whose shared edge misses the input
+  /// (a chamfer across a crease) while the edge between their other corners lies on it, and
+  /// both faces it would make do too, become those two. A split there would have turned a face
+  /// over (a corner where the chord from a wall to the other face passes the crease's end).
+  /// Only edges with an end in @p weigh, which comes back holding the flipped faces' corners.
+  /// @return edges flipped
+  size_t flip_onto_input(std::vector<char>& weigh, SnapStats& stats) {
+    const Edges e = edges_of(m_);
+    const std::vector<Vec3> normal = vertex_normals();
+    const size_t ne = e.ends.size();
+    const std::vector<Mask> face_mask = face_plane_masks(m_, mask_);
+    auto opposite = [&](uint32_t f, uint32_t a, uint32_t b) {
+      for (uint32_t v : m_.triangles[f])
+        if (v != a && v != b) return v;
+      return a;
+    };
+    // The two faces a flip of edge k makes: f0 runs a → b → c in some rotation, and the new
+    // faces (c, a, d) and (d, b, c) keep its facing.
+    auto flipped_pair = [&](size_t k, uint32_t c, uint32_t d) {
+      const uint32_t a = e.ends[k][0], b = e.ends[k][1];
+      const auto& t0 = m_.triangles[e.faces[k][0]];
+      int i = 0;
+      while (t0[i] != a) ++i;
+      using Tri = std::array<uint32_t, 3>;
+      return t0[(i + 1) % 3] == b ? std::array<Tri, 2>{Tri{c, a, d}, Tri{d, b, c}}
+                                  : std::array<Tri, 2>{Tri{c, d, a}, Tri{d, c, b}};
+    };
+    const double on = 0.1 * p_.tolerance;
+    std::vector<char> flip(ne, 0);
+    tbb::parallel_for(size_t(0), ne, [&](size_t k) {
+      const uint32_t a = e.ends[k][0], b = e.ends[k][1];
+      if (!weigh[a] && !weigh[b]) return;
+      // (Ends facing alike: no crease between them to cut off.)
+      if (dot(normalized(normal[a]), normalized(normal[b])) >= 0.985) return;
+      const uint32_t f0 = e.faces[k][0], f1 = e.faces[k][1];
+      if (f0 == f1 || face_mask[f0] != 0 || face_mask[f1] != 0) return;
+      const uint32_t c = opposite(f0, a, b), d = opposite(f1, a, b);
+      if (c == d) return;
+      for (uint32_t v : {a, b, c, d})
+        if (frozen_[v] || mask_[v] != 0) return;
+      const Vec3 &pa = m_.vertices[a], &pb = m_.vertices[b], &pc = m_.vertices[c],
+                 &pd = m_.vertices[d];
+      if (input_.closest((pa + pb) * 0.5, p_.reach).distance <= p_.tolerance) return;
+      const TriangleIndex::Hit mid = input_.closest((pc + pd) * 0.5, p_.reach);
+      if (!(mid.distance <= on) || !usable(mid)) return;
+      // Each new face on the input, facing as the input does there (no fold).
+      for (const auto& t : flipped_pair(k, c, d)) {
+        const Vec3& p0 = m_.vertices[t[0]];
+        const TriangleIndex::Hit h =
+            input_.closest((p0 + m_.vertices[t[1]] + m_.vertices[t[2]]) * (1.0 / 3), p_.reach);
+        if (!(h.distance <= on) || !agrees(h, face_cross(m_, t))) return;
+      }
+      flip[k] = 1;
+    });
+    // Each face flips once a round.
+    std::vector<char> taken(m_.triangles.size(), 0);
+    const auto key = [](uint32_t u, uint32_t v) {
+      return uint64_t(std::min(u, v)) << 32 | std::max(u, v);
+    };
+    std::unordered_set<uint64_t> edges;  // a flip onto an existing edge would pinch the mesh
+    edges.reserve(2 * ne);
+    for (const auto& ends : e.ends) edges.insert(key(ends[0], ends[1]));
+    size_t flipped = 0;
+    std::fill(weigh.begin(), weigh.end(), 0);
+    for (size_t k = 0; k < ne; ++k) {
+      if (!flip[k]) continue;
+      const uint32_t f0 = e.faces[k][0], f1 = e.faces[k][1];
+      if (taken[f0] || taken[f1]) continue;
+      const uint32_t a = e.ends[k][0], b = e.ends[k][1];
+      const uint32_t c = opposite(f0, a, b), d = opposite(f1, a, b);
+      if (edges.count(key(c, d))) continue;
+      const auto [n0, n1] = flipped_pair(k, c, d);
+      const Vec3 before = face_cross(m_, m_.triangles[f0]) + face_cross(m_, m_.triangles[f1]);
+      if (spoiled(m_, n0, before) || spoiled(m_, n1, before)) continue;
+      m_.triangles[f0] = n0;
+      m_.triangles[f1] = n1;
+      taken[f0] = taken[f1] = 1;
+      edges.erase(key(a, b));
+      edges.insert(key(c, d));
+      for (uint32_t v : {a, b, c, d}) weigh[v] = 1;
+      ++flipped;
+    }
+    stats.flipped += flipped;
+    return flipped;
   }
 
   /// Each sharp corner of the input within reach gets its nearest outer vertex (not on a cut
@@ -551,8 +726,10 @@ class Snapper {
   const SnapParams& p_;
   std::vector<Mask> mask_;
   std::vector<char> frozen_;
-  std::vector<char> dirty_;  ///< new in the last round: its edges are weighed in the next
-  std::vector<Vec3> cover_;  ///< input points not yet reached (gather_coverage)
+  static constexpr uint32_t kNoTriangle = UINT32_MAX;
+  std::vector<uint32_t> on_triangle_;  ///< the input triangle each outer vertex was snapped onto
+  std::vector<char> dirty_;            ///< new in the last round: its edges are weighed in the next
+  std::vector<Vec3> cover_;            ///< input points not yet reached (gather_coverage)
 };
 
 }  // namespace

@@ -53,11 +53,13 @@ std::vector<Vec3> sharp_corners(const TriangleMesh& mesh);
 std::vector<std::array<Vec3, 2>> sharp_creases(const TriangleMesh& mesh, double min_angle_deg = 20);
 
 struct SnapStats {
-  size_t moved = 0;        ///< vertices put onto the input
-  size_t corners = 0;      ///< of them, onto a sharp corner
-  size_t rim_moved = 0;    ///< of them, on a cut face's rim
-  size_t split_edges = 0;  ///< refinement (coverage vertices included)
-  size_t reverted = 0;     ///< moves undone because a face would have turned over
+  size_t moved = 0;         ///< vertices put onto the input
+  size_t corners = 0;       ///< of them, onto a sharp corner
+  size_t rim_moved = 0;     ///< of them, on a cut face's rim
+  size_t onto_creases = 0;  ///< then moved from beside an input crease onto it
+  size_t split_edges = 0;   ///< refinement (coverage vertices included)
+  size_t flipped = 0;       ///< edges flipped onto the input after it
+  size_t reverted = 0;      ///< moves undone because a face would have turned over
 };
 
 /// @p mesh (closed, manifold, outward; its cut-face vertices exactly on the planes of @p cell)

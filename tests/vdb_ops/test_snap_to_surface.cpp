@@ -180,7 +180,78 @@ TEST_CASE("snapping: the ridges and apex of a slender pyramid are covered, close
   const double before = max_distance(ridge, plain), after = max_distance(ridge, covered);
   INFO("ridge deviation without coverage " << before << " mm, with " << after << " mm; split "
                                            << stats.split_edges);
-  CHECK(before > 0.2);
-  CHECK(after < 0.1);  // (two points low on the ridges miss by 0.09: a split there turned a face)
+  // Both come back: the vertices beside the ridges go onto them and the faces across them flip
+  // onto the faces (before those steps: 0.2 mm off without coverage; 0.09 with it, where a split
+  // turned a face over).
+  CHECK(before < 0.02);
+  CHECK(after < 0.02);
   CHECK(signed_volume(covered) == Approx(signed_volume(pyramid)).epsilon(0.01));
+}
+
+TEST_CASE("snapping: an L-shaped board comes back with its edges at every lattice offset",
+          "[vdb_ops][snap_to_surface]") {
+  // An L in plan (arms 12 mm wide), extruded 9 mm, meshed at 1 and 1.33 mm voxels from eight
+  // offsets against the lattice. Marching cubes leaves vertices on a wall just beside a convex
+  // edge, and a face from one of them to the other side chamfers the edge (a board of the
+  // pychop3d shoe rack came out 0.15 mm inside); a split on the crease there turns a face over
+  // and is cancelled. Without the moves onto the creases and the flips onto the input, 8 of
+  // the 16 placements leave a point over 1 mm from any corner more than 0.02 mm off (up to
+  // 0.26) and the worst point anywhere is 0.29 mm off; with them, 3 and 0.23 mm.
+  int chamfered = 0;
+  double worst = 0;
+  for (const double h : {1.0, 1.33})
+    for (int k = 0; k < 8; ++k) {
+      const double off = 0.13 * k;
+      const Vec3 o(0.31 + off, 0.27 + 0.7 * off, 0);
+      const std::vector<std::array<double, 2>> ccw{{0, 0},   {40, 0},  {40, 12},
+                                                   {12, 12}, {12, 40}, {0, 40}};
+      const double z0 = 0.23 + 0.37 * off, z1 = 9.53;
+      TriangleMesh board;
+      for (const double z : {z0, z1})
+        for (const auto& c : ccw) board.vertices.push_back(o + Vec3(c[0], c[1], z));
+      const uint32_t n = uint32_t(ccw.size());
+      for (const std::array<uint32_t, 3>& t :
+           {std::array<uint32_t, 3>{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 5}}) {
+        board.triangles.push_back({t[0] + n, t[1] + n, t[2] + n});  // top, facing up
+        board.triangles.push_back({t[0], t[2], t[1]});              // bottom, facing down
+      }
+      for (uint32_t a = 0; a < n; ++a) {
+        const uint32_t b = (a + 1) % n;
+        board.triangles.push_back({a, b, b + n});
+        board.triangles.push_back({a, b + n, a + n});
+      }
+      REQUIRE(analyze_topology(board).closed_manifold_oriented());
+      SnapParams p;
+      p.reach = h;
+      p.tolerance = 0.025;  // the parts' split sag
+      const std::vector<Vec3> sharp = sharp_corners(board);
+      const std::vector<std::array<Vec3, 2>> creases = sharp_creases(board);
+      p.corners = &sharp;
+      p.creases = &creases;
+      p.cover_tolerance = 0.05;
+      const TriangleMesh snapped = snap_to_surface(remeshed(board, h), {}, TriangleIndex(board), p);
+      CHECK(analyze_topology(snapped).closed_manifold_oriented());
+      // Points every 0.2 mm or so over every face of the board.
+      const TriangleIndex out(snapped);
+      double far = 0;
+      for (const auto& t : board.triangles) {
+        const Vec3 &a = board.vertices[t[0]], &b = board.vertices[t[1]], &c = board.vertices[t[2]];
+        const int steps = int(std::max(norm(b - a), norm(c - a)) / 0.2) + 1;
+        for (int i = 0; i <= steps; ++i)
+          for (int j = 0; i + j <= steps; ++j) {
+            const Vec3 q = a + (b - a) * (double(i) / steps) + (c - a) * (double(j) / steps);
+            const double d = out.closest(q).distance;
+            worst = std::max(worst, d);
+            double to_corner = 1e300;
+            for (const Vec3& v : board.vertices) to_corner = std::min(to_corner, norm(v - q));
+            if (to_corner > 1.0) far = std::max(far, d);
+          }
+      }
+      INFO("voxel " << h << " mm, offset " << off << ": " << far << " mm off away from corners");
+      chamfered += far > 0.02;
+      CHECK(signed_volume(snapped) == Approx(signed_volume(board)).epsilon(0.005));
+    }
+  INFO(chamfered << " of 16 placements chamfered; worst point " << worst << " mm off");
+  CHECK(chamfered <= 3);
+  CHECK(worst < 0.25);
 }
