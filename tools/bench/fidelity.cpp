@@ -97,6 +97,8 @@ struct Stats {
   /// input: the rim of a thin plate (a feather's edge: its ray runs along the plate) and the
   /// last voxel of a thin tip.
   long rims = -1;
+  double max_rim = -1;  ///< over the rim samples
+  Vec3 worst_rim;
   double max_thick = -1;  ///< over the samples neither thin nor on a rim
   Vec3 worst_thick;
   double max_ray_thick = -1;  ///< over the samples not thin by their own ray (rims included)
@@ -112,6 +114,8 @@ nlohmann::json to_json(const Stats& s) {
           {"thin_points", s.thin},
           {"gap_points", s.gaps},
           {"rim_points", s.rims},
+          {"max_rim_mm", s.max_rim},
+          {"worst_rim_mm", {s.worst_rim.x, s.worst_rim.y, s.worst_rim.z}},
           {"max_thick_mm", s.max_thick},
           {"max_ray_thick_mm", s.max_ray_thick},
           {"worst_thick_mm", {s.worst_thick.x, s.worst_thick.y, s.worst_thick.z}}};
@@ -200,7 +204,8 @@ int main(int argc, char** argv) {
     auto measure = [&](const vdbops::TriangleMesh& from, const vdbops::TriangleIndex& dist,
                        uint64_t seed, bool thin_test) {
       Stats s;
-      if (thin_test) s.thin = 0, s.gaps = 0, s.rims = 0, s.max_thick = 0, s.max_ray_thick = 0;
+      if (thin_test)
+        s.thin = 0, s.gaps = 0, s.rims = 0, s.max_rim = 0, s.max_thick = 0, s.max_ray_thick = 0;
       std::vector<double> d;
       std::vector<std::tuple<Vec3, Vec3, double>>
           others;  // not thin by ray: where, normal, how far
@@ -239,6 +244,7 @@ int main(int argc, char** argv) {
         s.max_ray_thick = std::max(s.max_ray_thick, dp);
         if (dp > kRimFrom && thin_near(p, n)) {
           ++s.rims;
+          if (dp > s.max_rim) s.max_rim = dp, s.worst_rim = p;
         } else if (dp >= s.max_thick) {
           s.max_thick = dp;
           s.worst_thick = p;
