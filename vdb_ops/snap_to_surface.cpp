@@ -71,6 +71,18 @@ bool spoiled(const TriangleMesh& m, const std::array<uint32_t, 3>& t, const Vec3
   return norm(after) <= 1e-3 * longest;
 }
 
+/// The planes n_a·x = n_a·a and n_b·x = n_b·b (unit normals), if more than 20° apart: the point
+/// of their line nearest @p p (the line's point nearest the origin, then @p p's projection).
+bool nearest_on_planes_line(const Vec3& na, const Vec3& a, const Vec3& nb, const Vec3& b,
+                            const Vec3& p, Vec3& out) {
+  const Vec3 dir = cross(na, nb);
+  const double s2 = dot(dir, dir);
+  if (s2 < 0.117) return false;  // sin² 20° (and a zero normal)
+  const Vec3 base = (cross(nb, dir) * dot(na, a) + cross(dir, na) * dot(nb, b)) * (1.0 / s2);
+  out = base + dir * (dot(p - base, dir) / s2);
+  return true;
+}
+
 class Snapper {
  public:
   Snapper(const TriangleMesh& mesh, const std::vector<HalfSpace>& cell, const TriangleIndex& input,
@@ -160,16 +172,11 @@ class Snapper {
     const TriangleIndex::Hit hb = input_.closest(pb + (pa - pb) * 0.05, p_.reach);
     if (!std::isfinite(ha.distance) || !std::isfinite(hb.distance)) return false;
     if (!usable(ha) || !usable(hb)) return false;
-    const Vec3 &na = input_.face_normal(ha.triangle), &nb = input_.face_normal(hb.triangle);
-    const Vec3 dir = cross(na, nb);
-    const double s2 = dot(dir, dir);
-    if (s2 < 0.117) return false;  // sin² 20°
-    // The line n_a·x = n_a·a, n_b·x = n_b·b: its point nearest the origin, then the midpoint's
-    // projection onto it.
-    const double da = dot(na, ha.point), db = dot(nb, hb.point);
-    const Vec3 base = (cross(nb, dir) * da + cross(dir, na) * db) * (1.0 / s2);
     const Vec3 mid = (pa + pb) * 0.5;
-    const Vec3 q = base + dir * (dot(mid - base, dir) / s2);
+    Vec3 q;
+    if (!nearest_on_planes_line(input_.face_normal(ha.triangle), ha.point,
+                                input_.face_normal(hb.triangle), hb.point, mid, q))
+      return false;
     // The crease sees the chord at its own angle: at 90° it lies on the circle over the chord,
     // half a chord from the midpoint; sharper creases farther.
     if (norm(q - mid) > norm(pb - pa)) return false;
@@ -180,8 +187,10 @@ class Snapper {
   }
 
   /// Where vertex @p v (or an edge's midpoint with its ends' masks) goes: false to stay.
-  bool target(const Vec3& p, Mask mask, const Vec3& normal, Vec3& out) const {
-    if (mask == 0) return on_surface(p, normal, out);
+  /// (On the surface, @p triangle, when given, gets the input triangle it went to.)
+  bool target(const Vec3& p, Mask mask, const Vec3& normal, Vec3& out,
+              uint32_t* triangle = nullptr) const {
+    if (mask == 0) return on_surface(p, normal, out, triangle);
     if ((mask & (mask - 1)) != 0) return false;  // on two planes: a corner of the cut faces
     size_t k = 0;
     while (!(mask >> k & 1)) ++k;
@@ -216,9 +225,7 @@ class Snapper {
     tbb::parallel_for(size_t(0), before.size(), [&](size_t v) {
       if (frozen_[v] || !outer[v]) return;
       Vec3 q;
-      if (mask_[v] == 0 ? !on_surface(before[v], normal[v], q, &on_triangle_[v])
-                        : !target(before[v], mask_[v], normal[v], q))
-        return;
+      if (!target(before[v], mask_[v], normal[v], q, &on_triangle_[v])) return;
       m_.vertices[v] = q;
       ++moved;
       if (mask_[v] != 0) ++rim;
@@ -291,12 +298,12 @@ class Snapper {
   }
 
   /// A vertex beside a crease of the input goes onto it: within half a voxel of the line where
-  /// the plane of its own input face meets a neighbour's across more than 20°, where that line
-  /// is on the input, it moves to the line's nearest point — in its own face's plane, so its
-  /// faces there stay on the input, and the faces to the neighbour stop cutting the crease off.
-  /// Marching cubes leaves vertices on the side of a convex edge, and a face from one of them
-  /// to the other side chamfers the edge (a board of the pychop3d shoe rack came out 0.15 mm
-  /// inside along its edge); the split on the crease that refine would make there turns a face
+  /// the plane of its own input face meets a neighbour's across more than 20°, where that point
+  /// is on an input edge between triangles of both planes, it moves there — in its own face's
+  /// plane, so its faces there stay on the input, and the faces to the neighbour stop cutting the
+  /// crease off. Marching cubes leaves vertices on the side of a convex edge, and a face from one
+  /// of them to the other side chamfers the edge (a board of the pychop3d shoe rack came out 0.15
+  /// mm inside along its edge); the split on the crease that refine would make there turns a face
   /// over and is cancelled.
   void onto_creases(SnapStats& stats) {
     const size_t nv = m_.vertices.size();
@@ -311,15 +318,11 @@ class Snapper {
     for (size_t k = 0; k < e.ends.size(); ++k) {
       const uint32_t a = e.ends[k][0], b = e.ends[k][1];
       const Vec3 &na = face_normal[a], &nb = face_normal[b];
-      const Vec3 dir = cross(na, nb);
-      const double s2 = dot(dir, dir);
-      if (s2 < 0.117) continue;  // sin² 20° (and a vertex without a face: zero)
       const Vec3 &pa = m_.vertices[a], &pb = m_.vertices[b];
-      const double da = dot(na, pa), db = dot(nb, pb);
-      const Vec3 base = (cross(nb, dir) * da + cross(dir, na) * db) * (1.0 / s2);
       for (const uint32_t v : {a, b}) {
         const Vec3& p = m_.vertices[v];
-        const Vec3 q = base + dir * (dot(p - base, dir) / s2);
+        Vec3 q;
+        if (!nearest_on_planes_line(na, pa, nb, pb, p, q)) break;  // (a vertex without a face)
         const double d = norm(q - p);
         if (d < 1e-6 || d > limit || d >= how_far[v]) continue;
         // Toward the neighbour: the crease lies between them.
