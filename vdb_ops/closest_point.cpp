@@ -29,11 +29,17 @@ Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3
 TriangleIndex::TriangleIndex(TriangleMesh mesh, double cell_hint) : mesh_(std::move(mesh)) {
   const size_t nt = mesh_.triangles.size();
   normals_.resize(nt);
+  centres_.resize(nt);
+  radii_.resize(nt);
   for (size_t t = 0; t < nt; ++t) {
     const auto& tri = mesh_.triangles[t];
     const Vec3 &a = mesh_.vertices[tri[0]], &b = mesh_.vertices[tri[1]],
                &c = mesh_.vertices[tri[2]];
     normals_[t] = normalized(cross(b - a, c - a));
+    Box3 tb;
+    for (const Vec3* v : {&a, &b, &c}) tb.add(*v);
+    centres_[t] = (tb.lo + tb.hi) * 0.5;
+    radii_[t] = std::max({norm(a - centres_[t]), norm(b - centres_[t]), norm(c - centres_[t])});
   }
   const Box3 b = bounds(mesh_);
   if (b.empty()) return;
@@ -80,6 +86,14 @@ Vec3 TriangleIndex::closest_on(uint32_t t, const Vec3& p, int& feature) const {
                              mesh_.vertices[tri[2]], feature);
 }
 
+bool TriangleIndex::beyond(uint32_t t, const Vec3& p, double d) const {
+  if (!(d < std::numeric_limits<double>::infinity())) return false;
+  // (With a margin for rounding: a triangle this skips is surely farther than d.)
+  const double r = (d + radii_[t]) * (1 + 1e-9) + 1e-12;
+  const Vec3 off = p - centres_[t];
+  return dot(off, off) > r * r;
+}
+
 TriangleIndex::Hit TriangleIndex::closest(const Vec3& p, double reach) const {
   Hit best;
   if (items_.empty()) return best;
@@ -112,6 +126,7 @@ TriangleIndex::Hit TriangleIndex::closest(const Vec3& p, double reach) const {
           const size_t cell = index(i, j, k);
           for (uint32_t s = start_[cell]; s < start_[cell + 1]; ++s) {
             const uint32_t t = items_[s];
+            if (beyond(t, p, std::min(best.distance, reach))) continue;
             int feature = 0;
             const Vec3 q = closest_on(t, p, feature);
             const double d = norm(q - p);
@@ -141,7 +156,7 @@ void TriangleIndex::touching(const Vec3& p, double eps, std::vector<uint32_t>& o
         for (uint32_t s = start_[cell]; s < start_[cell + 1]; ++s) {
           const uint32_t t = items_[s];
           int feature = 0;
-          if (norm(closest_on(t, p, feature) - p) <= eps) out.push_back(t);
+          if (!beyond(t, p, eps) && norm(closest_on(t, p, feature) - p) <= eps) out.push_back(t);
         }
       }
   // A triangle spanning several of the cells was met in each.

@@ -42,10 +42,17 @@ class TriangleIndex {
   int clamp_cell(int c, int a) const;
   /// The point of triangle @p t closest to @p p (closest_on_triangle's @p feature).
   Vec3 closest_on(uint32_t t, const Vec3& p, int& feature) const;
+  /// Is triangle @p t surely farther than @p d from @p p (its bounding sphere is)?
+  bool beyond(uint32_t t, const Vec3& p, double d) const;
   size_t index(int i, int j, int k) const { return (size_t(k) * n_[1] + j) * n_[0] + i; }
 
   TriangleMesh mesh_;
   std::vector<Vec3> normals_;
+  /// Each triangle's bounding sphere (its box's centre, the farthest corner's distance): a
+  /// query skips a triangle whose sphere is farther than the best so far without the exact
+  /// closest point.
+  std::vector<Vec3> centres_;
+  std::vector<double> radii_;
   Vec3 lo_;
   double cell_ = 1;
   int n_[3] = {1, 1, 1};

@@ -1,8 +1,11 @@
 #include "mesh_topology.h"
 
 #include <algorithm>
+#include <functional>
 #include <numeric>
 #include <unordered_map>
+
+#include "sort_by_vertex.h"
 
 namespace vdbops {
 namespace {
@@ -141,7 +144,9 @@ MeshTopology analyze_topology(const TriangleMesh& mesh) {
   {
     std::vector<std::array<uint32_t, 3>> keys(faces);
     for (auto& k : keys) std::sort(k.begin(), k.end());
-    std::sort(keys.begin(), keys.end());
+    sort_by_vertex(
+        keys, mesh.vertices.size(), [](const std::array<uint32_t, 3>& k) { return k[0]; },
+        std::less<std::array<uint32_t, 3>>());
     for (size_t i = 1; i < keys.size(); ++i) topo.duplicate_faces += keys[i] == keys[i - 1];
   }
 
@@ -159,9 +164,11 @@ MeshTopology analyze_topology(const TriangleMesh& mesh) {
       edges.push_back({(uint64_t(lo) << 32) | hi, a == lo});
     }
   }
-  std::sort(edges.begin(), edges.end(), [](const HalfEdge& p, const HalfEdge& q) {
-    return p.key < q.key || (p.key == q.key && p.forward < q.forward);
-  });
+  sort_by_vertex(
+      edges, mesh.vertices.size(), [](const HalfEdge& e) { return uint32_t(e.key >> 32); },
+      [](const HalfEdge& p, const HalfEdge& q) {
+        return p.key < q.key || (p.key == q.key && p.forward < q.forward);
+      });
   for (size_t i = 0; i < edges.size();) {
     size_t j = i;
     while (j < edges.size() && edges[j].key == edges[i].key) ++j;

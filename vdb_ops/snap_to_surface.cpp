@@ -12,6 +12,7 @@
 #include <tbb/parallel_sort.h>
 
 #include "mesh_topology.h"
+#include "sort_by_vertex.h"
 
 namespace vdbops {
 namespace {
@@ -35,9 +36,11 @@ Edges edges_of(const TriangleMesh& m) {
       const uint64_t u = m.triangles[t][k], v = m.triangles[t][(k + 1) % 3];
       half[3 * t + k] = {std::min(u, v) << 32 | std::max(u, v), uint32_t(3 * t + k)};
     }
-  tbb::parallel_sort(half.begin(), half.end(), [](const Half& a, const Half& b) {
-    return a.key != b.key ? a.key < b.key : a.slot < b.slot;
-  });
+  sort_by_vertex(
+      half, m.vertices.size(), [](const Half& h) { return uint32_t(h.key >> 32); },
+      [](const Half& a, const Half& b) {
+        return a.key != b.key ? a.key < b.key : a.slot < b.slot;
+      });
   Edges e;
   e.of_face.resize(m.triangles.size());
   for (size_t i = 0; i < half.size();) {

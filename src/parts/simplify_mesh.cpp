@@ -86,14 +86,17 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
 
   void initialize() override {
     for (const auto f : Base::mesh().faces()) Base::mesh().property(drift_, f) = 0;
+    valence_.resize(Base::mesh().n_vertices());
+    for (const auto v : Base::mesh().vertices())
+      valence_[size_t(v.idx())] = Base::mesh().valence(v);
   }
 
   float collapse_priority(const CollapseInfo& ci) override {
     // Halfedge collapses on a flat region pile its faces into fans around a few vertices, and
     // every later collapse there re-weighs a whole fan: a box face of 10,000 triangles took
     // seconds.
-    const MeshT& m = Base::mesh();
-    if (m.valence(ci.v0) + m.valence(ci.v1) > kMaxValence + 4) return float(Base::ILLEGAL_COLLAPSE);
+    if (valence_[size_t(ci.v0.idx())] + valence_[size_t(ci.v1.idx())] > kMaxValence + 4)
+      return float(Base::ILLEGAL_COLLAPSE);
     const double d = drift_after(ci);
     return d <= tolerance_ ? float(d) : float(Base::ILLEGAL_COLLAPSE);
   }
@@ -105,9 +108,12 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
       if (f != ci.fl && f != ci.fr) fan_.push_back(f);
   }
 
-  void postprocess_collapse(const CollapseInfo&) override {
+  void postprocess_collapse(const CollapseInfo& ci) override {
     for (const auto f : fan_) Base::mesh().property(drift_, f) = float(pending_);
     ++collapses_;
+    // v1 took v0's edges; vl and vr lost one each (a legal collapse: no other common neighbour).
+    for (const auto v : {ci.v1, ci.vl, ci.vr})
+      if (v.is_valid()) valence_[size_t(v.idx())] = Base::mesh().valence(v);
   }
 
  private:
@@ -234,6 +240,7 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
   double min_cos_ = 0.5;
   double pending_ = 0;
   std::vector<typename MeshT::FaceHandle> fan_;
+  std::vector<size_t> valence_;  ///< each vertex's, kept up to date by postprocess_collapse
 };
 
 /// OpenMesh's heap decimater (DecimaterT) tests every halfedge's legality — the one-ring test

@@ -1,7 +1,13 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <functional>
+#include <random>
+#include <utility>
+
 #include "test_common.h"
 #include "vdb_ops/mesh_topology.h"
+#include "vdb_ops/sort_by_vertex.h"
 
 using namespace vdbops;
 
@@ -107,4 +113,18 @@ TEST_CASE("mesh_topology: micron slivers are collapsed, the mesh stays closed", 
   CHECK(after.closed_manifold_oriented());
   CHECK(fixed.triangles.size() == m.triangles.size() - 2);
   CHECK(after.signed_volume == Approx(before.signed_volume).epsilon(1e-6));
+}
+
+TEST_CASE("sort_by_vertex: the same order as std::sort, ties included",
+          "[vdb_ops][mesh_topology]") {
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<uint32_t> vertex(0, 99), other(0, 9);
+  std::vector<std::pair<uint32_t, uint32_t>> items(5000);
+  for (auto& it : items) it = {vertex(rng), other(rng)};  // many equal pairs
+  std::vector<std::pair<uint32_t, uint32_t>> expected = items;
+  std::sort(expected.begin(), expected.end());
+  sort_by_vertex(
+      items, 100, [](const std::pair<uint32_t, uint32_t>& p) { return p.first; },
+      std::less<std::pair<uint32_t, uint32_t>>());
+  CHECK(items == expected);
 }
