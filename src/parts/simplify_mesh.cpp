@@ -123,6 +123,7 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
     const MeshT& m = Base::mesh();
     if (planar_fan(ci.v0)) return true;
     if (!exact_ || exact_->empty()) return false;
+    if (!may_be_exact(ci.v0, ci.v1)) return false;
     const uint32_t* items = exact_->items.data();
     for (const auto f : m.vf_range(ci.v0)) {
       if (f == ci.fl || f == ci.fr) continue;
@@ -136,6 +137,54 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
       if (!share_one(span[0], span[1], span[2], span[3], span[4], span[5])) return false;
     }
     return true;
+  }
+
+  /// Can a collapse of @p v0 onto @p v1 be exact at all? Each face of v0's fan but the two at v1
+  /// keeps its other two corners, which must then share an input triangle: a face whose two
+  /// other corners share none (a "bad" face) rules out every target but its own corners. Found
+  /// once per vertex (its collapses are asked in turn, as planar_fan), it spares the other
+  /// targets the three-way test of every face.
+  bool may_be_exact(typename MeshT::VertexHandle v0, typename MeshT::VertexHandle v1) {
+    if (v0 != targets_vertex_ || targets_at_ != collapses_) {
+      const MeshT& m = Base::mesh();
+      targets_vertex_ = v0;
+      targets_at_ = collapses_;
+      targets_any_ = true;
+      targets_.clear();
+      for (const auto f : m.vf_range(v0)) {
+        typename MeshT::VertexHandle c[2];
+        int k = 0;
+        for (const auto w : m.fv_range(f))
+          if (w != v0 && k < 2) c[k++] = w;
+        if (k < 2 || shares(c[0], c[1])) continue;
+        if (targets_any_) {
+          targets_ = {c[0], c[1]};
+          targets_any_ = false;
+        } else {
+          targets_.erase(std::remove_if(targets_.begin(), targets_.end(),
+                                        [&](const auto t) { return t != c[0] && t != c[1]; }),
+                         targets_.end());
+        }
+      }
+    }
+    return targets_any_ || std::find(targets_.begin(), targets_.end(), v1) != targets_.end();
+  }
+
+  /// Do vertices @p a and @p b lie on a common input triangle?
+  bool shares(typename MeshT::VertexHandle a, typename MeshT::VertexHandle b) const {
+    const uint32_t* items = exact_->items.data();
+    const uint32_t *p = items + exact_->start[size_t(a.idx())],
+                   *pe = items + exact_->start[size_t(a.idx()) + 1];
+    const uint32_t *q = items + exact_->start[size_t(b.idx())],
+                   *qe = items + exact_->start[size_t(b.idx()) + 1];
+    while (p < pe && q < qe) {
+      if (*p == *q) return true;
+      if (*p < *q)
+        ++p;
+      else
+        ++q;
+    }
+    return false;
   }
 
   /// Do all faces around @p v lie in one plane (so removing it in the plane changes nothing)?
@@ -202,14 +251,19 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
     // passes: each new edge's midpoint must also lie near the old fan (its height over the
     // nearest old face: beyond the fan's outline in that face's plane is no error).
     double cross = nearest;
+    // (The old fan's corners read once, not once per new edge.)
+    old_fan_.clear();
+    for (const auto f : m.vf_range(ci.v0)) {
+      std::array<vdbops::Vec3, 3> c;
+      int k = 0;
+      for (const auto v : m.fv_range(f)) c[size_t(k++)] = vec(m.point(v));
+      old_fan_.push_back(c);
+    }
     for (const auto w : m.vv_range(ci.v0)) {
       if (w == ci.v1) continue;
       const vdbops::Vec3 x = 0.5 * (p1 + vec(m.point(w)));
       double best = 1e300, height = 0;
-      for (const auto f : m.vf_range(ci.v0)) {
-        vdbops::Vec3 c[3];
-        int k = 0;
-        for (const auto v : m.fv_range(f)) c[k++] = vec(m.point(v));
+      for (const auto& c : old_fan_) {
         int feature = 0;
         const double d =
             vdbops::norm(vdbops::closest_on_triangle(x, c[0], c[1], c[2], feature) - x);
@@ -233,6 +287,10 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
   double checked_edge_ = 0;
   size_t collapses_ = 0;  ///< made so far: planar_fan's answer is for this many
   typename MeshT::VertexHandle planar_vertex_;
+  typename MeshT::VertexHandle targets_vertex_;  ///< may_be_exact's answer is for this vertex,
+  size_t targets_at_ = 0;                        ///< after this many collapses:
+  bool targets_any_ = true;                      ///< any target, or only
+  std::vector<typename MeshT::VertexHandle> targets_;
   size_t planar_at_ = 0;
   bool planar_ = false;
   OpenMesh::FPropHandleT<float> drift_;
@@ -241,6 +299,7 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
   double pending_ = 0;
   std::vector<typename MeshT::FaceHandle> fan_;
   std::vector<size_t> valence_;  ///< each vertex's, kept up to date by postprocess_collapse
+  std::vector<std::array<vdbops::Vec3, 3>> old_fan_;  ///< drift_after's scratch
 };
 
 /// OpenMesh's heap decimater (DecimaterT) tests every halfedge's legality — the one-ring test
