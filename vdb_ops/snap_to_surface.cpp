@@ -5,11 +5,12 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
+#include <unordered_map>
 #include <unordered_set>
 
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 
 #include "mesh_topology.h"
 #include "sort_by_vertex.h"
@@ -54,6 +55,19 @@ Edges edges_of(const TriangleMesh& m) {
   }
   return e;
 }
+
+/// A position as written (single precision; −0 as 0, as float comparison has it).
+using FloatKey = std::array<float, 3>;
+FloatKey float_key(const Vec3& p) {
+  return {float(p.x) + 0.0f, float(p.y) + 0.0f, float(p.z) + 0.0f};
+}
+struct FloatKeyHash {
+  size_t operator()(const FloatKey& k) const {
+    uint32_t b[3];
+    std::memcpy(b, k.data(), sizeof b);
+    return size_t(b[0]) * 73856093u ^ size_t(b[1]) * 19349663u ^ size_t(b[2]) * 83492791u;
+  }
+};
 
 Vec3 face_cross(const TriangleMesh& m, const std::array<uint32_t, 3>& t) {
   const Vec3& a = m.vertices[t[0]];
@@ -249,27 +263,32 @@ class Snapper {
   /// farthest-moved vertex back. @return vertices sent back for a face
   size_t settle(const std::vector<Vec3>& before) {
     // (In single precision, as written, two on one point would be one vertex with too many
-    // faces. The one that moved least keeps it.)
+    // faces. One that did not move keeps it, else the one that moved least, the lower index
+    // on a tie: the same with any thread count.)
     {
-      std::vector<uint32_t> order(before.size());
-      for (uint32_t v = 0; v < order.size(); ++v) order[v] = v;
-      const auto key = [&](uint32_t v) {
-        const Vec3& p = m_.vertices[v];
-        return std::array<float, 3>{float(p.x), float(p.y), float(p.z)};
+      struct Keeper {
+        double moved;
+        uint32_t vertex;
       };
-      tbb::parallel_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-        const auto ka = key(a), kb = key(b);
-        if (ka != kb) return ka < kb;
-        const double da = norm(m_.vertices[a] - before[a]), db = norm(m_.vertices[b] - before[b]);
-        return da != db ? da < db : a < b;  // (a total order: the same with any thread count)
-      });
-      // (Keys taken first: a vertex sent back has a new one, and the third of three on one
-      // spot must still see the first.)
-      std::vector<std::array<float, 3>> keys(order.size());
-      for (size_t i = 0; i < order.size(); ++i) keys[i] = key(order[i]);
-      for (size_t i = 1; i < order.size(); ++i)
-        if (keys[i] == keys[i - 1] && !(before[order[i]] == m_.vertices[order[i]]))
-          m_.vertices[order[i]] = before[order[i]];
+      std::vector<std::pair<uint32_t, FloatKey>> moved;  // (keys taken before any goes back)
+      for (uint32_t v = 0; v < before.size(); ++v)
+        if (!(before[v] == m_.vertices[v])) moved.push_back({v, float_key(m_.vertices[v])});
+      std::unordered_map<FloatKey, Keeper, FloatKeyHash> spot;
+      spot.reserve(2 * moved.size());
+      for (const auto& [v, k] : moved) {
+        const Keeper mine{norm(m_.vertices[v] - before[v]), v};
+        const auto [it, fresh] = spot.try_emplace(k, mine);
+        Keeper& best = it->second;
+        if (!fresh && (mine.moved < best.moved || (mine.moved == best.moved && v < best.vertex)))
+          best = mine;
+      }
+      for (uint32_t v = 0; v < before.size(); ++v)
+        if (before[v] == m_.vertices[v]) {
+          const auto it = spot.find(float_key(m_.vertices[v]));
+          if (it != spot.end()) it->second = {0, v};
+        }
+      for (const auto& [v, k] : moved)
+        if (spot.at(k).vertex != v) m_.vertices[v] = before[v];
     }
     // A face that would turn over or vanish (a thin fold, three vertices landing on one edge
     // of the input) gets back the original position of its vertex that moved farthest.
@@ -623,26 +642,23 @@ class Snapper {
         if (cap[t]) cap_vid[t] = add_vertex(cap_at[t]);
       if (n_split == 0) return 0;
       bool cancelled = false;
-      // A new vertex on the spot of another (in single precision) would weld to it.
+      // A new vertex on the spot of another (in single precision) would weld to it. (Counted
+      // in a hash of the new vertices' spots: a spot that only old vertices share cancels
+      // nothing.)
       {
-        std::vector<std::array<float, 3>> keys;
-        keys.reserve(out.vertices.size());
-        for (const Vec3& p : out.vertices) keys.push_back({float(p.x), float(p.y), float(p.z)});
-        std::vector<uint32_t> order(keys.size());
-        for (uint32_t v = 0; v < order.size(); ++v) order[v] = v;
-        tbb::parallel_sort(order.begin(), order.end(),
-                           [&](uint32_t a, uint32_t b) { return keys[a] < keys[b]; });
-        std::vector<size_t> edge_of(out.vertices.size(), SIZE_MAX), face_of = edge_of;
+        std::unordered_map<FloatKey, uint32_t, FloatKeyHash> on_spot;
+        on_spot.reserve(2 * n_split);
+        for (size_t v = m_.vertices.size(); v < out.vertices.size(); ++v)
+          ++on_spot[float_key(out.vertices[v])];
+        for (size_t v = 0; v < m_.vertices.size(); ++v) {
+          const auto it = on_spot.find(float_key(out.vertices[v]));
+          if (it != on_spot.end()) ++it->second;
+        }
+        const auto shared = [&](uint32_t v) { return on_spot.at(float_key(out.vertices[v])) > 1; };
         for (size_t k = 0; k < ne; ++k)
-          if (split[k]) edge_of[vid[k]] = k;
+          if (split[k] && shared(vid[k])) split[k] = 0, cancelled = true;
         for (size_t t = 0; t < nt; ++t)
-          if (cap[t]) face_of[cap_vid[t]] = t;
-        for (size_t i = 1; i < order.size(); ++i)
-          if (keys[order[i]] == keys[order[i - 1]])
-            for (uint32_t v : {order[i], order[i - 1]}) {
-              if (edge_of[v] != SIZE_MAX) split[edge_of[v]] = 0, cancelled = true;
-              if (face_of[v] != SIZE_MAX) cap[face_of[v]] = 0, cancelled = true;
-            }
+          if (cap[t] && shared(cap_vid[t])) cap[t] = 0, cancelled = true;
         if (cancelled) continue;
       }
       for (size_t t = 0; t < m_.triangles.size(); ++t) {
