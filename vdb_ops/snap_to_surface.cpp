@@ -150,7 +150,11 @@ class Snapper {
   /// thin wall), in the cell; false when none is within reach.
   bool on_surface(const Vec3& p, const Vec3& normal, Vec3& out,
                   uint32_t* triangle = nullptr) const {
-    const TriangleIndex::Hit h = input_.closest(p, p_.reach);
+    return on_surface(input_.closest(p, p_.reach), normal, out, triangle);
+  }
+  /// ... given the closest point within reach, @p h.
+  bool on_surface(const TriangleIndex::Hit& h, const Vec3& normal, Vec3& out,
+                  uint32_t* triangle = nullptr) const {
     if (!std::isfinite(h.distance)) return false;
     if (!agrees(h, normal)) return false;
     if (!in_cell(h.point)) return false;
@@ -586,9 +590,13 @@ class Snapper {
         // A chord between nearly parallel normals sags about len · angle / 8 (a circular arc):
         // well under the tolerance, no need to measure it.
         if (len * std::acos(std::min(1.0, dot(na, nb))) < 2 * p_.tolerance) return;
-        if (input_.closest(mid, p_.reach).distance <= p_.tolerance) return;
+        const TriangleIndex::Hit h = input_.closest(mid, p_.reach);
+        if (h.distance <= p_.tolerance) return;
         // (Farther than half the chord: a jump across, not the chord's sag.)
-        if (!target(mid, f0 | f1, normal[a] + normal[b], q) || norm(q - mid) > 0.5 * len) return;
+        const Vec3 n = normal[a] + normal[b];
+        if (!((f0 | f1) == 0 ? on_surface(h, n, q) : target(mid, f0 | f1, n, q)) ||
+            norm(q - mid) > 0.5 * len)
+          return;
       }
       at[k] = q;
       split[k] = 1;
@@ -610,10 +618,11 @@ class Snapper {
       if (std::min({dot(n0, n1), dot(n1, n2), dot(n2, n0)}) >= 0.985) return;
       const Vec3 &a = m_.vertices[tri[0]], &b = m_.vertices[tri[1]], &c = m_.vertices[tri[2]];
       const Vec3 mid = (a + b + c) * (1.0 / 3);
-      if (input_.closest(mid, p_.reach).distance <= p_.tolerance) return;
+      const TriangleIndex::Hit h = input_.closest(mid, p_.reach);
+      if (h.distance <= p_.tolerance) return;
       Vec3 q;
       const double span = std::max({norm(b - a), norm(c - b), norm(a - c)});
-      if (!target(mid, 0, face_cross(m_, tri), q) || norm(q - mid) > 0.5 * span) return;
+      if (!on_surface(h, face_cross(m_, tri), q) || norm(q - mid) > 0.5 * span) return;
       cap_at[t] = q;
       cap[t] = 1;
     });
