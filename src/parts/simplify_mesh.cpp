@@ -287,12 +287,12 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
   double checked_edge_ = 0;
   size_t collapses_ = 0;  ///< made so far: planar_fan's answer is for this many
   typename MeshT::VertexHandle planar_vertex_;
+  size_t planar_at_ = 0;
+  bool planar_ = false;
   typename MeshT::VertexHandle targets_vertex_;  ///< may_be_exact's answer is for this vertex,
   size_t targets_at_ = 0;                        ///< after this many collapses:
   bool targets_any_ = true;                      ///< any target, or only
   std::vector<typename MeshT::VertexHandle> targets_;
-  size_t planar_at_ = 0;
-  bool planar_ = false;
   OpenMesh::FPropHandleT<float> drift_;
   double tolerance_ = 0;
   double min_cos_ = 0.5;
