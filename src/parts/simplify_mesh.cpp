@@ -177,14 +177,7 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
                    *pe = items + exact_->start[size_t(a.idx()) + 1];
     const uint32_t *q = items + exact_->start[size_t(b.idx())],
                    *qe = items + exact_->start[size_t(b.idx()) + 1];
-    while (p < pe && q < qe) {
-      if (*p == *q) return true;
-      if (*p < *q)
-        ++p;
-      else
-        ++q;
-    }
-    return false;
+    return share_one(p, pe, q, qe, p, pe);  // (a's list twice: the two-way test)
   }
 
   /// Do all faces around @p v lie in one plane (so removing it in the plane changes nothing)?
