@@ -17,6 +17,8 @@ add_executable(chopper_tests
   vdb_ops/test_clip_by_planes.cpp
   vdb_ops/test_dense_copy.cpp
   vdb_ops/test_snap_to_surface.cpp
+  vdb_ops/test_exact_outer_surface.cpp
+  vdb_ops/test_polygon_triangulation.cpp
   vdb_ops/test_surface_sides.cpp
   vdb_ops/test_plane_section.cpp
   src/test_readers.cpp

@@ -14,6 +14,8 @@ add_library(chopper_vdb_ops STATIC
   part_level_set.cpp
   plane_section.cpp
   closest_point.cpp
+  exact_outer_surface.cpp
+  polygon_triangulation.cpp
   snap_to_surface.cpp
   surface_sides.cpp
 )

@@ -58,6 +58,8 @@ KitMeshes write_part_files(std::vector<BuiltPart>& parts, std::vector<Pin>& pins
     pr.triangles = f.mesh.triangles.size();
     pr.meshed_triangles = f.surface.meshed_triangles;
     pr.on_input = f.surface.snapped;
+    pr.clipped_input = f.surface.clipped;
+    pr.why_not_clipped = f.surface.why_not_clipped;
     pr.trimmed_mm = f.trimmed_mm;
     pr.grid_bytes = f.grid_bytes;
     pr.area_mm2 = vdbops::surface_area(f.mesh);

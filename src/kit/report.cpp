@@ -155,6 +155,8 @@ std::string report_json(const RunReport& r) {
          {"surface",
           {{"meshed_triangles", p.meshed_triangles},
            {"on_input", p.on_input},
+           {"clipped_input", p.clipped_input},
+           {"why_not_clipped", p.why_not_clipped},
            {"trimmed_to_fit_mm", p.trimmed_mm},
            {"level_set_mb", double(p.grid_bytes) / 1e6}}},
          {"closed_manifold", p.closed_manifold}});

@@ -33,6 +33,8 @@ struct PartReport {
   size_t triangles = 0;
   size_t meshed_triangles = 0;  ///< before the surface refinement (0: none ran)
   bool on_input = false;        ///< outer surface snapped onto the input's
+  bool clipped_input = false;   ///< it is the input's own triangles, clipped to the part
+  std::string why_not_clipped;  ///< closed input, but the snapped surface was kept instead
   double trimmed_mm = 0;        ///< missed the printer by this much, trimmed to fit
   size_t grid_bytes = 0;        ///< its own level set (0: clipped from the model's)
   bool closed_manifold = false;

@@ -15,6 +15,7 @@
 #include "src/connectors/tongue.h"
 #include "src/labels/label_shape.h"
 #include "vdb_ops/clip_by_planes.h"
+#include "vdb_ops/exact_outer_surface.h"
 #include "vdb_ops/hollow.h"
 #include "vdb_ops/sdf_to_mesh.h"
 #include "vdb_ops/snap_to_surface.h"
@@ -86,13 +87,52 @@ constexpr double kJointFarAdaptivity = 0.005;
 /// ridges and tips the level set rounded off, which no chord of the snapped surface runs near.
 constexpr double kCoverMiss = 0.05;
 
-/// The remeshed part's outer surface put onto the input's (vertices within @p reach) and then
-/// simplified within the tolerance; each step kept only if the mesh stays closed, manifold and
-/// outward.
+/// The part as a mesh cutter makes it (vdbops::exact_outer_surface): the closed input's own
+/// triangles clipped to the cell, the cut faces triangulated from their outlines, connectors
+/// and labels as remeshed. False, with the reason in the part's steps, when that is not sound.
+bool clip_from_input(RemeshedPart& out, const std::vector<vdbops::HalfSpace>& bounds,
+                     const std::vector<vdbops::ShapeEdit>& edits, const SurfaceRefinement& refine,
+                     const vdbops::SdfGrid& model, double h) {
+  vdbops::ExactSurfaceParams ep;
+  ep.plane_tolerance = 1e-3 * h;  // as cut_face_areas: float rounding, not geometry
+  ep.volume_slack = 0.5 * h;
+  ep.inside_limit = 2 * h;
+  // Connector and label geometry; a hollow's cavity: more than a voxel inside the input and
+  // more than a voxel from every cut plane (a marching-cubes bevel along two cut planes'
+  // edge is inside too, but beside the planes; it goes, and the edge comes out sharp).
+  const bool hollowed = out.hollowed_mm3 > 0;
+  ep.keep = [&](const vdbops::Vec3& v) {
+    if (on_edit(edits, v, h)) return true;
+    if (!hollowed || model.sample(v) > -h) return false;
+    for (const vdbops::HalfSpace& b : bounds)
+      if (std::abs(b.distance(v)) <= h) return false;
+    return true;
+  };
+  vdbops::ExactSurface exact =
+      vdbops::exact_outer_surface(out.mesh, bounds, *refine.closed_input, model, ep);
+  if (exact.failure.empty()) {
+    const vdbops::MeshTopology topo = settle_to_float(exact.mesh);
+    if (sound(topo)) {
+      out.surface.snapped = out.surface.clipped = true;
+      out.mesh = std::move(exact.mesh);
+      out.topo = topo;
+      out.surface.triangles = out.mesh.triangles.size();
+      return true;
+    }
+    exact.failure = "not closed after clipping (" + topology_problem(topo) + ")";
+  }
+  out.surface.why_not_clipped = exact.failure;
+  return false;
+}
+
+/// The remeshed part's outer surface from the input: clipped from it where it is closed and
+/// that works, else put onto it (vertices within @p reach) and then simplified within the
+/// tolerance; each step kept only if the mesh stays closed, manifold and outward.
 void refine_surface(RemeshedPart& out, const std::vector<vdbops::HalfSpace>& bounds,
                     const std::vector<vdbops::ShapeEdit>& edits, const SurfaceRefinement& refine,
-                    double h, double reach) {
+                    const vdbops::SdfGrid& model, double h, double reach) {
   out.surface.meshed_triangles = out.mesh.triangles.size();
+  if (refine.closed_input && clip_from_input(out, bounds, edits, refine, model, h)) return;
   const auto frozen = [&](const vdbops::Vec3& v) { return on_edit(edits, v, h); };
   const double plane_tol = 1e-3 * h;  // as cut_face_areas: float rounding, not geometry
   vdbops::SnapParams sp;
@@ -184,7 +224,7 @@ RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops:
     }
   }
   if (refine.input && sound(out.topo) && !out.unsnapped)
-    refine_surface(out, bounds, connectors, refine, h, snap_reach);
+    refine_surface(out, bounds, connectors, refine, model, h, snap_reach);
   return out;
 }
 
@@ -261,6 +301,8 @@ SurfaceRefinement surface_refinement(const vdbops::TriangleMesh& input,
     r.input_corners = vdbops::sharp_corners(input);
     r.input_creases = vdbops::sharp_creases(input);
     r.input_orientation = topology.signed_volume < 0 ? -1 : 1;
+    r.closed_input = std::make_shared<const vdbops::TriangleMesh>(
+        vdbops::welded_outward(input, r.input_orientation));
   }
   return r;
 }

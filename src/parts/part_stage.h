@@ -46,6 +46,9 @@ struct SurfaceRefinement {
   std::vector<vdbops::Vec3> input_corners;                 ///< vdbops::sharp_corners of the input
   std::vector<std::array<vdbops::Vec3, 2>> input_creases;  ///< vdbops::sharp_creases of the input
   double input_orientation = 1;                            ///< −1: the input winds inward
+  /// The closed input welded and wound outward (null when open): a part's outer surface is
+  /// first tried as its triangles clipped to the cell (vdbops::exact_outer_surface).
+  std::shared_ptr<const vdbops::TriangleMesh> closed_input;
   double tolerance = 0;         ///< mm: snapping's refinement and the decimation; 0 = neither
   std::string why_not_snapped;  ///< when input is null
 };
@@ -62,6 +65,8 @@ struct SurfaceSteps {
   size_t triangles = 0;         ///< written
   size_t split_edges = 0;       ///< by the snapping's refinement
   bool snapped = false;         ///< the outer surface lies on the input's
+  bool clipped = false;         ///< it is the input's own triangles, clipped (then snapped too)
+  std::string why_not_clipped;  ///< when the input is closed but clipping was not kept
 };
 
 struct PartRecipe {
