@@ -76,7 +76,9 @@ void record_surface(RunReport& report, const SurfaceRefinement& surface) {
     report.surface_source = "the level set (" + surface.why_not_snapped + ")";
   } else if (!surface.trust) {
     report.surface_source =
-        "the input's triangles (snapped; cut faces, connectors and labels from the level set)";
+        "the input's own triangles clipped to each part, cut faces triangulated from the "
+        "input's outline, connectors and labels from the level set; a part that cannot be "
+        "clipped (parts[].surface.why_not_clipped) snapped onto the input's triangles";
   } else {
     char share[64];
     std::snprintf(share, sizeof share, "%.1f %%",

@@ -97,13 +97,15 @@ bool clip_from_input(RemeshedPart& out, const std::vector<vdbops::HalfSpace>& bo
   ep.plane_tolerance = 1e-3 * h;  // as cut_face_areas: float rounding, not geometry
   ep.volume_slack = 0.5 * h;
   ep.inside_limit = 2 * h;
-  // Connector and label geometry; a hollow's cavity: more than a voxel inside the input and
-  // more than a voxel from every cut plane (a marching-cubes bevel along two cut planes'
-  // edge is inside too, but beside the planes; it goes, and the edge comes out sharp).
+  // Connector and label geometry off the input's surface (the outer surface beside a pocket
+  // is the input's); a hollow's cavity: more than a voxel inside the input and more than a
+  // voxel from every cut plane (a marching-cubes bevel along two cut planes' edge is inside
+  // too, but beside the planes; it goes, and the edge comes out sharp).
   const bool hollowed = out.hollowed_mm3 > 0;
   ep.keep = [&](const vdbops::Vec3& v) {
-    if (on_edit(edits, v, h)) return true;
-    if (!hollowed || model.sample(v) > -h) return false;
+    const double phi = model.sample(v);
+    if (std::abs(phi) > 0.5 * h && on_edit(edits, v, h)) return true;
+    if (!hollowed || phi > -h) return false;
     for (const vdbops::HalfSpace& b : bounds)
       if (std::abs(b.distance(v)) <= h) return false;
     return true;
