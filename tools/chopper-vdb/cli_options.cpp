@@ -104,8 +104,9 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
        "level-set voxel size in mm (0 = automatic: max(0.3, min(longest side / 400, smallest "
        "printer side / 150)))")
     ("surface-tolerance", po::value(&opt.surface_tolerance)->default_value(0.01, "0.01"),
-       "mm: each part's outer surface is put onto the input's (closed, oriented inputs) and "
-       "simplified within this distance (0 = the level set's surface as meshed)")
+       "mm: a closed input's parts are its own triangles, clipped; a part that cannot be, and "
+       "an open input where trusted, is snapped onto the input and simplified within this "
+       "distance (0 = the level set's surface as meshed)")
     ("interior-band", po::value(&opt.interior_band_mm)->default_value(0.0),
        "mm of true distance kept inside the surface (0 = 3 voxels)")
     ("adaptivity", po::value(&opt.adaptivity)->default_value(0.001),
