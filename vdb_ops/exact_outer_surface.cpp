@@ -264,7 +264,11 @@ ExactSurface exact_outer_surface(const TriangleMesh& remeshed, const std::vector
   std::vector<char> keep(nv, 0);
   for (size_t v = 0; v < nv; ++v) {
     vmask[v] = plane_mask(remeshed.vertices[v], cell, params.plane_tolerance);
-    keep[v] = vmask[v] == 0 && params.keep && params.keep(remeshed.vertices[v]);
+    // (Beyond a plane is a peg's: nothing of the clipped input is there.)
+    bool beyond = false;
+    for (const HalfSpace& c : cell)
+      beyond |= c.distance(remeshed.vertices[v]) > params.plane_tolerance;
+    keep[v] = vmask[v] == 0 && (beyond || (params.keep && params.keep(remeshed.vertices[v])));
   }
   std::vector<char> kept(remeshed.triangles.size(), 0);
   std::unordered_map<uint64_t, uint32_t> kept_edges;
@@ -275,6 +279,24 @@ ExactSurface exact_outer_surface(const TriangleMesh& remeshed, const std::vector
     if (kept[f])
       for (int j = 0; j < 3; ++j) kept_edges.emplace(edge_key(t[j], t[(j + 1) % 3]), uint32_t(f));
   }
+  // A kept face's other corners are on a cut face's rim: one that marching cubes left just off
+  // its plane (within params.rim_reach of that plane alone) goes onto it.
+  std::vector<Vec3> position = remeshed.vertices;
+  for (size_t f = 0; f < remeshed.triangles.size(); ++f) {
+    if (!kept[f]) continue;
+    for (uint32_t v : remeshed.triangles[f]) {
+      if (keep[v] || vmask[v]) continue;
+      int near = -1, count = 0;
+      for (int k = 0; k < nk; ++k)
+        if (std::abs(cell[k].distance(position[v])) <= params.rim_reach) {
+          near = k;
+          ++count;
+        }
+      if (count != 1) continue;
+      position[v] -= cell[near].outward() * cell[near].distance(position[v]);
+      vmask[v] = uint64_t(1) << near;
+    }
+  }
   struct Edge {
     uint32_t a, b;  // vertex ids in the output
   };
@@ -284,7 +306,7 @@ ExactSurface exact_outer_surface(const TriangleMesh& remeshed, const std::vector
   auto kept_vertex = [&](uint32_t v) {
     if (vertex_out[v] == UINT32_MAX) {
       vertex_out[v] = uint32_t(out.vertices.size());
-      out.vertices.push_back(remeshed.vertices[v]);
+      out.vertices.push_back(position[v]);
     }
     return vertex_out[v];
   };

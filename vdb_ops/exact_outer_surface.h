@@ -27,11 +27,14 @@ TriangleMesh welded_outward(const TriangleMesh& mesh, double orientation);
 
 struct ExactSurfaceParams {
   double plane_tolerance = 1e-5;  ///< mm: a remeshed vertex this close to a cut plane is on it
+  /// mm: a kept face's corner this close to one cut plane (and no other) is put onto it
+  double rim_reach = 0.5;
   /// mm: the result's volume may differ from the remeshed part's by this much times its area
   /// (the level set's own error is a fraction of a voxel; a wrong cut face is far more).
   double volume_slack = 0.5;
   /// Remeshed vertices (off the cut planes) of geometry the input does not have: connectors,
-  /// labels, a hollow's cavity. Their faces are kept as remeshed.
+  /// labels, a hollow's cavity. Their faces are kept as remeshed, as are those of every vertex
+  /// beyond a cut plane (a peg).
   std::function<bool(const Vec3&)> keep;
   /// mm: input surface deeper inside the level set than this is an inner sheet of a
   /// self-intersecting input, which no part may have.

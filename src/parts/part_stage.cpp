@@ -95,6 +95,7 @@ bool clip_from_input(RemeshedPart& out, const std::vector<vdbops::HalfSpace>& bo
                      const vdbops::SdfGrid& model, double h) {
   vdbops::ExactSurfaceParams ep;
   ep.plane_tolerance = 1e-3 * h;  // as cut_face_areas: float rounding, not geometry
+  ep.rim_reach = 0.5 * h;
   ep.volume_slack = 0.5 * h;
   ep.inside_limit = 2 * h;
   // Connector and label geometry off the input's surface (the outer surface beside a pocket
@@ -357,6 +358,10 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
     }
     // (A part clipped from the model-wide grid shares it: its own grid is the clip, made later.)
     f.grid_bytes = g.grids ? near.memory_bytes() : 0;
+    // The surfaces a part may get, best first: the input's (clipped or snapped), snapped only,
+    // the level set's as meshed.
+    SurfaceRefinement snapped_only = recipe.surface;
+    snapped_only.closed_input = nullptr;
     const SurfaceRefinement as_meshed;
     const SurfaceRefinement* refine = &recipe.surface;
     auto build = [&](const std::vector<vdbops::HalfSpace>& bounds) {
@@ -401,12 +406,15 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
     if (!built) return;
     f.printable = transformed(f.mesh, f.place);
     vdbops::MeshTopology placed = settle_to_float(f.printable);
-    if (!placed.closed_manifold_oriented() && f.surface.meshed_triangles > 0) {
-      // A sliver of the refined surface that the rotation to the bed rounds flat: the level
-      // set's own surface instead (its faces are a voxel across).
-      refine = &as_meshed;
+    while (!placed.closed_manifold_oriented() && f.surface.meshed_triangles > 0) {
+      // A sliver of the clipped or refined surface that the rotation to the bed rounds flat:
+      // the snapped surface instead of the clipped one, else the level set's own (its faces
+      // are a voxel across).
+      refine = f.surface.clipped ? &snapped_only : &as_meshed;
       built = build(bounds);  // (with the trim, if there was one)
       if (!built) return;
+      if (refine == &snapped_only)
+        f.surface.why_not_clipped = "a sliver rounded flat when the part was turned to the bed";
       f.printable = transformed(f.mesh, f.place);
       placed = settle_to_float(f.printable);
     }

@@ -614,12 +614,16 @@ TEST_CASE("kit: a sharp-edged bar comes out with its edges and corners, in small
        << w_meshed << " mm, snapped " << w_snapped << " mm; near the corners " << c_meshed << " -> "
        << c_snapped << " mm; STL " << bytes_meshed << " -> " << bytes_snapped << " bytes");
   CHECK(w_meshed > 0.2);
-  CHECK(w_snapped < 0.02);
   CHECK(c_meshed > 0.4);
-  CHECK(c_snapped < 0.1);
+  // Clipped from the input: its edges and corners exactly, to single-precision rounding.
+  CHECK(w_snapped < 1e-3);
+  CHECK(c_snapped < 1e-3);
   CHECK(bytes_snapped < bytes_meshed);
   CHECK(snapped["surface"]["outer_surface"].get<std::string>().rfind("the input's", 0) == 0);
-  for (const auto& p : snapped["parts"]) CHECK(p["surface"]["on_input"].get<bool>());
+  for (const auto& p : snapped["parts"]) {
+    CHECK(p["surface"]["on_input"].get<bool>());
+    CHECK(p["surface"]["clipped_input"].get<bool>());
+  }
 }
 
 TEST_CASE(
