@@ -203,10 +203,6 @@ RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops:
   RemeshedPart out{
       vdbops::sdf_to_mesh(part, mp, far_adaptivity, fine), {}, {}, hollowed, false, {}};
   if (out.mesh.triangles.empty()) return out;  // a sliver below the output resolution
-  if (light_adaptivity > 0) {
-    mp.adaptivity = light_adaptivity;
-    out.light = vdbops::sdf_to_mesh(part, mp);
-  }
   // Snapping can land two vertices on one point (two sheets of a thin fold within the
   // tolerance of a plane) and the sliver collapse can pinch a fan; marching cubes' own mesh is
   // closed. So the first of snapped + collapsed, snapped, as meshed that is closed and manifold.
@@ -228,6 +224,14 @@ RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops:
   }
   if (refine.input && sound(out.topo) && !out.unsnapped)
     refine_surface(out, bounds, connectors, refine, model, h, snap_reach);
+  // The viewer's copy: a clipped part is already about as light as the input (and exact);
+  // else the level set at the light adaptivity.
+  if (light_adaptivity > 0 && out.surface.clipped) {
+    out.light = out.mesh;
+  } else if (light_adaptivity > 0) {
+    mp.adaptivity = light_adaptivity;
+    out.light = vdbops::sdf_to_mesh(part, mp);
+  }
   return out;
 }
 

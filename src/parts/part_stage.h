@@ -76,8 +76,8 @@ struct PartRecipe {
   double label_depth = 0;  ///< 0 without labels
   double hollow_wall = 0;  ///< 0 = solid
   double adaptivity = 0.001;
-  /// > 0: also mesh each part at this adaptivity (a light copy for the viewer, from the same
-  /// grid: pegs, pockets and labels included).
+  /// > 0: also a light copy of each part for the viewer: the clipped mesh itself, else the
+  /// part's grid meshed at this adaptivity (pegs, pockets and labels included).
   double light_adaptivity = 0;
   PrinterBox printer;
   bool rotate = true;
