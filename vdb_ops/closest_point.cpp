@@ -2,8 +2,30 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace vdbops {
+namespace {
+
+/// The convex polygon @p poly clipped to lo ≤ coordinate @p a ≤ hi (empty if it misses).
+std::vector<Vec3> clip_to_band(const std::vector<Vec3>& poly, int a, double lo, double hi) {
+  std::vector<Vec3> in = poly, out;
+  for (int side = 0; side < 2 && !in.empty(); ++side) {
+    auto inside = [&](const Vec3& p) { return side == 0 ? p[a] >= lo : p[a] <= hi; };
+    const double bound = side == 0 ? lo : hi;
+    out.clear();
+    for (size_t i = 0, n = in.size(); i < n; ++i) {
+      const Vec3& p = in[i];
+      const Vec3& q = in[(i + 1) % n];
+      if (inside(p)) out.push_back(p);
+      if (inside(p) != inside(q)) out.push_back(p + (q - p) * ((bound - p[a]) / (q[a] - p[a])));
+    }
+    in.swap(out);
+  }
+  return in;
+}
+
+}  // namespace
 
 Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, int& feature) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
@@ -65,9 +87,32 @@ TriangleIndex::TriangleIndex(TriangleMesh mesh, double cell_hint) : mesh_(std::m
       c0[a] = clamp_cell(int((tb.lo[a] - lo_[a]) / cell_), a);
       c1[a] = clamp_cell(int((tb.hi[a] - lo_[a]) / cell_), a);
     }
-    for (int k = c0[2]; k <= c1[2]; ++k)
-      for (int j = c0[1]; j <= c1[1]; ++j)
-        for (int i = c0[0]; i <= c1[0]; ++i) f(index(i, j, k));
+    const size_t span = size_t(c1[0] - c0[0] + 1) * (c1[1] - c0[1] + 1) * (c1[2] - c0[2] + 1);
+    if (span <= 64) {
+      for (int k = c0[2]; k <= c1[2]; ++k)
+        for (int j = c0[1]; j <= c1[1]; ++j)
+          for (int i = c0[0]; i <= c1[0]; ++i) f(index(i, j, k));
+      return;
+    }
+    // A long or large triangle goes only into the cells along it (a sliver across the model
+    // would fill its whole box): per slab of cells in z, per row in y, the triangle clipped to
+    // that slab and row (a little wider, so no cell it touches is missed) gives the cells in x.
+    std::vector<Vec3> tri, slab, row;
+    for (uint32_t v : mesh_.triangles[t]) tri.push_back(mesh_.vertices[v]);
+    const double pad = 1e-9 * cell_ + 1e-12 * side;
+    for (int k = c0[2]; k <= c1[2]; ++k) {
+      slab = clip_to_band(tri, 2, lo_[2] + k * cell_ - pad, lo_[2] + (k + 1) * cell_ + pad);
+      if (slab.empty()) continue;
+      int j0, j1;
+      cell_range(slab, 1, j0, j1);
+      for (int j = std::max(j0, c0[1]); j <= std::min(j1, c1[1]); ++j) {
+        row = clip_to_band(slab, 1, lo_[1] + j * cell_ - pad, lo_[1] + (j + 1) * cell_ + pad);
+        if (row.empty()) continue;
+        int i0, i1;
+        cell_range(row, 0, i0, i1);
+        for (int i = std::max(i0, c0[0]); i <= std::min(i1, c1[0]); ++i) f(index(i, j, k));
+      }
+    }
   };
   for (size_t t = 0; t < nt; ++t) for_cells(t, [&](size_t c) { ++start_[c + 1]; });
   for (size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
@@ -78,6 +123,16 @@ TriangleIndex::TriangleIndex(TriangleMesh mesh, double cell_hint) : mesh_(std::m
 
 int TriangleIndex::clamp_cell(int c, int a) const {
   return std::clamp(c, 0, n_[a] - 1);
+}
+
+void TriangleIndex::cell_range(const std::vector<Vec3>& poly, int a, int& c0, int& c1) const {
+  double lo = poly[0][a], hi = lo;
+  for (const Vec3& p : poly) {
+    lo = std::min(lo, p[a]);
+    hi = std::max(hi, p[a]);
+  }
+  c0 = clamp_cell(int((lo - lo_[a]) / cell_), a);
+  c1 = clamp_cell(int((hi - lo_[a]) / cell_), a);
 }
 
 Vec3 TriangleIndex::closest_on(uint32_t t, const Vec3& p, int& feature) const {

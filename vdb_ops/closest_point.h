@@ -40,6 +40,8 @@ class TriangleIndex {
 
  private:
   int clamp_cell(int c, int a) const;
+  /// The cells along axis @p a that the points of @p poly fall in (clamped to the grid).
+  void cell_range(const std::vector<Vec3>& poly, int a, int& c0, int& c1) const;
   /// The point of triangle @p t closest to @p p (closest_on_triangle's @p feature).
   Vec3 closest_on(uint32_t t, const Vec3& p, int& feature) const;
   /// Is triangle @p t surely farther than @p d from @p p (its bounding sphere is)?

@@ -37,6 +37,18 @@ std::vector<Vec3> edge_points(const Vec3& lo, const Vec3& hi, double skip) {
   return out;
 }
 
+/// The distance from @p p to @p mesh by a search of every triangle.
+double brute_distance(const TriangleMesh& mesh, const Vec3& p) {
+  double d = 1e300;
+  for (const auto& t : mesh.triangles) {
+    int f = 0;
+    d = std::min(d, norm(closest_on_triangle(p, mesh.vertices[t[0]], mesh.vertices[t[1]],
+                                             mesh.vertices[t[2]], f) -
+                         p));
+  }
+  return d;
+}
+
 double max_distance(const std::vector<Vec3>& points, const TriangleMesh& to) {
   const TriangleIndex index(to);
   double worst = 0;
@@ -54,14 +66,7 @@ TEST_CASE("closest points: the index agrees with a search of every triangle",
   std::uniform_real_distribution<double> u(-35, 35);
   for (int i = 0; i < 300; ++i) {
     const Vec3 p(u(rng), u(rng), u(rng));
-    double brute = 1e300;
-    for (const auto& t : sphere.triangles) {
-      int f = 0;
-      brute =
-          std::min(brute, norm(closest_on_triangle(p, sphere.vertices[t[0]], sphere.vertices[t[1]],
-                                                   sphere.vertices[t[2]], f) -
-                               p));
-    }
+    const double brute = brute_distance(sphere, p);
     const TriangleIndex::Hit h = index.closest(p);
     CHECK(h.distance == Approx(brute).margin(1e-9));
     // Within a reach: the same point, or none when it lies farther.
@@ -70,6 +75,32 @@ TEST_CASE("closest points: the index agrees with a search of every triangle",
       CHECK(near.distance == Approx(brute).margin(1e-9));
     else
       CHECK(!std::isfinite(near.distance));
+  }
+}
+
+TEST_CASE("closest points: slivers across the model are found where they run, and only there",
+          "[vdb_ops][closest_point]") {
+  // A fine sphere (small cells) and slanted slivers 300 mm long through its box and beyond:
+  // each goes only into the cells along it, and every query still finds what a search of
+  // every triangle finds.
+  TriangleMesh mesh = test::icosphere(20, 5);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-150, 150);
+  for (int s = 0; s < 40; ++s) {
+    const Vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+    const Vec3 c = a + Vec3(0.01 * u(rng), 0.01 * u(rng), 0.3);
+    const uint32_t base = uint32_t(mesh.vertices.size());
+    mesh.vertices.insert(mesh.vertices.end(), {a, b, c});
+    mesh.triangles.push_back({base, base + 1, base + 2});
+  }
+  const TriangleIndex index(mesh);
+  std::uniform_real_distribution<double> q(-160, 160);
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 p(q(rng), q(rng), q(rng));
+    const double brute = brute_distance(mesh, p);
+    CHECK(index.closest(p).distance == Approx(brute).margin(1e-9));
+    const TriangleIndex::Hit near = index.closest(p, 1.0);
+    if (brute <= 1.0) CHECK(near.distance == Approx(brute).margin(1e-9));
   }
 }
 
