@@ -175,6 +175,14 @@ class CellClip {
   std::unordered_map<PairKey, uint32_t, PairKeyHash> cell_vertices_;
 };
 
+/// Orthonormal axes (u, w) of the plane with unit normal @p n, u × w = n: counter-clockwise in
+/// (u, w) is counter-clockwise seen from the side n points to.
+std::pair<Vec3, Vec3> plane_axes(const Vec3& n) {
+  const Vec3 u =
+      normalized(std::abs(n.x) < 0.6 ? cross(n, Vec3(1, 0, 0)) : cross(n, Vec3(0, 1, 0)));
+  return {u, cross(n, u)};
+}
+
 /// A face of the cell: its corners counter-clockwise seen from outside (ids in the clip's
 /// table) and the plane of the edge from each corner to the next (−1: the bounding square's).
 struct CellFace {
@@ -187,9 +195,7 @@ struct CellFace {
 bool cell_face(CellClip& clip, const std::vector<HalfSpace>& cell, int k, const Box3& box,
                CellFace& face) {
   const Vec3 n = cell[k].outward();
-  const Vec3 u =
-      normalized(std::abs(n.x) < 0.6 ? cross(n, Vec3(1, 0, 0)) : cross(n, Vec3(0, 1, 0)));
-  const Vec3 w = cross(n, u);
+  const auto [u, w] = plane_axes(n);
   const Vec3 mid = (box.lo + box.hi) * 0.5;
   const Vec3 c = mid - n * cell[k].distance(mid);
   const double r = box.diagonal() + 1;
@@ -367,12 +373,10 @@ ExactSurface exact_outer_surface(const TriangleMesh& remeshed, const std::vector
     (void)k;
     if (!in_plane.count(q)) return fail("the input's outline is open");
   }
-  const size_t outer_begin = out.triangles.size();
   for (const auto& poly : clip.polygons)
     for (size_t i = 1; i + 1 < poly.size(); ++i)
       out.triangles.push_back(
           {input_point(poly[0].point), input_point(poly[i].point), input_point(poly[i + 1].point)});
-  result.input_triangles = out.triangles.size() - outer_begin;
   result.source.resize(out.triangles.size(), FaceSource::input);
 
   // 3. Each cut face: the outline's corners on its edges (where the outline passes from this
@@ -439,9 +443,7 @@ ExactSurface exact_outer_surface(const TriangleMesh& remeshed, const std::vector
     // boundary touches itself (a pocket's rim pinched at a vertex), each way in is paired with
     // the way out that keeps the face on its left: the first clockwise from the way back.
     const Vec3 n = cell[k].outward();
-    const Vec3 u =
-        normalized(std::abs(n.x) < 0.6 ? cross(n, Vec3(1, 0, 0)) : cross(n, Vec3(0, 1, 0)));
-    const Vec3 w = cross(n, u);
+    const auto [u, w] = plane_axes(n);
     std::vector<Point2> flat;
     std::vector<uint32_t> flat_id;
     std::unordered_map<uint32_t, uint32_t> flat_of;

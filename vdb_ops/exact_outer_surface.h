@@ -47,7 +47,6 @@ enum class FaceSource : uint8_t { remeshed, input, cut_face };
 struct ExactSurface {
   TriangleMesh mesh;               ///< empty when @p failure says why not
   std::vector<FaceSource> source;  ///< per face of mesh
-  size_t input_triangles = 0;      ///< of mesh's faces, those of the clipped input
   std::string failure;
 };
 

@@ -333,6 +333,11 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
   };
   std::stable_sort(order.begin(), order.end(),
                    [&](size_t a, size_t b) { return cost(a) > cost(b); });
+  // The surfaces a part may get, best first: the input's (clipped or snapped), snapped only,
+  // the level set's as meshed. (Made once: the refinement carries the input's creases.)
+  SurfaceRefinement snapped_only = recipe.surface;
+  snapped_only.closed_input = nullptr;
+  const SurfaceRefinement as_meshed;
   std::atomic<size_t> next{0};
   auto build_one = [&](size_t k) {
     const Part& leaf = *leaves[k];
@@ -362,11 +367,6 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
     }
     // (A part clipped from the model-wide grid shares it: its own grid is the clip, made later.)
     f.grid_bytes = g.grids ? near.memory_bytes() : 0;
-    // The surfaces a part may get, best first: the input's (clipped or snapped), snapped only,
-    // the level set's as meshed.
-    SurfaceRefinement snapped_only = recipe.surface;
-    snapped_only.closed_input = nullptr;
-    const SurfaceRefinement as_meshed;
     const SurfaceRefinement* refine = &recipe.surface;
     auto build = [&](const std::vector<vdbops::HalfSpace>& bounds) {
       RemeshedPart r =

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "test_common.h"
@@ -102,7 +103,7 @@ TEST_CASE("exact outer surface: two sides of an oblique cut of a sphere add up t
   // Both cut faces are one disc: the plane's section of the sphere.
   CHECK(area_of(a, FaceSource::cut_face) ==
         Approx(area_of(b, FaceSource::cut_face)).epsilon(1e-10));
-  CHECK(a.input_triangles > 1000);
+  CHECK(std::count(a.source.begin(), a.source.end(), FaceSource::input) > 1000);
 }
 
 TEST_CASE("exact outer surface: a pocket in the cut face stays as remeshed, the rest exact",
