@@ -33,7 +33,8 @@ struct RunOptions {
   /// mm: parts' outer surfaces put onto the input's (closed, oriented inputs) and simplified
   /// within this distance; 0 = the level set's surface as meshed
   double surface_tolerance = 0.01;
-  bool rotate = true;  ///< parts may be turned to fit the printer
+  bool close_holes = true;  ///< patch a scan's few small holes (vdbops::close_holes)
+  bool rotate = true;       ///< parts may be turned to fit the printer
   bool overwrite = false;
   int threads = 0;
   double time_limit_s = 0;  ///< 0 = none; see stop_request.h and the README

@@ -9,6 +9,7 @@ RunSettings run_settings(const RunOptions& opt) {
   s.mm_per_unit = unit_scale(opt.units) * opt.scale;
   s.min_printer_side = std::min({opt.printer.size.x, opt.printer.size.y, opt.printer.size.z});
   s.load.scale = s.mm_per_unit;
+  s.load.close_holes = opt.close_holes;
   s.load.read.max_file_bytes = uint64_t(opt.max_file_bytes);
 
   ResolutionParams& rp = s.resolution;

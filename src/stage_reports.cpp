@@ -52,9 +52,10 @@ void record_input(RunReport& report, const RunOptions& opt, const LoadedModel& m
   report.threads = opt.threads;
   report.input_path = opt.input;
   report.input_format = model.format;
-  report.topology = model.topology;
+  report.topology = model.file_topology;
   report.input_box = model.box;
-  report.input_signed_volume = model.topology.signed_volume;
+  report.input_signed_volume = model.file_topology.signed_volume;
+  report.closing = model.closing;
   report.repaired_faces = model.repaired_faces;
 }
 

@@ -19,6 +19,7 @@ add_executable(chopper_tests
   vdb_ops/test_snap_to_surface.cpp
   vdb_ops/test_exact_outer_surface.cpp
   vdb_ops/test_polygon_triangulation.cpp
+  vdb_ops/test_close_holes.cpp
   vdb_ops/test_surface_sides.cpp
   vdb_ops/test_plane_section.cpp
   src/test_readers.cpp

@@ -14,6 +14,7 @@ add_library(chopper_vdb_ops STATIC
   part_level_set.cpp
   plane_section.cpp
   closest_point.cpp
+  close_holes.cpp
   exact_outer_surface.cpp
   polygon_triangulation.cpp
   snap_to_surface.cpp

@@ -9,6 +9,7 @@ namespace chopper {
 LoadedInput load_input(const LoadRequest& r) {
   LoadedInput in;
   in.model = load_model(r.path, r.load);
+  if (r.load.close_holes) close_small_holes(in.model);
   const LoadedModel& model = in.model;
   in.guidance = {r.avoid, r.prefer, {}};
   // Paint is sampled at half a search voxel (estimated here from the model's size).

@@ -20,6 +20,7 @@ LoadedModel load_model(const std::string& path, const LoadOptions& options) {
     for (auto& v : m.mesh.vertices) v *= options.scale;
   m.box = vdbops::bounds(m.mesh);
   m.topology = vdbops::analyze_topology(m.mesh);
+  m.file_topology = m.topology;
   if (m.topology.degenerate_faces == m.topology.triangles)
     throw InputError(path + ": all " + std::to_string(m.topology.triangles) +
                      " triangles are degenerate (zero area)");
@@ -28,6 +29,15 @@ LoadedModel load_model(const std::string& path, const LoadOptions& options) {
     throw InputError(path +
                      ": the model is flat (zero thickness along an axis), no volume to print");
   return m;
+}
+
+void close_small_holes(LoadedModel& model) {
+  if (model.topology.closed_manifold_oriented()) return;
+  model.closing = vdbops::close_holes(model.mesh);
+  if (!model.closing.why_not.empty()) return;
+  model.mesh = std::move(model.closing.mesh);
+  model.closing.mesh = {};
+  model.topology = vdbops::analyze_topology(model.mesh);
 }
 
 }  // namespace chopper

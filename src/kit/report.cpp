@@ -13,6 +13,22 @@ nlohmann::json box(const vdbops::Box3& b) {
   return {{"min", vec(b.lo)}, {"max", vec(b.hi)}};
 }
 
+/// null: the file was closed already, or --keep-holes.
+nlohmann::json closing_json(const vdbops::ClosedHoles& c) {
+  if (c.holes == 0 && c.zipped == 0 && c.split_vertices == 0 && c.flipped_faces == 0 &&
+      c.why_not.empty())
+    return nullptr;
+  return {{"closed", c.why_not.empty()},
+          {"why_not", c.why_not},
+          {"holes", c.holes},
+          {"cracks_zipped", c.zipped},
+          {"largest_hole_edges", c.largest_loop},
+          {"patch_triangles", c.patch_triangles},
+          {"patch_area_mm2", c.patch_area_mm2},
+          {"split_vertices", c.split_vertices},
+          {"turned_faces", c.flipped_faces}};
+}
+
 nlohmann::json input_json(const RunReport& r) {
   const auto& t = r.topology;
   return {{"file", r.input_path},
@@ -29,7 +45,8 @@ nlohmann::json input_json(const RunReport& r) {
           {"shells", t.shells},
           {"closed", t.closed()},
           {"signed_volume_mm3", r.input_signed_volume},
-          {"repaired_face_records", r.repaired_faces}};
+          {"repaired_face_records", r.repaired_faces},
+          {"closed_holes", closing_json(r.closing)}};
 }
 
 nlohmann::json stress_json(const CutStressReport& s) {

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "vdb_ops/close_holes.h"
 #include "vdb_ops/geometry.h"
 #include "vdb_ops/mesh_topology.h"
 
@@ -158,6 +159,7 @@ struct RunReport {
   vdbops::Box3 input_box;
   double input_signed_volume = 0;
   size_t repaired_faces = 0;
+  vdbops::ClosedHoles closing;  ///< the holes patched before cutting (its mesh is not kept)
   // settings
   vdbops::Vec3 printer;
   std::string units;

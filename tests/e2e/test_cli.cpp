@@ -12,6 +12,7 @@
 #include "src/input/mesh_reader.h"
 #include "src/kit/write_3mf.h"
 #include "test_common.h"
+#include "vdb_ops/closest_point.h"
 
 namespace fs = std::filesystem;
 
@@ -43,11 +44,13 @@ TEST_CASE("cli: a model that fits comes out as one closed part with a report", "
   const std::string input = dir / "sphere.stl";
   chopper::write_stl(input, test::punch_hole(test::icosphere(20, 4), {0, 0, 20}, 6));
   const std::string out = dir / "out";
-  const auto r =
-      test::run_chopper(input + " --printer 100x100x100 -o " + out + " -q --voxel-size 0.5");
+  // (--keep-holes: the hole is the level set's to cap, by the winding number.)
+  const auto r = test::run_chopper(input + " --printer 100x100x100 -o " + out +
+                                   " -q --voxel-size 0.5 --keep-holes");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const auto report = read_json(out + "/report.json");
+  CHECK(report["input"]["closed_holes"].is_null());
   CHECK(report["input"]["triangles"].get<int>() > 5000);
   CHECK(report["input"]["boundary_edges"].get<int>() > 0);
   CHECK_FALSE(report["input"]["closed"].get<bool>());
@@ -65,6 +68,45 @@ TEST_CASE("cli: a model that fits comes out as one closed part with a report", "
   CHECK(report["search"]["symmetry_plane"].is_null());
   CHECK(report["warnings"].empty());
   CHECK(r.output.empty());  // --quiet
+}
+
+TEST_CASE("cli: a scan's hole is patched and the scan cut exactly, its triangles kept", "[e2e]") {
+  test::TempDir dir;
+  const std::string input = dir / "sphere.stl";
+  const vdbops::TriangleMesh scan = test::punch_hole(test::icosphere(40, 4), {0, 0, 40}, 12);
+  chopper::write_stl(input, scan);
+  const std::string out = dir / "out";
+  const auto r = test::run_chopper(input + " --printer 60x60x60 -o " + out + " -q");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto report = read_json(out + "/report.json");
+  // The census is the file's; the patch is reported beside it.
+  CHECK(report["input"]["boundary_edges"].get<int>() > 0);
+  const auto& closing = report["input"]["closed_holes"];
+  CHECK(closing["closed"].get<bool>());
+  CHECK(closing["holes"] == 1);
+  CHECK(closing["patch_triangles"].get<int>() > 0);
+  CHECK(report["level_set"]["method"] == "meshToLevelSet");
+  REQUIRE(report["parts"].size() > 1);
+  vdbops::TriangleMesh parts;
+  double volume = 0;
+  for (const auto& p : report["parts"]) {
+    CHECK(p["surface"]["clipped_input"].get<bool>());
+    const auto mesh = chopper::read_mesh(out + "/" + p["assembled_file"].get<std::string>()).mesh;
+    const auto topo = vdbops::analyze_topology(mesh);
+    CHECK(topo.closed_manifold_oriented());
+    volume += topo.signed_volume;
+    vdbops::append(parts, mesh);
+  }
+  // Connectors add and take away about as much; the cap is flatter than the missing piece.
+  const double sphere = vdbops::signed_volume(test::icosphere(40, 4));
+  CHECK(volume == Approx(sphere).epsilon(0.02));
+  // Every corner of the scan's triangles is on the parts (to single precision).
+  const vdbops::TriangleIndex index(parts);
+  size_t off = 0;
+  for (const auto& t : scan.triangles)
+    for (const uint32_t v : t) off += index.closest(scan.vertices[v]).distance > 1e-4;
+  CHECK(off == 0);
 }
 
 TEST_CASE("cli: a sphere a hair smaller than the printer stays whole", "[e2e]") {

@@ -632,14 +632,14 @@ TEST_CASE(
     "[e2e]") {
   test::TempDir dir;
   // A faceted sphere (edges ~8 mm, 14° between faces) with a hole of radius 25 mm, on a 1.5 mm
-  // voxel: the level set rounds every crease between facets.
+  // voxel: the level set rounds every crease between facets. (--keep-holes: not patched.)
   const vdbops::Vec3 hole(0, 0, 55);
   const vdbops::TriangleMesh scan = test::punch_hole(test::icosphere(55, 3), hole, 25);
   chopper::write_stl(dir / "scan.stl", scan);
   auto run = [&](const std::string& out, const std::string& extra) {
     const auto r =
         test::run_chopper((dir / "scan.stl") + " --printer 100x100x100 --voxel-size 1.5" +
-                          " -q -o " + (dir / out) + extra);
+                          " --keep-holes -q -o " + (dir / out) + extra);
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
     std::ifstream in(dir / (out + "/report.json"));

@@ -87,7 +87,7 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
   std::string printer, max_memory, max_file, connector, up, support, labels, search_mode;
   std::vector<std::string> avoid, prefer, cuts;
   bool no_fem = false, print_config = false;
-  bool no_rotate = false;
+  bool no_rotate = false, keep_holes = false;
   po::options_description visible(
       "Usage: chopper-vdb INPUT --printer XxYxZ -o OUTDIR [options]\n\n"
       "Cuts INPUT (STL, OBJ, PLY, OFF; broken meshes and scans welcome) into parts that fit the\n"
@@ -112,6 +112,9 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
     ("adaptivity", po::value(&opt.adaptivity)->default_value(0.001),
        "remesh adaptivity 0..1 (0 = uniform voxels; the default merges flat cut faces and "
        "nearly flat surface; more = fewer triangles, less detail)")
+    ("keep-holes", po::bool_switch(&keep_holes),
+       "leave an open scan's holes to the level set (a smooth winding-number surface, and the "
+       "snapped path) instead of patching small ones and cutting the scan exactly")
     ("no-rotate", po::bool_switch(&no_rotate), "parts must fit the printer in model orientation")
     ("max-memory", po::value(&max_memory), "memory budget for the level set, e.g. 8G (default: half the RAM)")
     ("max-file-size", po::value(&max_file), "refuse input files larger than this (default 4G)")
@@ -222,6 +225,7 @@ CliRequest parse_command_line(int argc, const char* const* argv, const std::stri
     if (opt.output_dir.empty()) throw chopper::InputError("-o OUTDIR is required (see --help)");
     opt.printer = chopper::parse_printer(printer);
     opt.rotate = !no_rotate;
+    opt.close_holes = !keep_holes;
     opt.connector.type = chopper::parse_connector_type(connector);
     if (!up.empty()) opt.up = parse_direction(up, "--up");
     opt.fem = !no_fem;
