@@ -103,6 +103,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
                        opt.printer, opt.rotate});
   });
   const LoadedModel& model = in.model;
+  warn(progress, in.warnings);
   record_input(report, opt, model);
   const GridPlan grids = plan_grids(model, set.resolution, opt.interior_band_mm, opt.hollow_wall);
   const ModelLevelSet level_set =

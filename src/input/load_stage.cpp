@@ -6,10 +6,42 @@
 
 namespace chopper {
 
+namespace {
+
+/// What close_holes changed, in words ("3 holes patched across their rims (2301 mm²), ..."),
+/// or nothing when it changed nothing or was refused.
+std::string repairs_made(const vdbops::ClosedHoles& c) {
+  if (!c.why_not.empty()) return {};
+  std::string done;
+  auto add = [&](size_t n, const char* one, const char* many) {
+    if (n == 0) return;
+    char text[96];
+    std::snprintf(text, sizeof text, "%s%zu %s", done.empty() ? "" : ", ", n, n == 1 ? one : many);
+    done += text;
+  };
+  add(c.holes, "hole patched across its rim", "holes patched across their rims");
+  if (c.holes > 0) {
+    char area[48];
+    std::snprintf(area, sizeof area, " (%.0f mm²)", c.patch_area_mm2);
+    done += area;
+  }
+  add(c.zipped, "crack zipped", "cracks zipped");
+  add(c.split_vertices, "pinched vertex split", "pinched vertices split");
+  add(c.flipped_faces, "flipped face turned", "flipped faces turned");
+  if (c.holes > 0) done += "; --keep-holes leaves holes to the level set";
+  return done;
+}
+
+}  // namespace
+
 LoadedInput load_input(const LoadRequest& r) {
   LoadedInput in;
   in.model = load_model(r.path, r.load);
-  if (r.load.close_holes) close_small_holes(in.model);
+  if (r.load.close_holes) {
+    close_small_holes(in.model);
+    const std::string repaired = repairs_made(in.model.closing);
+    if (!repaired.empty()) in.warnings.push_back(r.path + " is not closed: " + repaired);
+  }
   const LoadedModel& model = in.model;
   in.guidance = {r.avoid, r.prefer, {}};
   // Paint is sampled at half a search voxel (estimated here from the model's size).

@@ -14,8 +14,9 @@ namespace chopper {
 
 struct LoadedInput {
   LoadedModel model;
-  SeamGuidance guidance;  ///< mm
-  double theta0 = 1;      ///< printer boxes the model's box tiles into (its own axes)
+  SeamGuidance guidance;              ///< mm
+  double theta0 = 1;                  ///< printer boxes the model's box tiles into (its own axes)
+  std::vector<std::string> warnings;  ///< repairs made to the input (closed holes)
 };
 
 struct LoadRequest {

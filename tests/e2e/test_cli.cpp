@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <fstream>
@@ -87,6 +88,13 @@ TEST_CASE("cli: a scan's hole is patched and the scan cut exactly, its triangles
   CHECK(closing["holes"] == 1);
   CHECK(closing["patch_triangles"].get<int>() > 0);
   CHECK(report["level_set"]["method"] == "meshToLevelSet");
+  // The user is told (a warning, in the report even when quiet).
+  INFO(report["warnings"].dump());
+  CHECK(std::count_if(report["warnings"].begin(), report["warnings"].end(), [](const auto& w) {
+          const std::string text = w;
+          return text.find("1 hole patched across its rim") != std::string::npos &&
+                 text.find("--keep-holes") != std::string::npos;
+        }) == 1);
   REQUIRE(report["parts"].size() > 1);
   vdbops::TriangleMesh parts;
   double volume = 0;
