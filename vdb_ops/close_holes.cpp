@@ -113,6 +113,40 @@ size_t split_pinched_vertices(TriangleMesh& m) {
   return split;
 }
 
+/// Merges each open-boundary vertex with every other within @p eps (a crack a file's rounding
+/// left: two copies of one vertex a few microns apart), dropping the faces that collapse.
+/// @return the vertices merged into another
+size_t weld_near_on_boundary(TriangleMesh& m, double eps) {
+  const HalfEdges h = half_edges(m);
+  std::vector<uint32_t> rim;
+  for (const auto& [key, face] : h)
+    if (!h.count(edge_key(uint32_t(key), uint32_t(key >> 32)))) rim.push_back(uint32_t(key >> 32));
+  std::sort(rim.begin(), rim.end());
+  rim.erase(std::unique(rim.begin(), rim.end()), rim.end());
+  // Sorted along x, each vertex meets only those within eps of it along x.
+  std::sort(rim.begin(), rim.end(),
+            [&](uint32_t a, uint32_t b) { return m.vertices[a].x < m.vertices[b].x; });
+  std::vector<uint32_t> to(m.vertices.size());
+  for (uint32_t v = 0; v < to.size(); ++v) to[v] = v;
+  size_t merged = 0;
+  for (size_t i = 0; i < rim.size(); ++i)
+    for (size_t j = i + 1; j < rim.size(); ++j) {
+      const Vec3 &a = m.vertices[rim[i]], &b = m.vertices[rim[j]];
+      if (b.x - a.x > eps) break;
+      if (norm(b - a) > eps || to[rim[j]] != rim[j]) continue;
+      to[rim[j]] = to[rim[i]];
+      ++merged;
+    }
+  if (merged == 0) return 0;
+  std::vector<std::array<uint32_t, 3>> kept;
+  for (auto t : m.triangles) {
+    for (uint32_t& v : t) v = to[v];
+    if (t[0] != t[1] && t[1] != t[2] && t[2] != t[0]) kept.push_back(t);
+  }
+  m.triangles = std::move(kept);
+  return merged;
+}
+
 /// A patch's cost, compared worst fold first (in whole degrees, so that nearly flat
 /// alternatives are told apart by area), then area.
 struct Weight {
@@ -258,6 +292,7 @@ bool zip_crack(TriangleMesh& m, const std::vector<uint32_t>& loop,
 ClosedHoles close_holes(const TriangleMesh& input, const HoleClosingParams& params) {
   ClosedHoles r;
   TriangleMesh m = weld_exact(input);
+  r.welded = weld_near_on_boundary(m, params.weld);
   MeshTopology topo = analyze_topology(m);
   if (topo.nonmanifold_edges > 0) {
     r.why_not = std::to_string(topo.nonmanifold_edges) + " edges have three or more faces";

@@ -1,10 +1,10 @@
 /// @file close_holes.h
 /// @brief A scan with a few holes made into the closed, oriented mesh the exact pipeline needs:
-/// pinched vertices split, each hole's boundary loop filled with the triangulation of its own
-/// vertices that has the smallest worst fold and then the least area (Liepa's weight). Refused,
-/// with the reason, where a patch would be a guess rather than a repair: a hole too large for
-/// the surface around it, a patch that folds back or passes through the mesh, non-manifold
-/// edges, or faces that cannot be made to agree.
+/// rims a rounding apart welded, pinched vertices split, each hole's boundary loop filled with the
+/// triangulation of its own vertices that has the smallest worst fold and then the least area
+/// (Liepa's weight). Refused, with the reason, where a patch would be a guess rather than a repair:
+/// a hole too large for the surface around it, a patch that folds back or passes through the mesh,
+/// non-manifold edges, or faces that cannot be made to agree.
 #pragma once
 
 #include <string>
@@ -24,12 +24,15 @@ struct HoleClosingParams {
   /// mm: a hole narrower than this on average (patch area over half its perimeter: a crack, a
   /// pinhole) is patched however its patch folds: no print shows it.
   double pinhole = 0.05;
+  /// mm: open-boundary vertices closer than this are one vertex (a crack of rounding).
+  double weld = 1e-3;
 };
 
 struct ClosedHoles {
   TriangleMesh mesh;  ///< welded, closed, manifold, oriented as the input; empty when refused
   size_t holes = 0;   ///< loops filled
   size_t zipped = 0;  ///< T-junction cracks closed by splitting the face along them
+  size_t welded = 0;  ///< open-boundary vertices merged with one within `weld`
   size_t split_vertices = 0;  ///< pinched vertices given a copy per extra fan
   size_t flipped_faces = 0;   ///< faces turned to agree with their neighbours
   size_t patch_triangles = 0;

@@ -26,6 +26,8 @@ std::string repairs_made(const vdbops::ClosedHoles& c) {
     done += area;
   }
   add(c.zipped, "crack zipped", "cracks zipped");
+  add(c.welded, "rim vertex welded to one a micron away",
+      "rim vertices welded to ones a micron away");
   add(c.split_vertices, "pinched vertex split", "pinched vertices split");
   add(c.flipped_faces, "flipped face turned", "flipped faces turned");
   if (c.holes > 0) done += "; --keep-holes leaves holes to the level set";

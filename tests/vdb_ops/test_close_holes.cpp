@@ -80,6 +80,32 @@ TEST_CASE("close_holes: a pinched vertex is split, flipped faces are turned", "[
   CHECK(t.signed_volume == Approx(1000).epsilon(1e-12));
 }
 
+TEST_CASE("close_holes: a crack of rounding is welded shut, a wider gap is a hole", "[vdb_ops]") {
+  // The top of a cube on copies of its corners 5 µm off: four cracks along its rim.
+  auto cracked = [](double gap) {
+    TriangleMesh m = vdbops::box_mesh({0, 0, 0}, {10, 10, 10});
+    const uint32_t n = uint32_t(m.vertices.size());
+    for (uint32_t v = 0; v < n; ++v) m.vertices.push_back(m.vertices[v] + Vec3(gap, 0, 0));
+    for (auto& t : m.triangles)
+      if (m.vertices[t[0]].z == 10 && m.vertices[t[1]].z == 10 && m.vertices[t[2]].z == 10)
+        for (uint32_t& v : t) v += n;
+    return m;
+  };
+  vdbops::ClosedHoles c = vdbops::close_holes(cracked(5e-6));
+  INFO(c.why_not);
+  REQUIRE(c.why_not.empty());
+  CHECK(c.welded == 4);
+  CHECK(c.holes == 0);
+  vdbops::MeshTopology t = vdbops::analyze_topology(c.mesh);
+  CHECK(t.closed_manifold_oriented());
+  CHECK(t.signed_volume == Approx(1000).epsilon(1e-6));
+  // 0.1 mm apart is no rounding: an open box and a loose lid (a sheet: its patch would lie
+  // back on it).
+  c = vdbops::close_holes(cracked(0.1));
+  CHECK(c.welded == 0);
+  CHECK_THAT(c.why_not, Catch::Contains("fold 180"));
+}
+
 TEST_CASE("close_holes: sheets, patches through the surface and non-manifold edges are refused",
           "[vdb_ops]") {
   // A half sphere is a sheet: its "hole" is as large as itself.
