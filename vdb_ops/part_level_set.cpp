@@ -128,41 +128,97 @@ namespace {
 /// Outside the exact boxes, @p grid's band from @p coarse: a leaf wherever a coarse band voxel
 /// within @p reach falls, its voxels the coarse grid's trilinear samples within the bands
 /// (ex_mm outside, in_mm inside), the rest ±ex_mm; inside them, the voxels beyond the
-/// triangles' band signed by the coarse grid.
+/// triangles' band signed by the coarse grid. Each fine leaf reads the coarse values it spans
+/// once (a few hundred, not eight per voxel): the values and the interpolation are OpenVDB's
+/// BoxSampler's, so the samples are the same to the bit.
 template <typename InExact>
 void resample_outside(FloatGrid& grid, const FloatGrid& coarse, const Box3& reach,
-                      const InExact& in_exact, float ex_mm, float in_mm) {
+                      const std::vector<Box3>& exact, const InExact& in_exact, float ex_mm,
+                      float in_mm) {
   const auto& xf = grid.transform();
+  const auto& cxf = coarse.transform();
   {
-    auto acc = grid.getAccessor();
+    // The fine leaves under the corners of every coarse band voxel in reach, found per coarse
+    // leaf in parallel, then made in order.
+    std::vector<const LeafT*> coarse_leaves;
+    coarse.tree().getNodes(coarse_leaves);
+    std::vector<std::vector<Coord>> found(coarse_leaves.size());
     const double half = 0.5 * coarse.voxelSize()[0];
-    for (auto it = coarse.cbeginValueOn(); it; ++it) {
-      const openvdb::Vec3d c = coarse.indexToWorld(it.getCoord());
-      if (!reach.contains(Vec3(c.x(), c.y(), c.z()))) continue;
-      for (int k = 0; k < 8; ++k) {
-        const openvdb::Vec3d corner =
-            c + openvdb::Vec3d(k & 1 ? half : -half, k & 2 ? half : -half, k & 4 ? half : -half);
-        acc.touchLeaf(Coord::round(xf.worldToIndex(corner)));
+    tbb::parallel_for(size_t(0), coarse_leaves.size(), [&](size_t l) {
+      const openvdb::CoordBBox lb = coarse_leaves[l]->getNodeBoundingBox();
+      const openvdb::Vec3d lo = coarse.indexToWorld(lb.min()), hi = coarse.indexToWorld(lb.max());
+      if (hi.x() < reach.lo.x || lo.x() > reach.hi.x || hi.y() < reach.lo.y ||
+          lo.y() > reach.hi.y || hi.z() < reach.lo.z || lo.z() > reach.hi.z)
+        return;
+      std::vector<Coord>& out = found[l];
+      for (auto it = coarse_leaves[l]->cbeginValueOn(); it; ++it) {
+        const openvdb::Vec3d c = coarse.indexToWorld(it.getCoord());
+        if (!reach.contains(Vec3(c.x(), c.y(), c.z()))) continue;
+        for (int k = 0; k < 8; ++k) {
+          const openvdb::Vec3d corner =
+              c + openvdb::Vec3d(k & 1 ? half : -half, k & 2 ? half : -half, k & 4 ? half : -half);
+          const Coord origin = Coord::round(xf.worldToIndex(corner)) & ~(LeafT::DIM - 1);
+          if (out.empty() || out.back() != origin) out.push_back(origin);
+        }
       }
-    }
+      std::sort(out.begin(), out.end());
+      out.erase(std::unique(out.begin(), out.end()), out.end());
+    });
+    auto acc = grid.getAccessor();
+    for (const std::vector<Coord>& origins : found)
+      for (const Coord& o : origins) acc.touchLeaf(o);
   }
   std::vector<LeafT*> leaves;
   grid.tree().getNodes(leaves);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 8), [&](const auto& range) {
     const FloatGrid::ConstAccessor acc = coarse.getConstAccessor();
-    openvdb::tools::GridSampler<FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> phi(
-        acc, coarse.transform());
-    for (size_t i = range.begin(); i < range.end(); ++i)
-      for (auto it = leaves[i]->beginValueAll(); it; ++it) {
+    std::vector<float> cache;
+    for (size_t i = range.begin(); i < range.end(); ++i) {
+      LeafT& leaf = *leaves[i];
+      const openvdb::CoordBBox lb = leaf.getNodeBoundingBox();
+      const openvdb::Vec3d wlo = xf.indexToWorld(lb.min()), whi = xf.indexToWorld(lb.max());
+      // The coarse voxels whose values the leaf's samples read (one more each way than the
+      // floor of its ends: rounding may put a sample's floor one voxel out).
+      const openvdb::Vec3d qlo = cxf.worldToIndex(wlo), qhi = cxf.worldToIndex(whi);
+      const Coord c0(int(std::floor(qlo.x())) - 1, int(std::floor(qlo.y())) - 1,
+                     int(std::floor(qlo.z())) - 1);
+      const Coord c1(int(std::floor(qhi.x())) + 2, int(std::floor(qhi.y())) + 2,
+                     int(std::floor(qhi.z())) + 2);
+      const Coord n = c1 - c0 + Coord(1, 1, 1);
+      cache.resize(size_t(n.x()) * n.y() * n.z());
+      for (int x = 0; x < n.x(); ++x)
+        for (int y = 0; y < n.y(); ++y)
+          for (int z = 0; z < n.z(); ++z)
+            cache[(size_t(x) * n.y() + y) * n.z() + z] = acc.getValue(c0.offsetBy(x, y, z));
+      auto value = [&](const openvdb::Vec3i& c) {
+        return cache[(size_t(c.x() - c0.x()) * n.y() + (c.y() - c0.y())) * n.z() +
+                     (c.z() - c0.z())];
+      };
+      // A leaf clear of every exact box has no exact voxel.
+      const Box3 wb{Vec3(wlo.x(), wlo.y(), wlo.z()), Vec3(whi.x(), whi.y(), whi.z())};
+      const bool near_exact = std::any_of(exact.begin(), exact.end(), [&](const Box3& b) {
+        return !(wb.hi.x < b.lo.x || wb.lo.x > b.hi.x || wb.hi.y < b.lo.y || wb.lo.y > b.hi.y ||
+                 wb.hi.z < b.lo.z || wb.lo.z > b.hi.z);
+      });
+      for (auto it = leaf.beginValueAll(); it; ++it) {
         const openvdb::Vec3d w = xf.indexToWorld(it.getCoord());
-        const bool exact = in_exact(Vec3(w.x(), w.y(), w.z()));
-        if (exact && it.isValueOn()) continue;  // the triangles' band
-        const float v = float(phi.wsSample(w));
-        if (exact || v >= ex_mm || v <= -in_mm)
-          leaves[i]->setValueOff(it.pos(), v < 0 ? -ex_mm : ex_mm);
+        const bool is_exact = near_exact && in_exact(Vec3(w.x(), w.y(), w.z()));
+        if (is_exact && it.isValueOn()) continue;  // the triangles' band
+        const openvdb::Vec3d q = cxf.worldToIndex(w);
+        const openvdb::Vec3i f(int(std::floor(q.x())), int(std::floor(q.y())),
+                               int(std::floor(q.z())));
+        const openvdb::Vec3d uvw = q - f;
+        float data[2][2][2];
+        for (int a = 0; a < 2; ++a)
+          for (int b = 0; b < 2; ++b)
+            for (int c = 0; c < 2; ++c) data[a][b][c] = value(f + openvdb::Vec3i(a, b, c));
+        const float v = openvdb::tools::BoxSampler::trilinearInterpolation(data, uvw);
+        if (is_exact || v >= ex_mm || v <= -in_mm)
+          leaf.setValueOff(it.pos(), v < 0 ? -ex_mm : ex_mm);
         else
-          leaves[i]->setValueOn(it.pos(), v);
+          leaf.setValueOn(it.pos(), v);
       }
+    }
   });
 }
 
@@ -280,8 +336,8 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
     });
   }
   if (!exact.empty())
-    resample_outside(*grid, coarse ? vdb_grid(*coarse) : model, reach, in_exact, float(ex * h),
-                     float(in * h));
+    resample_outside(*grid, coarse ? vdb_grid(*coarse) : model, reach, exact, in_exact,
+                     float(ex * h), float(in * h));
   // Tiles: the blocks the band left empty are at least two model voxels from the surface, where
   // the model grid's sign is right.
   const float bg = grid->background();
