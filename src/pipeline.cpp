@@ -86,7 +86,9 @@ TongueInput tongue_input(const LoadedModel& model, const RunOptions& opt) {
 
 RunReport inspect_input(const RunOptions& opt) {
   RunReport report;
-  record_input(report, opt, load_model(opt.input, run_settings(opt).load));
+  LoadedModel model = load_model(opt.input, run_settings(opt).load);
+  if (opt.close_holes) close_small_holes(model);  // what a run would patch, or why not
+  record_input(report, opt, model);
   return report;
 }
 

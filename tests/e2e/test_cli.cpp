@@ -106,6 +106,12 @@ TEST_CASE("cli: a scan's hole is patched and the scan cut exactly, its triangles
     volume += topo.signed_volume;
     vdbops::append(parts, mesh);
   }
+  // --info says beforehand what a run will patch.
+  const auto info = test::run_chopper("--info " + input);
+  REQUIRE(info.exit_code == 0);
+  const auto census = nlohmann::json::parse(info.output);
+  CHECK(census["closed_holes"]["closed"].get<bool>());
+  CHECK(census["closed_holes"]["patch_triangles"] == closing["patch_triangles"]);
   // Connectors add and take away about as much; the cap is flatter than the missing piece.
   const double sphere = vdbops::signed_volume(test::icosphere(40, 4));
   CHECK(volume == Approx(sphere).epsilon(0.02));
