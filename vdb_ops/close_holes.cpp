@@ -147,6 +147,23 @@ size_t weld_near_on_boundary(TriangleMesh& m, double eps) {
   return merged;
 }
 
+/// Drops the faces of no area (three corners on a line, by the census' measure): each leaves a
+/// crack along its longest edge, which zip_crack closes by splitting the face across it.
+/// @return the faces dropped
+size_t drop_flat_faces(TriangleMesh& m) {
+  const double diag = bounds(m).diagonal();
+  const double area_eps = 1e-14 * diag * diag;  // as analyze_topology's
+  const size_t before = m.triangles.size();
+  m.triangles.erase(
+      std::remove_if(m.triangles.begin(), m.triangles.end(),
+                     [&](const std::array<uint32_t, 3>& t) {
+                       const Vec3& a = m.vertices[t[0]];
+                       return norm(cross(m.vertices[t[1]] - a, m.vertices[t[2]] - a)) <= area_eps;
+                     }),
+      m.triangles.end());
+  return before - m.triangles.size();
+}
+
 /// A patch's cost, compared worst fold first (in whole degrees, so that nearly flat
 /// alternatives are told apart by area), then area.
 struct Weight {
@@ -291,15 +308,17 @@ bool zip_crack(TriangleMesh& m, const std::vector<uint32_t>& loop,
 
 ClosedHoles close_holes(const TriangleMesh& input, const HoleClosingParams& params) {
   ClosedHoles r;
-  TriangleMesh m = weld_exact(input);
+  TriangleMesh m = weld_exact(input);  // (drops the faces that repeat a vertex)
+  r.dropped = input.triangles.size() - m.triangles.size();
   r.welded = weld_near_on_boundary(m, params.weld);
+  r.dropped += drop_flat_faces(m);
   MeshTopology topo = analyze_topology(m);
   if (topo.nonmanifold_edges > 0) {
     r.why_not = std::to_string(topo.nonmanifold_edges) + " edges have three or more faces";
     return r;
   }
   if (topo.degenerate_faces > 0 || topo.duplicate_faces > 0) {
-    r.why_not = "degenerate or duplicated faces";
+    r.why_not = "duplicated faces";
     return r;
   }
   if (topo.inconsistent_edges > 0) {

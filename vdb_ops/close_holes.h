@@ -1,10 +1,10 @@
 /// @file close_holes.h
 /// @brief A scan with a few holes made into the closed, oriented mesh the exact pipeline needs:
-/// rims a rounding apart welded, pinched vertices split, each hole's boundary loop filled with the
-/// triangulation of its own vertices that has the smallest worst fold and then the least area
-/// (Liepa's weight). Refused, with the reason, where a patch would be a guess rather than a repair:
-/// a hole too large for the surface around it, a patch that folds back or passes through the mesh,
-/// non-manifold edges, or faces that cannot be made to agree.
+/// rims a rounding apart welded, faces of no area dropped, pinched vertices split, each hole's
+/// boundary loop filled with the triangulation of its own vertices that has the smallest worst fold
+/// and then the least area (Liepa's weight). Refused, with the reason, where a patch would be a
+/// guess rather than a repair: a hole too large for the surface around it, a patch that folds back
+/// or passes through the mesh, non-manifold edges, or faces that cannot be made to agree.
 #pragma once
 
 #include <string>
@@ -29,10 +29,11 @@ struct HoleClosingParams {
 };
 
 struct ClosedHoles {
-  TriangleMesh mesh;  ///< welded, closed, manifold, oriented as the input; empty when refused
-  size_t holes = 0;   ///< loops filled
-  size_t zipped = 0;  ///< T-junction cracks closed by splitting the face along them
-  size_t welded = 0;  ///< open-boundary vertices merged with one within `weld`
+  TriangleMesh mesh;   ///< welded, closed, manifold, oriented as the input; empty when refused
+  size_t holes = 0;    ///< loops filled
+  size_t zipped = 0;   ///< T-junction cracks closed by splitting the face along them
+  size_t welded = 0;   ///< open-boundary vertices merged with one within `weld`
+  size_t dropped = 0;  ///< faces of no area removed (their cracks zipped)
   size_t split_vertices = 0;  ///< pinched vertices given a copy per extra fan
   size_t flipped_faces = 0;   ///< faces turned to agree with their neighbours
   size_t patch_triangles = 0;
@@ -41,9 +42,9 @@ struct ClosedHoles {
   std::string why_not;      ///< non-empty when refused
 };
 
-/// @p mesh as read (any indexing); the result is welded by exact position, every input face
-/// kept (turned where it disagreed with its neighbours, split where a crack ran along it), the
-/// new faces only the patches' (appended after the input's).
+/// @p mesh as read (any indexing); the result is welded by exact position, every input face of
+/// any area kept (turned where it disagreed with its neighbours, split where a crack ran along
+/// it), the new faces only the patches' (appended after the input's).
 ClosedHoles close_holes(const TriangleMesh& mesh, const HoleClosingParams& params = {});
 
 }  // namespace vdbops

@@ -25,6 +25,7 @@ std::string repairs_made(const vdbops::ClosedHoles& c) {
     std::snprintf(area, sizeof area, " (%.0f mm²)", c.patch_area_mm2);
     done += area;
   }
+  add(c.dropped, "face of no area dropped", "faces of no area dropped");
   add(c.zipped, "crack zipped", "cracks zipped");
   add(c.welded, "rim vertex welded to one a micron away",
       "rim vertices welded to ones a micron away");

@@ -15,7 +15,7 @@ nlohmann::json box(const vdbops::Box3& b) {
 
 /// null: the file was closed already, or --keep-holes.
 nlohmann::json closing_json(const vdbops::ClosedHoles& c) {
-  if (c.holes == 0 && c.zipped == 0 && c.welded == 0 && c.split_vertices == 0 &&
+  if (c.holes == 0 && c.zipped == 0 && c.welded == 0 && c.dropped == 0 && c.split_vertices == 0 &&
       c.flipped_faces == 0 && c.why_not.empty())
     return nullptr;
   return {{"closed", c.why_not.empty()},
@@ -23,6 +23,7 @@ nlohmann::json closing_json(const vdbops::ClosedHoles& c) {
           {"holes", c.holes},
           {"cracks_zipped", c.zipped},
           {"rim_vertices_welded", c.welded},
+          {"flat_faces_dropped", c.dropped},
           {"largest_hole_edges", c.largest_loop},
           {"patch_triangles", c.patch_triangles},
           {"patch_area_mm2", c.patch_area_mm2},

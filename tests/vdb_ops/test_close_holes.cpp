@@ -106,6 +106,37 @@ TEST_CASE("close_holes: a crack of rounding is welded shut, a wider gap is a hol
   CHECK_THAT(c.why_not, Catch::Contains("fold 180"));
 }
 
+TEST_CASE("close_holes: a T-junction is zipped, a face of no area dropped and its crack zipped",
+          "[vdb_ops]") {
+  // A cube whose face (0, 2, 3) is split at the middle of edge 0-2; the face across that edge
+  // is not: a crack along the line 0 - M - 2.
+  TriangleMesh t = vdbops::box_mesh({0, 0, 0}, {10, 10, 10});
+  REQUIRE(t.triangles[0] == (std::array<uint32_t, 3>{0, 2, 3}));
+  const uint32_t mid = uint32_t(t.vertices.size());
+  t.vertices.push_back((t.vertices[0] + t.vertices[2]) * 0.5);
+  t.triangles[0] = {0, mid, 3};
+  t.triangles.push_back({mid, 2, 3});
+  vdbops::ClosedHoles c = vdbops::close_holes(t);
+  INFO(c.why_not);
+  REQUIRE(c.why_not.empty());
+  CHECK(c.zipped == 1);
+  CHECK(c.holes == 0);
+  vdbops::MeshTopology topo = vdbops::analyze_topology(c.mesh);
+  CHECK(topo.closed_manifold_oriented());
+  CHECK(topo.signed_volume == Approx(1000).epsilon(1e-12));
+  // The same crack closed by a face of no area: closed, but not sound until it goes.
+  t.triangles.push_back({0, 2, mid});
+  REQUIRE(vdbops::analyze_topology(t).closed());
+  REQUIRE(vdbops::analyze_topology(t).degenerate_faces == 1);
+  c = vdbops::close_holes(t);
+  REQUIRE(c.why_not.empty());
+  CHECK(c.dropped == 1);
+  CHECK(c.zipped == 1);
+  topo = vdbops::analyze_topology(c.mesh);
+  CHECK(topo.closed_manifold_oriented());
+  CHECK(topo.signed_volume == Approx(1000).epsilon(1e-12));
+}
+
 TEST_CASE("close_holes: sheets, patches through the surface and non-manifold edges are refused",
           "[vdb_ops]") {
   // A half sphere is a sheet: its "hole" is as large as itself.
