@@ -86,9 +86,8 @@ TongueInput tongue_input(const LoadedModel& model, const RunOptions& opt) {
 
 RunReport inspect_input(const RunOptions& opt) {
   RunReport report;
-  LoadedModel model = load_model(opt.input, run_settings(opt).load);
-  if (opt.close_holes) close_small_holes(model);  // what a run would patch, or why not
-  record_input(report, opt, model);
+  // (With what a run would patch, or why not.)
+  record_input(report, opt, load_model(opt.input, run_settings(opt).load));
   return report;
 }
 

@@ -42,18 +42,19 @@ int find(std::vector<int>& parent, int x) {
 /// micron into its fan (the census welds by position: two copies on one point would still be
 /// one pinched vertex). @return the vertices split
 size_t split_pinched_vertices(TriangleMesh& m) {
-  // Fans are found on the faces as they were (the copies are written into m as found).
-  const TriangleMesh was = m;
-  const HalfEdges h = half_edges(was);
+  // Fans are found on the faces as they were (the copies are written into m as found; the
+  // old vertices keep their places, the copies go after them).
+  const HalfEdges h = half_edges(m);
+  const std::vector<std::array<uint32_t, 3>> was = m.triangles;
   const size_t nv = m.vertices.size();
   std::vector<uint32_t> start(nv + 1, 0), items;
-  for (const auto& t : was.triangles)
+  for (const auto& t : was)
     for (uint32_t v : t) ++start[v + 1];
   for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
   items.resize(start[nv]);
   std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-  for (uint32_t f = 0; f < was.triangles.size(); ++f)
-    for (uint32_t v : was.triangles[f]) items[fill[v]++] = f;
+  for (uint32_t f = 0; f < was.size(); ++f)
+    for (uint32_t v : was[f]) items[fill[v]++] = f;
   size_t split = 0;
   std::vector<int> parent;
   for (uint32_t v = 0; v < nv; ++v) {
@@ -68,7 +69,7 @@ size_t split_pinched_vertices(TriangleMesh& m) {
     };
     // Two faces at v are in one fan when they share an edge at v.
     for (uint32_t i = b; i < e; ++i) {
-      const auto& t = was.triangles[items[i]];
+      const auto& t = was[items[i]];
       for (int k = 0; k < 3; ++k) {
         if (t[k] != v) continue;
         const uint32_t next = t[(k + 1) % 3];
@@ -85,17 +86,17 @@ size_t split_pinched_vertices(TriangleMesh& m) {
     }
     if (fans.size() < 2) continue;
     ++split;
-    const Vec3 at = was.vertices[v];
+    const Vec3 at = m.vertices[v];
     for (size_t k = 1; k < fans.size(); ++k) {
       Vec3 towards;
       double shortest = 1e300;
       int count = 0;
       for (uint32_t i = 0; i < e - b; ++i) {
         if (find(parent, int(i)) != fans[k]) continue;
-        for (uint32_t w : was.triangles[items[b + i]]) {
+        for (uint32_t w : was[items[b + i]]) {
           if (w == v) continue;
-          towards += was.vertices[w];
-          shortest = std::min(shortest, norm(was.vertices[w] - at));
+          towards += m.vertices[w];
+          shortest = std::min(shortest, norm(m.vertices[w] - at));
           ++count;
         }
       }
@@ -106,7 +107,7 @@ size_t split_pinched_vertices(TriangleMesh& m) {
         if (find(parent, int(i)) != fans[k]) continue;
         const uint32_t f = items[b + i];
         for (int c = 0; c < 3; ++c)
-          if (was.triangles[f][c] == v) m.triangles[f][c] = copy;
+          if (was[f][c] == v) m.triangles[f][c] = copy;
       }
     }
   }
@@ -151,8 +152,7 @@ size_t weld_near_on_boundary(TriangleMesh& m, double eps) {
 /// crack along its longest edge, which zip_crack closes by splitting the face across it.
 /// @return the faces dropped
 size_t drop_flat_faces(TriangleMesh& m) {
-  const double diag = bounds(m).diagonal();
-  const double area_eps = 1e-14 * diag * diag;  // as analyze_topology's
+  const double area_eps = zero_area_limit(m);
   const size_t before = m.triangles.size();
   m.triangles.erase(
       std::remove_if(m.triangles.begin(), m.triangles.end(),
@@ -432,8 +432,8 @@ ClosedHoles close_holes(const TriangleMesh& input, const HoleClosingParams& para
   }
   r.patch_triangles = patches.size();
   m.triangles.insert(m.triangles.end(), patches.begin(), patches.end());
-  const MeshTopology closed = analyze_topology(m);
-  if (!closed.closed_manifold_oriented() || closed.signed_volume == 0) {
+  r.topology = analyze_topology(m);
+  if (!r.topology.closed_manifold_oriented() || r.topology.signed_volume == 0) {
     r.why_not = "the patched mesh is not closed and manifold";
     return r;
   }

@@ -9,6 +9,7 @@
 
 #include <string>
 
+#include "mesh_topology.h"
 #include "triangle_mesh.h"
 
 namespace vdbops {
@@ -29,17 +30,23 @@ struct HoleClosingParams {
 };
 
 struct ClosedHoles {
-  TriangleMesh mesh;   ///< welded, closed, manifold, oriented as the input; empty when refused
-  size_t holes = 0;    ///< loops filled
-  size_t zipped = 0;   ///< T-junction cracks closed by splitting the face along them
-  size_t welded = 0;   ///< open-boundary vertices merged with one within `weld`
-  size_t dropped = 0;  ///< faces of no area removed (their cracks zipped)
+  TriangleMesh mesh;      ///< welded, closed, manifold, oriented as the input; empty when refused
+  MeshTopology topology;  ///< of mesh
+  size_t holes = 0;       ///< loops filled
+  size_t zipped = 0;      ///< T-junction cracks closed by splitting the face along them
+  size_t welded = 0;      ///< open-boundary vertices merged with one within `weld`
+  size_t dropped = 0;     ///< faces of no area removed (their cracks zipped)
   size_t split_vertices = 0;  ///< pinched vertices given a copy per extra fan
   size_t flipped_faces = 0;   ///< faces turned to agree with their neighbours
   size_t patch_triangles = 0;
   double patch_area_mm2 = 0;
   size_t largest_loop = 0;  ///< vertices
   std::string why_not;      ///< non-empty when refused
+
+  /// Was anything changed (or found to change, when refused)?
+  bool repaired() const {
+    return holes + zipped + welded + dropped + split_vertices + flipped_faces > 0;
+  }
 };
 
 /// @p mesh as read (any indexing); the result is welded by exact position, every input face of

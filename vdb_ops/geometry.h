@@ -91,6 +91,11 @@ struct Box3 {
   bool contains(const Vec3& p) const {
     return p.x >= lo.x && p.y >= lo.y && p.z >= lo.z && p.x <= hi.x && p.y <= hi.y && p.z <= hi.z;
   }
+  /// Do the two boxes share a point (touching counts)?
+  bool overlaps(const Box3& o) const {
+    return !(hi.x < o.lo.x || lo.x > o.hi.x || hi.y < o.lo.y || lo.y > o.hi.y || hi.z < o.lo.z ||
+             lo.z > o.hi.z);
+  }
   /// Every side moved out by @p d.
   Box3 grown(double d) const { return {lo - Vec3(d, d, d), hi + Vec3(d, d, d)}; }
   Vec3 size() const { return empty() ? Vec3{} : hi - lo; }

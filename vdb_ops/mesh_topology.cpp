@@ -114,6 +114,11 @@ TriangleMesh remove_degenerate_faces(const TriangleMesh& mesh, double area_eps) 
   return w;
 }
 
+double zero_area_limit(const TriangleMesh& mesh) {
+  const double diag = bounds(mesh).diagonal();
+  return 1e-14 * diag * diag;
+}
+
 MeshTopology analyze_topology(const TriangleMesh& mesh) {
   MeshTopology topo;
   topo.triangles = mesh.triangles.size();
@@ -121,8 +126,7 @@ MeshTopology analyze_topology(const TriangleMesh& mesh) {
   const std::vector<uint32_t> map = weld_map(mesh);
 
   // Degenerate faces (repeated welded vertex, or zero area relative to the model size).
-  const double diag = bounds(mesh).diagonal();
-  const double area_eps = 1e-14 * diag * diag;
+  const double area_eps = zero_area_limit(mesh);
   std::vector<std::array<uint32_t, 3>> faces;  // welded, non-repeating
   faces.reserve(mesh.triangles.size());
   std::vector<char> referenced(mesh.vertices.size(), 0);

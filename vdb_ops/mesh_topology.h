@@ -33,6 +33,10 @@ struct MeshTopology {
 
 MeshTopology analyze_topology(const TriangleMesh& mesh);
 
+/// |cross of two edges| (twice the area) at or below which a face of @p mesh has no area: the
+/// census' degenerate-face test (relative to the model's size).
+double zero_area_limit(const TriangleMesh& mesh);
+
 /// Per vertex, the first vertex at exactly its position (itself if none before it).
 std::vector<uint32_t> weld_map(const TriangleMesh& mesh);
 

@@ -147,9 +147,7 @@ void resample_outside(FloatGrid& grid, const FloatGrid& coarse, const Box3& reac
     tbb::parallel_for(size_t(0), coarse_leaves.size(), [&](size_t l) {
       const openvdb::CoordBBox lb = coarse_leaves[l]->getNodeBoundingBox();
       const openvdb::Vec3d lo = coarse.indexToWorld(lb.min()), hi = coarse.indexToWorld(lb.max());
-      if (hi.x() < reach.lo.x || lo.x() > reach.hi.x || hi.y() < reach.lo.y ||
-          lo.y() > reach.hi.y || hi.z() < reach.lo.z || lo.z() > reach.hi.z)
-        return;
+      if (!reach.overlaps({Vec3(lo.x(), lo.y(), lo.z()), Vec3(hi.x(), hi.y(), hi.z())})) return;
       std::vector<Coord>& out = found[l];
       for (auto it = coarse_leaves[l]->cbeginValueOn(); it; ++it) {
         const openvdb::Vec3d c = coarse.indexToWorld(it.getCoord());
@@ -196,10 +194,8 @@ void resample_outside(FloatGrid& grid, const FloatGrid& coarse, const Box3& reac
       };
       // A leaf clear of every exact box has no exact voxel.
       const Box3 wb{Vec3(wlo.x(), wlo.y(), wlo.z()), Vec3(whi.x(), whi.y(), whi.z())};
-      const bool near_exact = std::any_of(exact.begin(), exact.end(), [&](const Box3& b) {
-        return !(wb.hi.x < b.lo.x || wb.lo.x > b.hi.x || wb.hi.y < b.lo.y || wb.lo.y > b.hi.y ||
-                 wb.hi.z < b.lo.z || wb.lo.z > b.hi.z);
-      });
+      const bool near_exact =
+          std::any_of(exact.begin(), exact.end(), [&](const Box3& b) { return wb.overlaps(b); });
       for (auto it = leaf.beginValueAll(); it; ++it) {
         const openvdb::Vec3d w = xf.indexToWorld(it.getCoord());
         const bool is_exact = near_exact && in_exact(Vec3(w.x(), w.y(), w.z()));
@@ -242,10 +238,6 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
   // Only the triangles that can be within the band of an exact box's voxels, when there are any.
   std::vector<Box3> exact_reach;
   for (const Box3& b : exact) exact_reach.push_back(b.grown(margin));
-  auto overlaps = [](const Box3& a, const Box3& b) {
-    return !(a.hi.x < b.lo.x || a.lo.x > b.hi.x || a.hi.y < b.lo.y || a.lo.y > b.hi.y ||
-             a.hi.z < b.lo.z || a.lo.z > b.hi.z);
-  };
   auto in_exact = [&](const Vec3& p) {
     for (const Box3& b : exact)
       if (b.contains(p)) return true;
@@ -262,9 +254,9 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
     const auto& tri = im.mesh.triangles[t];
     Box3 b;
     for (uint32_t v : tri) b.add(im.mesh.vertices[v]);
-    if (!overlaps(b, reach)) continue;
+    if (!b.overlaps(reach)) continue;
     if (!exact.empty() && std::none_of(exact_reach.begin(), exact_reach.end(),
-                                       [&](const Box3& e) { return overlaps(b, e); }))
+                                       [&](const Box3& e) { return b.overlaps(e); }))
       continue;
     openvdb::Vec3I f;
     for (int k = 0; k < 3; ++k) {

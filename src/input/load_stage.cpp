@@ -11,7 +11,7 @@ namespace {
 /// What close_holes changed, in words ("3 holes patched across their rims (2301 mm²), ..."),
 /// or nothing when it changed nothing or was refused.
 std::string repairs_made(const vdbops::ClosedHoles& c) {
-  if (!c.why_not.empty()) return {};
+  if (!c.why_not.empty() || !c.repaired()) return {};
   std::string done;
   auto add = [&](size_t n, const char* one, const char* many) {
     if (n == 0) return;
@@ -40,11 +40,8 @@ std::string repairs_made(const vdbops::ClosedHoles& c) {
 LoadedInput load_input(const LoadRequest& r) {
   LoadedInput in;
   in.model = load_model(r.path, r.load);
-  if (r.load.close_holes) {
-    close_small_holes(in.model);
-    const std::string repaired = repairs_made(in.model.closing);
-    if (!repaired.empty()) in.warnings.push_back(r.path + " is not closed: " + repaired);
-  }
+  const std::string repaired = repairs_made(in.model.closing);
+  if (!repaired.empty()) in.warnings.push_back(r.path + " is not closed: " + repaired);
   const LoadedModel& model = in.model;
   in.guidance = {r.avoid, r.prefer, {}};
   // Paint is sampled at half a search voxel (estimated here from the model's size).

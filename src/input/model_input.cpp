@@ -5,6 +5,21 @@
 #include "src/errors.h"
 
 namespace chopper {
+namespace {
+
+/// A scan with a few small holes, pinched vertices or flipped faces becomes a closed, oriented
+/// mesh (vdbops::close_holes), so it is cut exactly as a closed model; anything else is left
+/// as read (the winding number makes its level set) with the reason in model.closing.
+void close_small_holes(LoadedModel& model) {
+  if (model.topology.closed_manifold_oriented()) return;
+  model.closing = vdbops::close_holes(model.mesh);
+  if (!model.closing.why_not.empty()) return;
+  model.mesh = std::move(model.closing.mesh);
+  model.closing.mesh = {};
+  model.topology = model.closing.topology;
+}
+
+}  // namespace
 
 LoadedModel load_model(const std::string& path, const LoadOptions& options) {
   if (!(options.scale > 0) || !std::isfinite(options.scale))
@@ -28,16 +43,8 @@ LoadedModel load_model(const std::string& path, const LoadOptions& options) {
   if (std::min({s.x, s.y, s.z}) <= 0)
     throw InputError(path +
                      ": the model is flat (zero thickness along an axis), no volume to print");
+  if (options.close_holes) close_small_holes(m);
   return m;
-}
-
-void close_small_holes(LoadedModel& model) {
-  if (model.topology.closed_manifold_oriented()) return;
-  model.closing = vdbops::close_holes(model.mesh);
-  if (!model.closing.why_not.empty()) return;
-  model.mesh = std::move(model.closing.mesh);
-  model.closing.mesh = {};
-  model.topology = vdbops::analyze_topology(model.mesh);
 }
 
 }  // namespace chopper

@@ -15,9 +15,7 @@ nlohmann::json box(const vdbops::Box3& b) {
 
 /// null: the file was closed already, or --keep-holes.
 nlohmann::json closing_json(const vdbops::ClosedHoles& c) {
-  if (c.holes == 0 && c.zipped == 0 && c.welded == 0 && c.dropped == 0 && c.split_vertices == 0 &&
-      c.flipped_faces == 0 && c.why_not.empty())
-    return nullptr;
+  if (!c.repaired() && c.why_not.empty()) return nullptr;
   return {{"closed", c.why_not.empty()},
           {"why_not", c.why_not},
           {"holes", c.holes},
