@@ -130,11 +130,15 @@ namespace {
 /// (ex_mm outside, in_mm inside), the rest ±ex_mm; inside them, the voxels beyond the
 /// triangles' band signed by the coarse grid. Each fine leaf reads the coarse values it spans
 /// once (a few hundred, not eight per voxel): the values and the interpolation are OpenVDB's
-/// BoxSampler's, so the samples are the same to the bit.
+/// BoxSampler's, so the samples are the same to the bit. Returns the leaves clear of the
+/// exact boxes whose coarse values all lie beyond the bands (origin, inside), left unfilled:
+/// the caller makes them tiles.
 template <typename InExact>
-void resample_outside(FloatGrid& grid, const FloatGrid& coarse, const Box3& reach,
-                      const std::vector<Box3>& exact, const InExact& in_exact, float ex_mm,
-                      float in_mm) {
+std::vector<std::pair<Coord, bool>> resample_outside(FloatGrid& grid, const FloatGrid& coarse,
+                                                     const Box3& reach,
+                                                     const std::vector<Box3>& exact,
+                                                     const InExact& in_exact, float ex_mm,
+                                                     float in_mm) {
   const auto& xf = grid.transform();
   const auto& cxf = coarse.transform();
   {
@@ -168,6 +172,10 @@ void resample_outside(FloatGrid& grid, const FloatGrid& coarse, const Box3& reac
   }
   std::vector<LeafT*> leaves;
   grid.tree().getNodes(leaves);
+  std::vector<char> beyond(leaves.size(), 0);
+  // (A leaf whose coarse values all lie beyond the bands has no voxel in them: the trilinear
+  // samples of values all above a bound are above it, up to rounding, which the margin covers.)
+  const float margin = 1e-4f * float(coarse.voxelSize()[0]);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 8), [&](const auto& range) {
     const FloatGrid::ConstAccessor acc = coarse.getConstAccessor();
     std::vector<float> cache;
@@ -196,14 +204,34 @@ void resample_outside(FloatGrid& grid, const FloatGrid& coarse, const Box3& reac
       const Box3 wb{Vec3(wlo.x(), wlo.y(), wlo.z()), Vec3(whi.x(), whi.y(), whi.z())};
       const bool near_exact =
           std::any_of(exact.begin(), exact.end(), [&](const Box3& b) { return wb.overlaps(b); });
+      if (!near_exact) {
+        const auto [lo, hi] = std::minmax_element(cache.begin(), cache.end());
+        if (*lo > ex_mm + margin || *hi < -in_mm - margin) {
+          beyond[i] = *lo > ex_mm + margin ? 1 : 2;
+          continue;
+        }
+      }
+      // Each sample's coarse floor and fraction, per axis: both transforms scale and translate
+      // each axis on its own, so this is the per-voxel arithmetic, done 24 times, not 512.
+      int floor_of[3][LeafT::DIM];
+      double frac_of[3][LeafT::DIM];
+      for (int a = 0; a < 3; ++a)
+        for (int k = 0; k < int(LeafT::DIM); ++k) {
+          Coord c = lb.min();
+          c[a] += k;
+          const double q = cxf.worldToIndex(xf.indexToWorld(c))[a];
+          floor_of[a][k] = int(std::floor(q));
+          frac_of[a][k] = q - floor_of[a][k];
+        }
       for (auto it = leaf.beginValueAll(); it; ++it) {
-        const openvdb::Vec3d w = xf.indexToWorld(it.getCoord());
-        const bool is_exact = near_exact && in_exact(Vec3(w.x(), w.y(), w.z()));
+        const Coord o = it.getCoord() - lb.min();
+        const bool is_exact = near_exact && [&] {
+          const openvdb::Vec3d w = xf.indexToWorld(it.getCoord());
+          return in_exact(Vec3(w.x(), w.y(), w.z()));
+        }();
         if (is_exact && it.isValueOn()) continue;  // the triangles' band
-        const openvdb::Vec3d q = cxf.worldToIndex(w);
-        const openvdb::Vec3i f(int(std::floor(q.x())), int(std::floor(q.y())),
-                               int(std::floor(q.z())));
-        const openvdb::Vec3d uvw = q - f;
+        const openvdb::Vec3i f(floor_of[0][o.x()], floor_of[1][o.y()], floor_of[2][o.z()]);
+        const openvdb::Vec3d uvw(frac_of[0][o.x()], frac_of[1][o.y()], frac_of[2][o.z()]);
         float data[2][2][2];
         for (int a = 0; a < 2; ++a)
           for (int b = 0; b < 2; ++b)
@@ -216,6 +244,10 @@ void resample_outside(FloatGrid& grid, const FloatGrid& coarse, const Box3& reac
       }
     }
   });
+  std::vector<std::pair<Coord, bool>> out;  // origin, inside
+  for (size_t i = 0; i < leaves.size(); ++i)
+    if (beyond[i]) out.emplace_back(leaves[i]->origin(), beyond[i] == 2);
+  return out;
 }
 
 }  // namespace
@@ -327,9 +359,10 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
         }
     });
   }
+  std::vector<std::pair<Coord, bool>> beyond;
   if (!exact.empty())
-    resample_outside(*grid, coarse ? vdb_grid(*coarse) : model, reach, exact, in_exact,
-                     float(ex * h), float(in * h));
+    beyond = resample_outside(*grid, coarse ? vdb_grid(*coarse) : model, reach, exact, in_exact,
+                              float(ex * h), float(in * h));
   // Tiles: the blocks the band left empty are at least two model voxels from the surface, where
   // the model grid's sign is right.
   const float bg = grid->background();
@@ -353,6 +386,12 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
           if (phi.wsSample(xform->indexToWorld(o.offsetBy(4, 4, 4))) < 0)
             acc.addTile(1, o, -bg, false);
         }
+  }
+  // The resampled leaves with no voxel in the bands: tiles, inside or out as the coarse grid
+  // said (after the loop above, which resets every tile and fills the empty blocks).
+  {
+    auto acc = grid->getAccessor();
+    for (const auto& [origin, inside] : beyond) acc.addTile(1, origin, inside ? -bg : bg, false);
   }
   return wrap_grid(grid, ex * h, in * h);
 }

@@ -199,7 +199,7 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start,
     return true;
   };
   CandidateCache cache;
-  while (result.stats.steps < ctx.params.max_steps) {
+  while (options.steps && result.stats.steps < ctx.params.max_steps) {
     bool all_goal = true;
     for (const auto& t : current) all_goal &= done(t);
     if (all_goal) break;
@@ -279,11 +279,13 @@ SearchResult beam_search(const SearchContext& ctx, const BspTree& start,
       if (t.at_goal() && (!best || by_score(t, *best))) best = &t;
     return best ? int(best->leaves.size()) : 0;
   };
+  if (!options.steps) current.clear();  // (the start tree: not a partition)
   result.beam_parts = best_at_goal(current);
   result.grid_parts = best_at_goal(grids);
   result.guillotine_parts = best_at_goal(guillotines);
   current.insert(current.end(), grids.begin(), grids.end());
   current.insert(current.end(), guillotines.begin(), guillotines.end());
+  if (current.empty()) current.push_back(start);
   std::stable_sort(current.begin(), current.end(), better_tree);
   result.best = current.front();
   result.beam = current;

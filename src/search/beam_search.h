@@ -63,6 +63,7 @@ struct BeamOptions {
   bool guillotines = true;  ///< so do the guillotine partitions (with grids)
   bool progress = true;     ///< report through SearchParams::progress
   int beam_width = 0;       ///< 0: SearchParams::beam_width
+  bool steps = true;        ///< false: the grid and guillotine partitions alone, no beam
 };
 
 /// A tree of the one part @p part (ids from @p next_id on), with its terms.

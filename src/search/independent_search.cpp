@@ -59,11 +59,27 @@ IndependentSearch independent_search(
     const std::function<void(double, const std::string&)>& progress) {
   IndependentSearch out;
   auto t0 = std::chrono::steady_clock::now();
-  BeamOptions split;
-  split.split_theta = split_theta;
-  split.grids = false;
-  split.progress = false;
-  const SearchResult first = beam_search(ctx, start, split);
+  // A model of ~1,000 parts: a first-stage beam to Θ ≤ split_theta takes hundreds of steps,
+  // each dearer as the trees grow, and stalls (the 2.4 m sculpture: 329 parts after 328 steps,
+  // one still of Θ 70). Above split_theta × kFirstStageParts the best grid or guillotine
+  // partition's slabs and rows down to about kFirstStageParts parts are the one split, and
+  // each of its parts is searched the same way in turn (its own grids, first stage, pitch
+  // splits and unions).
+  double total_theta = 0;
+  for (const auto& p : start.leaves) total_theta += p->fits ? 0.0 : p->theta;
+  const double stage_theta = std::max(split_theta, total_theta / kFirstStageParts);
+  const BspTree* pitch = nullptr;
+  for (const BspTree* t : whole_trees)
+    if (t->at_goal() && (!pitch || better_tree(*t, *pitch))) pitch = t;
+  const bool coarse = stage_theta > split_theta && pitch && start.leaves.size() == 1;
+  SearchResult first;
+  if (!coarse) {
+    BeamOptions split;
+    split.split_theta = split_theta;
+    split.grids = false;
+    split.progress = false;
+    first = beam_search(ctx, start, split);
+  }
   out.result.stats = first.stats;
   out.split_seconds = seconds_since(t0);
   // The best two splits (their parts are mostly shared: each part is searched once), and the
@@ -76,10 +92,11 @@ IndependentSearch independent_search(
   pitch_splits.reserve(whole_trees.size());
   if (start.leaves.size() == 1) {
     const int root = start.leaves[0]->id;
-    for (const BspTree* t : whole_trees) {
-      pitch_splits.push_back(replay(ctx, start, *t, {root, root, split_theta}));
-      splits.push_back(&pitch_splits.back());
-    }
+    for (const BspTree* t : whole_trees)
+      if (!coarse || t == pitch) {
+        pitch_splits.push_back(replay(ctx, start, *t, {root, root, stage_theta}));
+        splits.push_back(&pitch_splits.back());
+      }
   }
   std::vector<std::shared_ptr<const Part>> open;
   for (const BspTree* t : splits)
@@ -98,7 +115,7 @@ IndependentSearch independent_search(
     size_t a = 0, b = 0, whole = 0;  ///< the two leaves' sub-problems and the union's
   };
   std::vector<Merge> merges;
-  if (start.leaves.size() == 1) {
+  if (start.leaves.size() == 1 && !coarse) {
     const int root = start.leaves[0]->id;
     for (size_t t = 0; t < splits.size(); ++t) {
       std::map<int, size_t> open_of;  // leaf id → sub-problem
@@ -167,7 +184,27 @@ IndependentSearch independent_search(
     return "parts " + std::to_string(parts) + " done of ~" + std::to_string(long(estimate));
   };
   tbb::parallel_for(size_t(0), open.size(), [&](size_t k) {
-    SearchResult r = beam_search(separable, single_part_tree(separable, open[k], next_id), whole);
+    const BspTree alone = single_part_tree(separable, open[k], next_id);
+    SearchResult r;
+    if (coarse && open[k]->theta > 4 * split_theta) {
+      // A large part of a very large model: its own grids, then its own parts one by one.
+      BeamOptions grids_only = whole;
+      grids_only.steps = false;
+      r = beam_search(separable, alone, grids_only);
+      std::vector<const BspTree*> trees;
+      for (bool guillotine : {false, true})
+        for (const BspTree& t : r.beam)
+          if (guillotine ? t.guillotine : t.grid) {
+            trees.push_back(&t);
+            break;
+          }
+      IndependentSearch inner = independent_search(separable, alone, split_theta, trees);
+      if (better_tree(inner.result.best, r.best)) r.best = std::move(inner.result.best);
+      r.stats = inner.result.stats;
+      r.timed_out |= inner.result.timed_out;
+    } else {
+      r = beam_search(separable, alone, whole);
+    }
     std::lock_guard<std::mutex> lock(done_mutex);
     solved[k] = std::move(r);
     finished[k] = 1;

@@ -12,6 +12,13 @@
 
 namespace chopper {
 
+/// Above split_theta × this, the first stage is the best grid or guillotine partition cut
+/// back to about this many parts (each of Θ at most the model's / this); each of them above
+/// 4 split_theta is then searched part by part in turn. (Parts of Θ ≤ 128 instead, searched
+/// each with its own first-stage beam: the 2.4 m sculpture 269 → 268 parts for 31 → 718 s of
+/// search.)
+constexpr double kFirstStageParts = 64;
+
 struct IndependentSearch {
   SearchResult result;  ///< best: the best combined tree (not at goal if none reached it)
   int subproblems = 0;  ///< parts searched on their own

@@ -58,9 +58,17 @@ SearchOutcome run_search(SearchContext& ctx, const BspTree& root, const SearchRe
                            : r.independent == IndependentMode::never ? false
                                                                      : theta > kIndependentTheta;
   const std::function<void(double)> progress = ctx.params.progress;
+  // Above kIndependentTheta printer volumes the whole-tree beam never won against the search
+  // part by part (sculptures of 0.9-1.8 m, a 1 m bust: its trees had 5-30 % more parts or did
+  // not reach the goal), and its cost per step grows with the tree (a 3.6 m sculpture: minutes
+  // for a tree that cannot reach ~1,000 parts in max_steps): only its grid and guillotine
+  // partitions are made there, which compete and give the part-by-part search its pitch splits.
+  BeamOptions whole;
+  whole.steps = !independent || theta <= kIndependentTheta;
   // With both searches the bar's first half is the whole-tree beam's, the rest the parts'.
-  if (independent && progress) ctx.params.progress = [&](double f) { progress(0.5 * f); };
-  out.found = beam_search(ctx, start);
+  const double first_half = whole.steps ? 0.5 : 0.05;
+  if (independent && progress) ctx.params.progress = [&](double f) { progress(first_half * f); };
+  out.found = beam_search(ctx, start, whole);
   ctx.params.progress = progress;
   if (independent) {
     // The whole search's best grid and guillotine partitions (its trees are ranked: the first
@@ -72,12 +80,11 @@ SearchOutcome run_search(SearchContext& ctx, const BspTree& root, const SearchRe
           whole_trees.push_back(&t);
           break;
         }
-    const IndependentSearch ind = independent_search(ctx, start, kSplitTheta, whole_trees,
-                                                     [&](double f, const std::string& note) {
-                                                       if (ctx.params.progress_note)
-                                                         ctx.params.progress_note(note);
-                                                       if (progress) progress(0.5 + 0.49 * f);
-                                                     });
+    const IndependentSearch ind = independent_search(
+        ctx, start, kSplitTheta, whole_trees, [&](double f, const std::string& note) {
+          if (ctx.params.progress_note) ctx.params.progress_note(note);
+          if (progress) progress(first_half + (0.99 - first_half) * f);
+        });
     IndependentSummary& s = out.independent;
     s.ran = true;
     s.parts = ind.result.beam_parts;

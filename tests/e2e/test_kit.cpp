@@ -438,6 +438,18 @@ TEST_CASE("kit: a sculpture five times the printer: closed parts that fit, each 
   INFO(parts.size() << " parts, " << cells << " occupied printer cells");
   CHECK(parts.size() >= 15);
   CHECK(parts.size() <= cells + cells / 2);
+  // The search part by part runs here (36 printer boxes) and beats the grid partition, which
+  // stays a candidate: fewer parts, and no worse seams than the grid's when it is chosen.
+  const auto& search = report["search"];
+  REQUIRE(search["independent"].is_object());
+  const int grid = search["grid_parts"];
+  INFO("independent " << search["independent"]["parts"] << ", grid " << grid << ", chosen "
+                      << search["chosen"]);
+  CHECK(search["independent"]["parts"].get<int>() < grid);
+  CHECK(int(parts.size()) < grid);
+  CHECK(search["chosen"] != "grid");
+  CHECK(search["objective"]["f_seam"].get<double>() <=
+        search["grid_objective"]["f_seam"].get<double>());
   double total = 0;
   for (const auto& p : parts) {
     CHECK(p["fits_printer"] == true);

@@ -13,8 +13,8 @@ triangles  the generated sculpture (chopper-make-samples --sculpture) meshed at 
 size       the 67k-triangle sculpture at 2x, 4x, 6x, 8x, 10x a 150 mm printer (3 -> 100+ parts):
            cost against part count (the cost per part should stay near flat)
 scaling    triangles and size (the plot needs both)
-search     the size study at 2x-12x for this executable and --baseline: parts, f_seam, which search
-           won, and a plot of parts against search seconds for both
+search     the size study at 2x-12x (--multiples) for this executable and --baseline: parts,
+           f_seam, which search won, and a plot of parts against search seconds for both
 
 Prints markdown tables (stage seconds from report.json, wall time and peak RSS from GNU time) and,
 when gnuplot is installed, a PNG plot of the two studies.
@@ -137,7 +137,7 @@ def search_plot(rows_by_exe, path):
         script = f"""
 set terminal pngcairo size 800,480 font ',11'
 set output '{path}'
-set title 'Sculpture 67k triangles at 2x-12x a 150 mm printer: search time against parts'
+set title 'Sculpture 67k triangles on a 150 mm printer: search time against parts'
 set xlabel 'parts (chosen partition)'; set ylabel 'search seconds'; set key top left
 plot {', '.join(plots)}
 """
@@ -155,6 +155,9 @@ def main():
     ap.add_argument("--plot", default="large_scaling.png")
     ap.add_argument("--baseline", help="with --only search: an older chopper-vdb to compare")
     ap.add_argument("--search-plot", default="search_scaling.png")
+    ap.add_argument("--multiples", default="2,4,6,8,10,12",
+                    help="with --only search: the sculpture's sizes in printer sides "
+                         "(24: 3.6 m, ~1,000 parts)")
     args = ap.parse_args()
     tri_rows, size_rows = [], []
     with tempfile.TemporaryDirectory() as tmp:
@@ -177,7 +180,8 @@ def main():
             for label, exe in [("baseline", args.baseline), ("this", args.exe)]:
                 if not exe:
                     continue
-                rows = [run(exe, mesh, 150 * k, "150x150x150", tmp) for k in [2, 4, 6, 8, 10, 12]]
+                rows = [run(exe, mesh, 150 * float(k), "150x150x150", tmp)
+                        for k in args.multiples.split(",")]
                 table(f"Search at scale ({label}: {exe}): the sculpture, 150 mm printer", rows)
                 curves.append((label, rows))
             search_plot(curves, args.search_plot)
