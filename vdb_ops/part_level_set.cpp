@@ -133,11 +133,9 @@ namespace {
 /// BoxSampler's, so the samples are the same to the bit. Returns the leaves clear of the
 /// exact boxes whose coarse values all lie beyond the bands (origin, inside), left unfilled:
 /// the caller makes them tiles.
-template <typename InExact>
 std::vector<std::pair<Coord, bool>> resample_outside(FloatGrid& grid, const FloatGrid& coarse,
                                                      const Box3& reach,
-                                                     const std::vector<Box3>& exact,
-                                                     const InExact& in_exact, float ex_mm,
+                                                     const std::vector<Box3>& exact, float ex_mm,
                                                      float in_mm) {
   const auto& xf = grid.transform();
   const auto& cxf = coarse.transform();
@@ -227,7 +225,8 @@ std::vector<std::pair<Coord, bool>> resample_outside(FloatGrid& grid, const Floa
         const Coord o = it.getCoord() - lb.min();
         const bool is_exact = near_exact && [&] {
           const openvdb::Vec3d w = xf.indexToWorld(it.getCoord());
-          return in_exact(Vec3(w.x(), w.y(), w.z()));
+          return std::any_of(exact.begin(), exact.end(),
+                             [&](const Box3& b) { return b.contains(Vec3(w.x(), w.y(), w.z())); });
         }();
         if (is_exact && it.isValueOn()) continue;  // the triangles' band
         const openvdb::Vec3i f(floor_of[0][o.x()], floor_of[1][o.y()], floor_of[2][o.z()]);
@@ -270,11 +269,6 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
   // Only the triangles that can be within the band of an exact box's voxels, when there are any.
   std::vector<Box3> exact_reach;
   for (const Box3& b : exact) exact_reach.push_back(b.grown(margin));
-  auto in_exact = [&](const Vec3& p) {
-    for (const Box3& b : exact)
-      if (b.contains(p)) return true;
-    return false;
-  };
 
   // The triangles that can be within the band of the cell's box.
   std::vector<uint32_t> tris;
@@ -361,7 +355,7 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
   }
   std::vector<std::pair<Coord, bool>> beyond;
   if (!exact.empty())
-    beyond = resample_outside(*grid, coarse ? vdb_grid(*coarse) : model, reach, exact, in_exact,
+    beyond = resample_outside(*grid, coarse ? vdb_grid(*coarse) : model, reach, exact,
                               float(ex * h), float(in * h));
   // Tiles: the blocks the band left empty are at least two model voxels from the surface, where
   // the model grid's sign is right.

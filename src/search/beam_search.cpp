@@ -152,6 +152,31 @@ BspTree with_cut_of_node(const SearchContext& ctx, BspTree tree, const vdbops::P
   return tree;
 }
 
+SearchStats& SearchStats::operator+=(const SearchStats& o) {
+  steps += o.steps;
+  parts_enumerated += o.parts_enumerated;
+  candidates += o.candidates;
+  connector_evaluations += o.connector_evaluations;
+  trees_bounded += o.trees_bounded;
+  candidate_seconds += o.candidate_seconds;
+  selection_seconds += o.selection_seconds;
+  extension_seconds += o.extension_seconds;
+  grid_seconds += o.grid_seconds;
+  guillotine_seconds += o.guillotine_seconds;
+  return *this;
+}
+
+std::vector<const BspTree*> best_grid_trees(const SearchResult& r) {
+  std::vector<const BspTree*> out;
+  for (bool guillotine : {false, true})
+    for (const BspTree& t : r.beam)
+      if (guillotine ? t.guillotine : t.grid) {
+        out.push_back(&t);
+        break;
+      }
+  return out;
+}
+
 SearchResult beam_search(const SearchContext& ctx, const BspTree& start,
                          const BeamOptions& options) {
   SearchResult result;

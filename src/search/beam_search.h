@@ -23,6 +23,8 @@ struct SearchStats {
   double extension_seconds = 0;   ///< apply_cut: the new trees' parts
   double grid_seconds = 0;        ///< grid_partitions
   double guillotine_seconds = 0;  ///< guillotine_partitions
+  /// Another search's counts and seconds added to these (a search made of several).
+  SearchStats& operator+=(const SearchStats& o);
 };
 
 struct SearchResult {
@@ -65,6 +67,10 @@ struct BeamOptions {
   int beam_width = 0;       ///< 0: SearchParams::beam_width
   bool steps = true;        ///< false: the grid and guillotine partitions alone, no beam
 };
+
+/// The best grid partition and the best guillotine partition of @p r's final trees (each
+/// that it has): its trees are ranked, so the first of each.
+std::vector<const BspTree*> best_grid_trees(const SearchResult& r);
 
 /// A tree of the one part @p part (ids from @p next_id on), with its terms.
 BspTree single_part_tree(const SearchContext& ctx, std::shared_ptr<const Part> part, int next_id);

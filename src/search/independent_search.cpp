@@ -191,16 +191,10 @@ IndependentSearch independent_search(
       BeamOptions grids_only = whole;
       grids_only.steps = false;
       r = beam_search(separable, alone, grids_only);
-      std::vector<const BspTree*> trees;
-      for (bool guillotine : {false, true})
-        for (const BspTree& t : r.beam)
-          if (guillotine ? t.guillotine : t.grid) {
-            trees.push_back(&t);
-            break;
-          }
-      IndependentSearch inner = independent_search(separable, alone, split_theta, trees);
+      IndependentSearch inner =
+          independent_search(separable, alone, split_theta, best_grid_trees(r));
       if (better_tree(inner.result.best, r.best)) r.best = std::move(inner.result.best);
-      r.stats = inner.result.stats;
+      r.stats += inner.result.stats;
       r.timed_out |= inner.result.timed_out;
     } else {
       r = beam_search(separable, alone, whole);
@@ -213,16 +207,7 @@ IndependentSearch independent_search(
   });
   out.sub_seconds = seconds_since(t0);
   for (const SearchResult& s : solved) {
-    out.result.stats.steps += s.stats.steps;
-    out.result.stats.parts_enumerated += s.stats.parts_enumerated;
-    out.result.stats.candidates += s.stats.candidates;
-    out.result.stats.connector_evaluations += s.stats.connector_evaluations;
-    out.result.stats.trees_bounded += s.stats.trees_bounded;
-    out.result.stats.candidate_seconds += s.stats.candidate_seconds;
-    out.result.stats.selection_seconds += s.stats.selection_seconds;
-    out.result.stats.extension_seconds += s.stats.extension_seconds;
-    out.result.stats.grid_seconds += s.stats.grid_seconds;
-    out.result.stats.guillotine_seconds += s.stats.guillotine_seconds;
+    out.result.stats += s.stats;
     out.result.timed_out |= s.timed_out;
   }
   out.result.timed_out |= first.timed_out;

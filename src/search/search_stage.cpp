@@ -71,20 +71,12 @@ SearchOutcome run_search(SearchContext& ctx, const BspTree& root, const SearchRe
   out.found = beam_search(ctx, start, whole);
   ctx.params.progress = progress;
   if (independent) {
-    // The whole search's best grid and guillotine partitions (its trees are ranked: the first
-    // of each is it).
-    std::vector<const BspTree*> whole_trees;
-    for (bool guillotine : {false, true})
-      for (const BspTree& t : out.found.beam)
-        if (guillotine ? t.guillotine : t.grid) {
-          whole_trees.push_back(&t);
-          break;
-        }
-    const IndependentSearch ind = independent_search(
-        ctx, start, kSplitTheta, whole_trees, [&](double f, const std::string& note) {
-          if (ctx.params.progress_note) ctx.params.progress_note(note);
-          if (progress) progress(first_half + (0.99 - first_half) * f);
-        });
+    const IndependentSearch ind =
+        independent_search(ctx, start, kSplitTheta, best_grid_trees(out.found),
+                           [&](double f, const std::string& note) {
+                             if (ctx.params.progress_note) ctx.params.progress_note(note);
+                             if (progress) progress(first_half + (0.99 - first_half) * f);
+                           });
     IndependentSummary& s = out.independent;
     s.ran = true;
     s.parts = ind.result.beam_parts;
