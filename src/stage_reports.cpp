@@ -166,6 +166,7 @@ void record_search(RunReport& report, const SearchOutcome& outcome, const Search
   report.independent_subproblems = ind.subproblems;
   report.independent_splits = ind.splits;
   report.independent_merged = ind.merged;
+  report.independent_islands = ind.islands;
   report.independent_objective = ind.score;
   report.independent_split_s = ind.split_seconds;
   report.independent_sub_s = ind.sub_seconds;

@@ -331,6 +331,7 @@ std::string report_json(const RunReport& r) {
                                            {"subproblems", r.independent_subproblems},
                                            {"first_stage_trees", r.independent_splits},
                                            {"merged_trees", r.independent_merged},
+                                           {"islands", r.independent_islands},
                                            {"objective", r.independent_objective},
                                            {"seconds",
                                             {{"first_stage", r.independent_split_s},

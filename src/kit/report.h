@@ -193,7 +193,8 @@ struct RunReport {
   /// first-stage trees, objective, seconds of its two stages.
   bool independent_ran = false;
   int independent_parts = 0, independent_subproblems = 0, independent_splits = 0;
-  int independent_merged = 0;  ///< first-stage trees combined again with unions searched whole
+  int independent_merged = 0;   ///< first-stage trees combined again with unions searched whole
+  int independent_islands = 0;  ///< pieces too far apart to share a part (0: one piece)
   double independent_objective = 0, independent_split_s = 0, independent_sub_s = 0;
   std::optional<TreeTerms> grid_objective;  ///< the best grid partition's terms, for comparison
   std::optional<TreeTerms> guillotine_objective;  ///< the best guillotine partition's terms

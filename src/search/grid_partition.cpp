@@ -22,7 +22,14 @@ enum class GridSpacing { from_end, even };
 /// cut placed by @p spacing_rule or, @p for_connectors, slid from there for better connectors.
 BspTree grid_partition(const SearchContext& ctx, BspTree tree, const vdbops::Vec3& pitch,
                        GridSpacing spacing_rule, bool for_connectors) {
-  for (int step = 0; step < ctx.params.max_steps; ++step) {
+  // Each step cuts one part: a model of ~1,000 printer boxes needs more than max_steps (the
+  // 3.6 m sculpture's grid stopped short at 400 parts); the cells never outnumber the printer
+  // boxes that tile each part's box.
+  double tiles = 0;
+  for (const auto& p : tree.leaves)
+    tiles += p->fits ? 0.0 : tiling_count(p->world_box.size(), PrinterBox{pitch}, false);
+  const int max_steps = ctx.params.max_steps + 2 * int(std::min(tiles, 1e6));
+  for (int step = 0; step < max_steps; ++step) {
     auto open = std::find_if(tree.leaves.begin(), tree.leaves.end(),
                              [](const auto& p) { return !p->fits; });
     if (open == tree.leaves.end()) break;

@@ -51,12 +51,118 @@ BspTree replay(const SearchContext& ctx, BspTree tree, const BspTree& sub, const
   return tree;
 }
 
+/// @p tree with its leaf @p node cut, again and again, wherever its samples leave a gap along a
+/// world axis wider than any part can span (the printer's diagonal, with a search voxel either
+/// side for the samples' spacing): no part of any partition holds material from both sides, so
+/// these cuts cost nothing and lose nothing.
+BspTree island_cuts(const SearchContext& ctx, BspTree tree, int node) {
+  const Part* part = nullptr;
+  for (const auto& p : tree.leaves)
+    if (p->id == node) part = p.get();
+  if (!part || part->fits) return tree;
+  const double h = ctx.grid.voxel_size();
+  const double span = ctx.params.printer.diagonal() + 2 * h;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double lo = part->world_box.lo[axis];
+    const size_t n = size_t(std::max(1.0, std::ceil((part->world_box.hi[axis] - lo) / h))) + 1;
+    if (double(n) * h < span) continue;
+    std::vector<char> occupied(n, 0);
+    auto mark = [&](const vdbops::Vec3f& q) {
+      occupied[std::min(n - 1, size_t(std::max(0.0, (q.d()[axis] - lo) / h)))] = 1;
+    };
+    for (uint32_t i : part->interior) mark(ctx.samples.interior[i]);
+    for (uint32_t i : part->surface) mark(ctx.samples.surface.points[i]);
+    // The widest empty run of cells, between occupied ones.
+    size_t best_from = 0, best_len = 0, last = SIZE_MAX;
+    for (size_t k = 0; k < n; ++k) {
+      if (!occupied[k]) continue;
+      if (last != SIZE_MAX && k - last - 1 > best_len)
+        best_len = k - last - 1, best_from = last + 1;
+      last = k;
+    }
+    if (double(best_len) * h < span) continue;
+    vdbops::Vec3 normal(0, 0, 0);
+    normal[axis] = 1;
+    const vdbops::Plane plane{normal, lo + (double(best_from) + 0.5 * double(best_len)) * h};
+    const size_t before = tree.cuts.size();
+    tree = with_cut_of_node(ctx, std::move(tree), plane, node);
+    if (tree.cuts.size() == before) continue;
+    const Cut made = tree.cuts.back();
+    tree = island_cuts(ctx, std::move(tree), made.negative_child);
+    return island_cuts(ctx, std::move(tree), made.positive_child);
+  }
+  return tree;
+}
+
+/// The part-by-part search of @p islands (island_cuts of a one-part start): each open island
+/// searched as a model of its own would be (its own grid and guillotine partitions, then its
+/// own part-by-part search), the islands in parallel, their best trees made again on
+/// @p islands.
+IndependentSearch search_islands(const SearchContext& ctx, const BspTree& islands,
+                                 double split_theta,
+                                 const std::function<void(double, const std::string&)>& progress) {
+  IndependentSearch out;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::shared_ptr<const Part>> open;
+  double total_theta = 0;
+  for (const auto& p : islands.leaves)
+    if (!p->fits) open.push_back(p), total_theta += p->theta;
+  std::vector<BspTree> best(open.size());
+  std::vector<double> fraction(open.size(), 0);
+  std::mutex progress_mutex;
+  size_t done = 0;
+  auto report = [&](size_t k, double f) {  // the islands' fractions weighed by their Θ
+    if (!progress) return;
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    fraction[k] = f;
+    double sum = 0;
+    for (size_t i = 0; i < open.size(); ++i) sum += fraction[i] * open[i]->theta;
+    progress(sum / total_theta,
+             "islands " + std::to_string(done) + " done of " + std::to_string(open.size()));
+  };
+  tbb::parallel_for(size_t(0), open.size(), [&](size_t k) {
+    const BspTree alone = single_part_tree(ctx, open[k], islands.next_id);
+    BeamOptions grids_only;
+    grids_only.steps = false;
+    grids_only.progress = false;
+    const SearchResult grids = beam_search(ctx, alone, grids_only);
+    IndependentSearch inner =
+        independent_search(ctx, alone, split_theta, best_grid_trees(grids),
+                           [&](double f, const std::string&) { report(k, f); });
+    best[k] = better_tree(grids.best, inner.result.best) ? grids.best : inner.result.best;
+    {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      out.result.stats += grids.stats;
+      out.result.stats += inner.result.stats;
+      out.result.timed_out |= grids.timed_out || inner.result.timed_out;
+      out.subproblems += inner.subproblems;
+      out.splits += inner.splits;
+      out.merged += inner.merged;
+      ++done;
+    }
+    report(k, 1.0);
+  });
+  out.islands = int(islands.leaves.size());
+  BspTree combined = islands;
+  for (size_t k = 0; k < open.size(); ++k)
+    combined = replay(ctx, std::move(combined), best[k], {open[k]->id, open[k]->id});
+  out.result.beam.push_back(combined);
+  out.result.best = std::move(combined);
+  if (out.result.best.at_goal()) out.result.beam_parts = int(out.result.best.leaves.size());
+  out.sub_seconds = seconds_since(t0);
+  return out;
+}
+
 }  // namespace
 
 IndependentSearch independent_search(
     const SearchContext& ctx, const BspTree& start, double split_theta,
     const std::vector<const BspTree*>& whole_trees,
     const std::function<void(double, const std::string&)>& progress) {
+  if (start.leaves.size() == 1) {
+    const BspTree islands = island_cuts(ctx, start, start.leaves[0]->id);
+    if (islands.leaves.size() > 1) return search_islands(ctx, islands, split_theta, progress);
+  }
   IndependentSearch out;
   auto t0 = std::chrono::steady_clock::now();
   // A model of ~1,000 parts: a first-stage beam to Θ ≤ split_theta takes hundreds of steps,

@@ -6,6 +6,7 @@
 /// A beam of b per part is far wider than a beam of b whole trees for the same work. The
 /// sub-trees are replayed onto the split, so the combined tree is scored as a whole (f_util
 /// and f_symmetry included); it competes with the whole-tree beam and the grid partitions.
+/// Pieces of a model too far apart to share a part (islands) are searched apart first.
 #pragma once
 
 #include "beam_search.h"
@@ -24,6 +25,7 @@ struct IndependentSearch {
   int subproblems = 0;  ///< parts searched on their own
   int splits = 0;       ///< first-stage trees combined
   int merged = 0;       ///< of them, combined again with unions of sibling parts searched whole
+  int islands = 0;      ///< pieces too far apart to share a part, each searched as a model (≥ 2)
   double split_seconds = 0, sub_seconds = 0;
 };
 

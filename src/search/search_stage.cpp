@@ -83,12 +83,14 @@ SearchOutcome run_search(SearchContext& ctx, const BspTree& root, const SearchRe
     s.subproblems = ind.subproblems;
     s.splits = ind.splits;
     s.merged = ind.merged;
+    s.islands = ind.islands;
     s.score = ind.result.best.score;
     s.split_seconds = ind.split_seconds;
     s.sub_seconds = ind.sub_seconds;
     s.chosen = !ind.result.beam.empty() && better_tree(ind.result.best, out.found.best);
     SearchResult& found = out.found;
     found.timed_out |= ind.result.timed_out;
+    found.stats += ind.result.stats;  // the report's counts cover both searches
     // It joins the final trees: first when it wins, else right after the winner.
     found.beam.insert(found.beam.begin() + (s.chosen ? 0 : std::min<size_t>(1, found.beam.size())),
                       ind.result.best);
@@ -98,16 +100,18 @@ SearchOutcome run_search(SearchContext& ctx, const BspTree& root, const SearchRe
   char text[200];
   if (found.timed_out) {
     if (!found.best.at_goal()) {
-      std::snprintf(text, sizeof text,
-                    "time limit of %g s reached in the search (step %d) before any partition "
-                    "fit the printer; nothing written",
-                    r.time_limit_s, found.stats.steps);
+      std::snprintf(
+          text, sizeof text,
+          "time limit of %g s reached in the search (after %d steps) before any partition "
+          "fit the printer; nothing written",
+          r.time_limit_s, found.stats.steps);
       throw TimeLimitReached(text);
     }
-    std::snprintf(text, sizeof text,
-                  "time limit of %g s: the search stopped at step %d; writing the best finished "
-                  "partition so far",
-                  r.time_limit_s, found.stats.steps);
+    std::snprintf(
+        text, sizeof text,
+        "time limit of %g s: the search stopped after %d steps; writing the best finished "
+        "partition so far",
+        r.time_limit_s, found.stats.steps);
     out.warnings.push_back(text);
   }
   if (!found.best.at_goal()) {

@@ -34,6 +34,7 @@ struct IndependentSummary {
   bool ran = false, chosen = false;
   int parts = 0;  ///< of its best tree at goal (0: none)
   int subproblems = 0, splits = 0, merged = 0;
+  int islands = 0;  ///< pieces too far apart to share a part, searched apart (0: one piece)
   double score = 0, split_seconds = 0, sub_seconds = 0;
 };
 

@@ -471,6 +471,36 @@ TEST_CASE("kit: a sculpture five times the printer: closed parts that fit, each 
             .epsilon(0.01));
 }
 
+TEST_CASE("kit: pieces further apart than the printer's diagonal are searched apart", "[e2e]") {
+  // Three L-bars 76 mm apart on a 40 mm printer (diagonal 69 mm): no part can hold pieces of
+  // two, so the part-by-part search cuts the gaps through empty space first and searches each
+  // bar on its own. The empty cuts are no interfaces: no connector, no bare interface.
+  test::TempDir dir;
+  vdbops::TriangleMesh m;
+  for (double y : {0.0, 100.0, 200.0}) {
+    vdbops::append(m, test::box_mesh({0, y, 0}, {120, y + 24, 24}));
+    vdbops::append(m, test::box_mesh({0, y, 24}, {24, y + 24, 90}));
+  }
+  chopper::write_stl(dir / "bars.stl", m);
+  const auto r = test::run_chopper((dir / "bars.stl") + " -p 40x40x40 -q -o " + (dir / "o") +
+                                   " --beam-width 1 --plane-spacing 8 --voxel-size 0.8");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto report = read_json(dir / "o/report.json");
+  const auto& ind = report["search"]["independent"];
+  REQUIRE(ind.is_object());
+  CHECK(ind["islands"] == 3);
+  CHECK(ind["parts"].get<int>() <= report["search"]["grid_parts"].get<int>());
+  CHECK(report["search"]["candidates"].get<double>() > 0);  // the sub-searches' counts
+  CHECK(report["connectors"]["interfaces_without_connector"] == 0);
+  CHECK(report["connectors"]["count"].get<int>() > 0);
+  for (const auto& p : report["parts"]) {
+    const auto mesh = chopper::read_mesh(dir / ("o/" + p["file"].get<std::string>())).mesh;
+    CHECK(vdbops::analyze_topology(mesh).closed_manifold_oriented());
+    CHECK(p["fits_printer"] == true);
+  }
+}
+
 TEST_CASE("kit: the 3D viewer draws every part, plays every step and explodes, offline",
           "[e2e][browser]") {
   test::TempDir dir;

@@ -421,31 +421,49 @@ TEST_CASE("search: the candidate pass finds each section's extent exactly", "[se
   CHECK(empty == 0);  // every candidate splits the part, so its section meets the surface
 }
 
-TEST_CASE("search: k copies searched part by part take k times the parts of one", "[search]") {
-  // One L-shaped bar alone, then three copies side by side, further apart than a printer side
-  // (no part can hold pieces of two): the independent search splits them and searches each
-  // piece with its own beam.
+TEST_CASE("search: k copies searched part by part take k times the parts and cost of one",
+          "[search]") {
+  // One L-shaped bar alone, then three copies side by side, further apart than the printer's
+  // diagonal (no part can hold pieces of two): the part-by-part search cuts the gaps first
+  // and searches each copy as the one alone is searched.
   auto bar = [](double y) {
     vdbops::TriangleMesh m = test::box_mesh({0, y, 0}, {230, y + 40, 40});
     vdbops::append(m, test::box_mesh({0, y, 40}, {40, y + 40, 150}));
     return m;
   };
+  auto search = [](const Fixture& f) {
+    BeamOptions grids_only;
+    grids_only.steps = false;
+    const SearchResult grids = beam_search(*f.ctx, root_tree(*f.ctx), grids_only);
+    IndependentSearch ind =
+        independent_search(*f.ctx, root_tree(*f.ctx), 5, best_grid_trees(grids));
+    ind.result.stats += grids.stats;
+    return ind;
+  };
   Fixture one(bar(0), 2.5, "100x100x100");
-  const SearchResult single = beam_search(*one.ctx);
-  REQUIRE(single.best.at_goal());
+  const IndependentSearch single = search(one);
+  REQUIRE(single.result.best.at_goal());
+  CHECK(single.islands == 0);
   vdbops::TriangleMesh three = bar(0);
-  vdbops::append(three, bar(150));
-  vdbops::append(three, bar(300));
+  vdbops::append(three, bar(250));
+  vdbops::append(three, bar(500));
   Fixture f(three, 2.5, "100x100x100");
-  const SearchResult whole = beam_search(*f.ctx);
-  const BspTree* grid = nullptr;  // the whole search's best grid partition, as run_search passes
-  for (const BspTree& t : whole.beam)
-    if (t.grid && !grid) grid = &t;
-  REQUIRE(grid);
-  const IndependentSearch ind = independent_search(*f.ctx, root_tree(*f.ctx), 5, {grid});
+  const IndependentSearch ind = search(f);
   REQUIRE(ind.result.best.at_goal());
-  CHECK(ind.subproblems >= 3);
-  CHECK(ind.result.best.leaves.size() == 3 * single.best.leaves.size());
+  CHECK(ind.islands == 3);
+  CHECK(ind.subproblems == 3 * single.subproblems);
+  CHECK(ind.result.best.leaves.size() == 3 * single.result.best.leaves.size());
+  // The cost: three times one copy's, within 20 %.
+  const SearchStats &s1 = single.result.stats, &s3 = ind.result.stats;
+  INFO("candidates " << s3.candidates << " against " << s1.candidates << ", connector evaluations "
+                     << s3.connector_evaluations << " against " << s1.connector_evaluations);
+  CHECK(double(s3.candidates) == Approx(3.0 * double(s1.candidates)).epsilon(0.2));
+  CHECK(double(s3.connector_evaluations) ==
+        Approx(3.0 * double(s1.connector_evaluations)).epsilon(0.2));
+  CHECK(s3.parts_enumerated == Approx(3.0 * s1.parts_enumerated).epsilon(0.2));
+  // The gaps are cut through empty space: no seam, nothing for a connector.
+  for (const Cut& c : ind.result.best.cuts)
+    if (c.area == 0) CHECK(c.connector == 0);
   // The combined tree is scored as a whole: the same cuts made from the root give the same
   // score, bit for bit.
   BspTree again = root_tree(*f.ctx);
@@ -456,6 +474,7 @@ TEST_CASE("search: k copies searched part by part take k times the parts of one"
   CHECK(again.terms.seam == ind.result.best.terms.seam);
   CHECK(again.terms.connector == ind.result.best.terms.connector);
   // Never worse than the whole-tree beam in parts here.
+  const SearchResult whole = beam_search(*f.ctx);
   CHECK(ind.result.best.leaves.size() <= whole.best.leaves.size());
 }
 
