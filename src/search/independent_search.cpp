@@ -168,12 +168,12 @@ IndependentSearch independent_search(
   // A model of ~1,000 parts: a first-stage beam to Θ ≤ split_theta takes hundreds of steps,
   // each dearer as the trees grow, and stalls (the 2.4 m sculpture: 329 parts after 328 steps,
   // one still of Θ 70). Above split_theta × kFirstStageParts the best grid or guillotine
-  // partition's slabs and rows down to about kFirstStageParts parts are the one split, and
-  // each of its parts is searched the same way in turn (its own grids, first stage, pitch
-  // splits and unions).
+  // partition's slabs and rows down to about kFirstStageParts parts, none of Θ over
+  // kCoarseChunkTheta, are the one split, each of its parts searched by its own beam.
   double total_theta = 0;
   for (const auto& p : start.leaves) total_theta += p->fits ? 0.0 : p->theta;
-  const double stage_theta = std::max(split_theta, total_theta / kFirstStageParts);
+  const double stage_theta = std::max(
+      split_theta, std::min(total_theta / kFirstStageParts, kCoarseChunkTheta * split_theta));
   const BspTree* pitch = nullptr;
   for (const BspTree* t : whole_trees)
     if (t->at_goal() && (!pitch || better_tree(*t, *pitch))) pitch = t;
@@ -291,20 +291,7 @@ IndependentSearch independent_search(
   };
   tbb::parallel_for(size_t(0), open.size(), [&](size_t k) {
     const BspTree alone = single_part_tree(separable, open[k], next_id);
-    SearchResult r;
-    if (coarse && open[k]->theta > 4 * split_theta) {
-      // A large part of a very large model: its own grids, then its own parts one by one.
-      BeamOptions grids_only = whole;
-      grids_only.steps = false;
-      r = beam_search(separable, alone, grids_only);
-      IndependentSearch inner =
-          independent_search(separable, alone, split_theta, best_grid_trees(r));
-      if (better_tree(inner.result.best, r.best)) r.best = std::move(inner.result.best);
-      r.stats += inner.result.stats;
-      r.timed_out |= inner.result.timed_out;
-    } else {
-      r = beam_search(separable, alone, whole);
-    }
+    SearchResult r = beam_search(separable, alone, whole);
     std::lock_guard<std::mutex> lock(done_mutex);
     solved[k] = std::move(r);
     finished[k] = 1;

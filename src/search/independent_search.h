@@ -14,11 +14,14 @@
 namespace chopper {
 
 /// Above split_theta × this, the first stage is the best grid or guillotine partition cut
-/// back to about this many parts (each of Θ at most the model's / this); each of them above
-/// 4 split_theta is then searched part by part in turn. (Parts of Θ ≤ 128 instead, searched
-/// each with its own first-stage beam: the 2.4 m sculpture 269 → 268 parts for 31 → 718 s of
-/// search.)
+/// back to about this many parts (each of Θ at most the model's / this), each searched by its
+/// own beam. (Parts of Θ ≤ 128 instead, searched each part by part: the 2.4 m sculpture
+/// 269 → 268 parts for 31 → 718 s of search.)
 constexpr double kFirstStageParts = 64;
+/// ... but none of Θ over this × split_theta, so that each is one beam's work (a 3.6 m
+/// sculpture's parts of Θ ≤ 41, those over 32 searched part by part in turn: 744 parts for
+/// 1,246 s of search; of Θ ≤ 32: 747 parts for 127 s).
+constexpr double kCoarseChunkTheta = 4;
 
 struct IndependentSearch {
   SearchResult result;  ///< best: the best combined tree (not at goal if none reached it)
