@@ -37,9 +37,18 @@ double unit_scale(const std::string& units) {
 }
 
 bool rectangle_fits_rotated(double a, double b, double A, double B) {
-  // Carver's condition by sweep: the a × b rectangle turned by θ needs a cosθ + b sinθ by
-  // a sinθ + b cosθ. Half-degree steps; the sweep is exact at 0° and 90°.
-  // (The search asks this for every candidate side: the angles' cosines are tabled once.)
+  // By sweep: the a × b rectangle turned by θ needs a cosθ + b sinθ by a sinθ + b cosθ.
+  // Half-degree steps; the sweep is exact at 0° and 90°. (The search asks this for every
+  // candidate side: the angles' cosines are tabled once.) Most rectangles asked do not fit at
+  // any angle, which Carver's condition (1956) says exactly without the sweep: p × q (p ≥ q)
+  // fits P × Q (P ≥ Q) iff p ≤ P and q ≤ Q, or p > P, q ≤ Q and
+  // ((P + Q) / (p + q))² + ((P − Q) / (p − q))² ≥ 2. (5 % of a 1.2 m sculpture's run was here.)
+  const double p = std::max(a, b), q = std::min(a, b), P = std::max(A, B), Q = std::min(A, B);
+  if (q > Q) return false;
+  if (p > P) {
+    const double u = (P + Q) / (p + q), v = (P - Q) / (p - q);
+    if (u * u + v * v < 2) return false;
+  }
   static const std::array<std::array<double, 2>, 181> turns = [] {
     std::array<std::array<double, 2>, 181> t{};
     for (int step = 0; step <= 180; ++step)

@@ -47,17 +47,18 @@ void drop_interior(std::vector<P2>& p) {
   if (p.size() < 64) return;
   // Extremes in counter-clockwise order of direction: min y, max x − y, max x, max x + y, ...
   const double dir[8][2] = {{0, -1}, {1, -1}, {1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}};
+  // One pass for all eight (the cloud is read once, not eight times); ties go to the first.
   std::array<P2, 8> ext;
-  for (int d = 0; d < 8; ++d) {
-    double best = -1e300;
-    for (const P2& q : p) {
+  std::array<double, 8> best;
+  best.fill(-1e300);
+  for (const P2& q : p)
+    for (int d = 0; d < 8; ++d) {
       const double t = dir[d][0] * q[0] + dir[d][1] * q[1];
-      if (t > best) {
-        best = t;
+      if (t > best[d]) {
+        best[d] = t;
         ext[d] = q;
       }
     }
-  }
   std::vector<P2> oct;
   for (const P2& e : ext)
     if (oct.empty() || (e != oct.back() && e != oct.front())) oct.push_back(e);

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include "src/errors.h"
 #include "src/input/printer.h"
 #include "src/input/resolution.h"
@@ -31,6 +33,34 @@ TEST_CASE("printer: fit with and without rotation, tiling count", "[core]") {
   CHECK(tiling_count({100, 50, 30}, p, true) == 1);
   CHECK(tiling_count({201, 50, 30}, p, false) == 3);
   CHECK(tiling_count({30, 50, 200}, p, true) == 2);  // 200 along x: two printer lengths
+}
+
+TEST_CASE("printer: a turned rectangle's early no agrees with the sweep", "[core]") {
+  // Carver's condition rejects before the half-degree sweep: it must never reject a rectangle
+  // the sweep fits (the answers stay the sweep's).
+  auto sweep = [](double a, double b, double A, double B) {
+    for (int step = 0; step <= 180; ++step) {
+      const double c = std::cos(step * M_PI / 360.0), s = std::sin(step * M_PI / 360.0);
+      if (a * c + b * s <= A && a * s + b * c <= B) return true;
+    }
+    return false;
+  };
+  uint32_t seed = 12345;
+  auto uniform = [&](double lo, double hi) {
+    seed = seed * 1664525u + 1013904223u;
+    return lo + (hi - lo) * double(seed >> 8) / double(1u << 24);
+  };
+  int fits = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double A = uniform(50, 300), B = uniform(50, 300);
+    const double a = uniform(10, 400), b = uniform(1, 150);
+    const bool expected = sweep(a, b, A, B);
+    fits += expected;
+    if (rectangle_fits_rotated(a, b, A, B) != expected)
+      FAIL(a << " x " << b << " in " << A << " x " << B);
+  }
+  CHECK(fits > 2000);  // both answers were asked often
+  CHECK(fits < 18000);
 }
 
 TEST_CASE("units and the voxel size rule", "[core]") {
