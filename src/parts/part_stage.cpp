@@ -83,6 +83,13 @@ constexpr double kSplitSag = 0.025;
 /// 7.2 s, but the airplane's surface missed the input by 0.154 mm).
 constexpr double kJointFarAdaptivity = 0.005;
 
+/// A part clipped from a closed input keeps only its connectors, labels and cut-face rims
+/// from the level set's mesh (the rest is the input's triangles): away from the edits it is
+/// first meshed this coarsely, and again as usual only if the clip fails. (The airplane's
+/// tongue parts: 130k → 45k triangles meshed, the same part files but for the triangulation of
+/// one cut face, total 3.04 → 2.90 s.)
+constexpr double kClipFarAdaptivity = 0.5;
+
 /// mm: an input vertex or crease point that the snapped surface misses by more gets a vertex:
 /// ridges and tips the level set rounded off, which no chord of the snapped surface runs near.
 constexpr double kCoverMiss = 0.05;
@@ -369,9 +376,14 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
     f.grid_bytes = g.grids ? near.memory_bytes() : 0;
     const SurfaceRefinement* refine = &recipe.surface;
     auto build = [&](const std::vector<vdbops::HalfSpace>& bounds) {
-      RemeshedPart r =
-          remesh_part(near, bounds, shell ? &*shell : nullptr, edits, recipe.adaptivity,
-                      recipe.light_adaptivity, g.far_adaptivity, g.usual_voxel, *refine);
+      auto remesh = [&](double far_adaptivity) {
+        return remesh_part(near, bounds, shell ? &*shell : nullptr, edits, recipe.adaptivity,
+                           recipe.light_adaptivity, far_adaptivity, g.usual_voxel, *refine);
+      };
+      // (A hollow's cavity is kept from the mesh: not coarser there.)
+      const bool clip_first = refine->closed_input && !shell;
+      RemeshedPart r = remesh(clip_first ? kClipFarAdaptivity : g.far_adaptivity);
+      if (clip_first && !r.surface.clipped) r = remesh(g.far_adaptivity);
       f.mesh = std::move(r.mesh);
       f.light = std::move(r.light);
       f.topo = r.topo;
