@@ -84,10 +84,12 @@ constexpr double kSplitSag = 0.025;
 constexpr double kJointFarAdaptivity = 0.005;
 
 /// A part clipped from a closed input keeps only its connectors, labels and cut-face rims
-/// from the level set's mesh (the rest is the input's triangles): away from the edits it is
-/// first meshed this coarsely, and again as usual only if the clip fails. (The airplane's
-/// tongue parts: 130k → 45k triangles meshed, the same part files but for the triangulation of
-/// one cut face, total 3.04 → 2.90 s.)
+/// from the level set's mesh (the rest is the input's triangles): a tongue's part, meshed at
+/// the joint's 0.4 mm voxel, is first meshed this coarsely away from the edits, and again as
+/// usual only if the clip fails. (The airplane's tongue parts: 130k → 45k triangles meshed,
+/// the same part files but for the triangulation of one cut face, total 3.01 → 2.90 s. For
+/// every part: no faster there, and the 2.4 m sculpture's parts stage 94 → 102 s, its 23 parts
+/// that cannot be clipped meshed twice.)
 constexpr double kClipFarAdaptivity = 0.5;
 
 /// mm: an input vertex or crease point that the snapped surface misses by more gets a vertex:
@@ -381,7 +383,7 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
                            recipe.light_adaptivity, far_adaptivity, g.usual_voxel, *refine);
       };
       // (A hollow's cavity is kept from the mesh: not coarser there.)
-      const bool clip_first = refine->closed_input && !shell;
+      const bool clip_first = refine->closed_input && !shell && g.joint;
       RemeshedPart r = remesh(clip_first ? kClipFarAdaptivity : g.far_adaptivity);
       if (clip_first && !r.surface.clipped) r = remesh(g.far_adaptivity);
       f.mesh = std::move(r.mesh);
