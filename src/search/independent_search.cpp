@@ -290,8 +290,7 @@ IndependentSearch independent_search(
     return "parts " + std::to_string(parts) + " done of ~" + std::to_string(long(estimate));
   };
   tbb::parallel_for(size_t(0), open.size(), [&](size_t k) {
-    const BspTree alone = single_part_tree(separable, open[k], next_id);
-    SearchResult r = beam_search(separable, alone, whole);
+    SearchResult r = beam_search(separable, single_part_tree(separable, open[k], next_id), whole);
     std::lock_guard<std::mutex> lock(done_mutex);
     solved[k] = std::move(r);
     finished[k] = 1;
