@@ -107,6 +107,7 @@ RunReport run_pipeline(const RunOptions& opt, Progress& progress) {
   warn(progress, in.warnings);
   record_input(report, opt, model);
   const GridPlan grids = plan_grids(model, set.resolution, opt.interior_band_mm, opt.hollow_wall);
+  if (!grids.warning.empty()) progress.warn(grids.warning);
   const ModelLevelSet level_set =
       stage("level set", report, progress, [&] { return build_level_set(model, grids, fraction); });
   record_grids(report, grids, level_set);

@@ -15,6 +15,7 @@ RunSettings run_settings(const RunOptions& opt) {
   ResolutionParams& rp = s.resolution;
   rp.requested_voxel = opt.voxel_size;
   rp.min_printer_side = s.min_printer_side;
+  rp.printer_diagonal = vdbops::norm(opt.printer.size);
   rp.max_memory_bytes = opt.max_memory_bytes;
   // A hollow part's cavity lies `wall` deep: the level set must hold distances that far in.
   rp.interior_band_mm = std::max(opt.interior_band_mm, opt.hollow_wall);

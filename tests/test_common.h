@@ -136,6 +136,24 @@ inline TriangleMesh tube_mesh(double length, double w, double h, double wall) {
   return m;
 }
 
+/// Like merged range scans: six open patches, each the part of a sphere of radius r seen from
+/// one axis direction, overlapping at their rims, the k-th `spacing` × k off the first.
+inline TriangleMesh overlapping_scans(double r, double spacing) {
+  TriangleMesh scans;
+  const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int k = 0; k < 6; ++k) {
+    const TriangleMesh sphere = icosphere(r + spacing * k, 4);
+    TriangleMesh patch;
+    patch.vertices = sphere.vertices;
+    for (const auto& t : sphere.triangles) {
+      const Vec3 c = (sphere.vertices[t[0]] + sphere.vertices[t[1]] + sphere.vertices[t[2]]) / 3.0;
+      if (dot(c, axes[k]) > 0.3 * norm(c)) patch.triangles.push_back(t);
+    }
+    append(scans, patch);
+  }
+  return scans;
+}
+
 /// Every triangle gets its own three vertices (an STL-like soup).
 inline TriangleMesh unweld(const TriangleMesh& m) {
   TriangleMesh out;

@@ -294,33 +294,37 @@ class WindingSigner {
 /// triangle its sides are probed.
 constexpr double kCapVoxels = 0.75;
 
-/// Which of the mesh's triangles (index space) the zero crossing of @p signs runs along:
-/// signs differ a little way off either side of some point of the triangle (probed every
-/// voxel over it). The others (a scan's sheets inside the solid it wraps, flaps outside) would
-/// bring distances to ~0 inside the solid or out of it.
-std::vector<char> crossing_triangles(const FloatGrid& signs, const IndexSpaceMesh& mesh) {
-  std::vector<char> on(mesh.triangles.size(), 0);
+/// Which way triangle (a, b, c) (index space) faces across the zero crossing of @p signs: +1
+/// when its winding's normal points to the outside, −1 to the inside, 0 when signs do not
+/// differ a little way off its two sides at any point probed (every voxel over it).
+int crossing_side(const BoxSampled& sign, const openvdb::Vec3d& a, const openvdb::Vec3d& b,
+                  const openvdb::Vec3d& c) {
+  openvdb::Vec3d n = (b - a).cross(c - a);
+  const double len = n.length();
+  if (!(len > 1e-12)) return 0;
+  n *= kCapVoxels / len;
+  const int m = 1 + int(std::max({(b - a).length(), (c - b).length(), (a - c).length()}));
+  for (int j = 0; j <= m; ++j)
+    for (int k = 0; j + k <= m; ++k) {
+      const openvdb::Vec3d q = a + (b - a) * (double(j) / m) + (c - a) * (double(k) / m);
+      const bool front_in = sign.index(q + n) < 0, back_in = sign.index(q - n) < 0;
+      if (front_in != back_in) return front_in ? -1 : 1;
+    }
+  return 0;
+}
+
+/// Which of the mesh's triangles (index space) the zero crossing of @p signs runs along, and
+/// which way each faces (crossing_side; a triangle of no area is kept, as 2). The others (a
+/// scan's sheets inside the solid it wraps, flaps outside) would bring distances to ~0 inside
+/// the solid or out of it.
+std::vector<int8_t> crossing_triangles(const FloatGrid& signs, const IndexSpaceMesh& mesh) {
+  std::vector<int8_t> on(mesh.triangles.size(), 0);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, on.size(), 256), [&](const auto& range) {
     const BoxSampled sign(signs);
     for (size_t i = range.begin(); i < range.end(); ++i) {
       const auto& t = mesh.triangles[i];
       const openvdb::Vec3d a = mesh.points[t[0]], b = mesh.points[t[1]], c = mesh.points[t[2]];
-      openvdb::Vec3d n = (b - a).cross(c - a);
-      const double len = n.length();
-      if (!(len > 1e-12)) {
-        on[i] = 1;  // no sides to probe: kept
-        continue;
-      }
-      n *= kCapVoxels / len;
-      const int m = 1 + int(std::max({(b - a).length(), (c - b).length(), (a - c).length()}));
-      for (int j = 0; j <= m && !on[i]; ++j)
-        for (int k = 0; j + k <= m; ++k) {
-          const openvdb::Vec3d q = a + (b - a) * (double(j) / m) + (c - a) * (double(k) / m);
-          if ((sign.index(q + n) < 0) != (sign.index(q - n) < 0)) {
-            on[i] = 1;
-            break;
-          }
-        }
+      on[i] = int8_t((b - a).cross(c - a).length() > 1e-12 ? crossing_side(sign, a, b, c) : 2);
     }
   });
   return on;
@@ -390,9 +394,12 @@ std::vector<Coord> missing_crossings(const FloatGrid& signs, const FloatGrid& gr
 /// @p grid with the distances to the quads of @p points near @p leaves (and their neighbours)
 /// where those are nearer: the crossing's own remesh fills in where the triangles left a
 /// crossing without distances, at the cost of those few leaves instead of the whole remesh.
-void fill_from_remesh(FloatGrid& grid, const FloatGrid& signs, const std::vector<Coord>& leaves,
-                      const std::vector<openvdb::Vec3s>& points,
-                      const std::vector<openvdb::Vec4I>& quads, float ex, float in) {
+/// Returns the quads it took.
+std::vector<openvdb::Vec4I> fill_from_remesh(FloatGrid& grid, const FloatGrid& signs,
+                                             const std::vector<Coord>& leaves,
+                                             const std::vector<openvdb::Vec3s>& points,
+                                             const std::vector<openvdb::Vec4I>& quads, float ex,
+                                             float in) {
   const int side = int(LeafT::DIM);
   std::unordered_set<uint64_t> near;
   auto key = [](const Coord& c) {
@@ -409,13 +416,68 @@ void fill_from_remesh(FloatGrid& grid, const FloatGrid& signs, const std::vector
     const Coord c = Coord::floor(points[q[0]]) & ~(side - 1);
     if (near.count(key(c))) selected.push_back(q);
   }
-  if (selected.empty()) return;
+  if (selected.empty()) return selected;
   const FloatGrid::Ptr patch = signed_distances(signs, points, selected, ex, in);
   auto acc = grid.getAccessor();
   for (auto it = patch->tree().cbeginValueOn(); it; ++it) {
     const Coord c = it.getCoord();
     if (!acc.isValueOn(c) || std::abs(*it) < std::abs(acc.getValue(c))) acc.setValueOn(c, *it);
   }
+  return selected;
+}
+
+/// The surface a level set's distances were taken to, for MeshToSdfStats::surface: @p world's
+/// triangles marked by @p on (crossing_triangles; none when empty) and @p quads of @p points
+/// (index space), each wound outward by @p signs (a quad that faces neither way as
+/// volumeToMesh wound it).
+TriangleMesh outward_surface(const FloatGrid& signs, const TriangleMesh& world,
+                             const std::vector<int8_t>& on,
+                             const std::vector<openvdb::Vec3s>& points,
+                             const std::vector<openvdb::Vec4I>& quads) {
+  TriangleMesh out;
+  out.vertices = world.vertices;
+  for (size_t i = 0; i < on.size(); ++i) {
+    auto t = world.triangles[i];
+    if (on[i] == -1) std::swap(t[1], t[2]);
+    if (on[i] == 1 || on[i] == -1) out.triangles.push_back(t);
+  }
+  std::vector<uint32_t> index(points.size(), openvdb::util::INVALID_IDX);
+  for (const auto& q : quads)
+    for (int c = 0; c < 4; ++c)
+      if (index[q[c]] == openvdb::util::INVALID_IDX) {
+        index[q[c]] = uint32_t(out.vertices.size());
+        const openvdb::Vec3d w = signs.transform().indexToWorld(points[q[c]]);
+        out.vertices.emplace_back(w.x(), w.y(), w.z());
+      }
+  std::vector<int8_t> side(quads.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, quads.size(), 1024), [&](const auto& range) {
+    const BoxSampled sign(signs);
+    for (size_t i = range.begin(); i < range.end(); ++i) {
+      const openvdb::Vec3d a = points[quads[i][0]], b = points[quads[i][1]],
+                           c = points[quads[i][2]], d = points[quads[i][3]];
+      int s = crossing_side(sign, a, b, c);
+      if (s == 0) s = crossing_side(sign, a, c, d);
+      side[i] = int8_t(s);
+    }
+  });
+  // (A face of no area would give meshToVolume distances of no meaning: dropped.)
+  auto add = [&](uint32_t a, uint32_t b, uint32_t c) {
+    const Vec3 &p = out.vertices[a], &q = out.vertices[b], &r = out.vertices[c];
+    const double l = std::max({norm(q - p), norm(r - q), norm(p - r)});
+    if (norm(cross(q - p, r - p)) > 1e-6 * l * l) out.triangles.push_back({a, b, c});
+  };
+  for (size_t i = 0; i < quads.size(); ++i) {
+    const auto& q = quads[i];
+    const uint32_t a = index[q[0]], b = index[q[1]], c = index[q[2]], d = index[q[3]];
+    if (side[i] < 0) {
+      add(a, c, b);
+      add(a, d, c);
+    } else {
+      add(a, b, c);
+      add(a, c, d);
+    }
+  }
+  return out;
 }
 
 /// True distances (ex voxels outside, in voxels inside) around the zero crossing of
@@ -431,9 +493,13 @@ void fill_from_remesh(FloatGrid& grid, const FloatGrid& signs, const std::vector
 /// wall thinner than the probes), the remesh's quads near those leaves fill in (a range scan:
 /// 150 leaves, a third of its level-set time saved); the whole remesh is the last resort.
 /// The result is united with @p near_mesh, what the mesh encloses (taken: it is left empty).
+///
+/// With @p surface given, also the surface the distances were taken to (outward_surface;
+/// @p world is @p mesh in world space).
 FloatGrid::Ptr redistance_keeping_signs(const FloatGrid& signs, FloatGrid& near_mesh,
-                                        const IndexSpaceMesh& mesh, float ex, float in,
-                                        std::string& redistanced_to) {
+                                        const IndexSpaceMesh& mesh, const TriangleMesh& world,
+                                        float ex, float in, std::string& redistanced_to,
+                                        TriangleMesh* surface) {
   std::vector<openvdb::Vec3s> points;
   std::vector<openvdb::Vec4I> quads;
   openvdb::tools::volumeToMesh(signs, points, quads, 0.0);
@@ -447,9 +513,9 @@ FloatGrid::Ptr redistance_keeping_signs(const FloatGrid& signs, FloatGrid& near_
       points[i] = openvdb::Vec3s(signs.transform().worldToIndex(points[i]));
     }
   });
-  const std::vector<char> on_crossing = crossing_triangles(signs, mesh);
+  const std::vector<int8_t> on_crossing = crossing_triangles(signs, mesh);
   std::vector<openvdb::Vec3s> all_points = mesh.points;
-  std::vector<openvdb::Vec4I> caps;
+  std::vector<openvdb::Vec4I> caps, cap_quads;  // (indices into all_points, into points)
   std::vector<uint32_t> index(points.size(), openvdb::util::INVALID_IDX);
   for (const auto& q : quads) {
     if (!(off_mesh[q[0]] || off_mesh[q[1]] || off_mesh[q[2]] || off_mesh[q[3]])) continue;
@@ -462,7 +528,12 @@ FloatGrid::Ptr redistance_keeping_signs(const FloatGrid& signs, FloatGrid& near_
       p[c] = index[q[c]];
     }
     caps.push_back(p);
+    cap_quads.push_back(q);
   }
+  // (The quads' surfaces are made only for the distances the result keeps.)
+  auto keep_surface = [&](const std::vector<int8_t>& on, const std::vector<openvdb::Vec4I>& qs) {
+    if (surface) *surface = outward_surface(signs, world, on, points, qs);
+  };
   auto with_triangles = [&](bool all) {
     std::vector<openvdb::Vec4I> polygons = caps;
     for (size_t i = 0; i < mesh.triangles.size(); ++i)
@@ -480,25 +551,34 @@ FloatGrid::Ptr redistance_keeping_signs(const FloatGrid& signs, FloatGrid& near_
   };
   FloatGrid::Ptr grid = signed_distances(signs, all_points, with_triangles(all_on), ex, in);
   redistanced_to = "triangles";
-  if (all_on) return united(grid);
-  const std::vector<Coord> missing = missing_crossings(signs, *grid);
-  if (missing.empty()) return united(grid);
+  const std::vector<Coord> missing =
+      all_on ? std::vector<Coord>() : missing_crossings(signs, *grid);
+  if (missing.empty()) {
+    keep_surface(on_crossing, cap_quads);
+    return united(grid);
+  }
   // The union can still leave a crossing without distances (an open terrain's caps did):
   // then the whole remesh, as before.
-  fill_from_remesh(*grid, signs, missing, points, quads, ex, in);
+  std::vector<openvdb::Vec4I> filled =
+      fill_from_remesh(*grid, signs, missing, points, quads, ex, in);
   redistanced_to = "triangles + remesh";
   if (missing_crossings(signs, *grid).empty()) {
     grid = united(grid, /*candidate=*/true);
-    if (missing_crossings(*grid, *grid).empty()) return grid;
+    if (missing_crossings(*grid, *grid).empty()) {
+      filled.insert(filled.end(), cap_quads.begin(), cap_quads.end());
+      keep_surface(on_crossing, filled);
+      return grid;
+    }
   }
   redistanced_to = "remesh";
+  keep_surface({}, quads);
   return united(signed_distances(signs, points, quads, ex, in));
 }
 
 }  // namespace
 
-SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params,
-                    MeshToSdfStats* stats) {
+SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params, MeshToSdfStats* stats,
+                    TriangleMesh* surface) {
   if (!(params.voxel_size > 0) || !std::isfinite(params.voxel_size))
     throw std::invalid_argument("voxel size must be positive");
   if (mesh.triangles.empty()) throw std::invalid_argument("mesh has no triangles");
@@ -547,7 +627,8 @@ SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params,
     unsigned_band->setGridClass(openvdb::GRID_LEVEL_SET);
     const auto t1 = std::chrono::steady_clock::now();
     local.sign_seconds = std::chrono::duration<double>(t1 - t0).count();
-    grid = redistance_keeping_signs(*unsigned_band, *enclosed, im, ex, in, local.redistanced_to);
+    grid = redistance_keeping_signs(*unsigned_band, *enclosed, im, oriented, ex, in,
+                                    local.redistanced_to, surface);
     local.rebuild_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   }

@@ -38,8 +38,12 @@ struct MeshToSdfStats {
   std::string redistanced_to;
 };
 
+/// @param surface  when given, on the winding-number path: the surface the distances were
+///                 taken to (the triangles along the crossing and the caps, as redistanced_to
+///                 says), every face wound outward — what PartLevelSets::create_for_surface
+///                 rebuilds parts from. Left empty on the meshToLevelSet path.
 /// @throws std::invalid_argument for a non-positive voxel size or an empty mesh.
 SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params,
-                    MeshToSdfStats* stats = nullptr);
+                    MeshToSdfStats* stats = nullptr, TriangleMesh* surface = nullptr);
 
 }  // namespace vdbops

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/MeshToVolume.h>
@@ -10,6 +11,7 @@
 
 #include "closest_point.h"
 #include "detail/openvdb_grid.h"
+#include "surface_sides.h"
 
 namespace vdbops {
 namespace {
@@ -33,6 +35,7 @@ struct PartLevelSets::Impl {
   std::vector<Vec3> edge_normal;    // 3 per triangle: edge k runs from corner k to k + 1
   Box3 box;                         // of the mesh
   SdfGrid model;
+  bool from_surface = false;  // create_for_surface: signs can disagree off the surface
 
   /// Pseudonormal of the feature of triangle t the point lies nearest to.
   const Vec3& pseudonormal(uint32_t t, int feature) const {
@@ -45,29 +48,28 @@ struct PartLevelSets::Impl {
 PartLevelSets::PartLevelSets(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 PartLevelSets::~PartLevelSets() = default;
 
-std::unique_ptr<PartLevelSets> PartLevelSets::create(const TriangleMesh& input, SdfGrid model) {
-  auto impl = std::make_unique<Impl>();
-  impl->mesh = weld_exact(input);
-  const MeshTopology topo = analyze_topology(impl->mesh);
-  if (!signable(topo) || model.empty()) return nullptr;
-  TriangleMesh& m = impl->mesh;
-  if (topo.signed_volume < 0)
-    for (auto& t : m.triangles) std::swap(t[1], t[2]);
+namespace {
+
+/// Face, vertex and edge pseudonormals of @p m (welded; faces wound outward). An edge that is
+/// not shared by exactly two faces winding it opposite ways (a rim, a non-manifold or flipped
+/// seam) and the vertices on it get none (zero): no side can be told there.
+void pseudonormals(const TriangleMesh& m, std::vector<Vec3>& face_normal,
+                   std::vector<Vec3>& vertex_normal, std::vector<Vec3>& edge_normal) {
   const size_t nt = m.triangles.size();
-  impl->face_normal.resize(nt);
-  impl->vertex_normal.assign(m.vertices.size(), Vec3());
+  face_normal.resize(nt);
+  vertex_normal.assign(m.vertices.size(), Vec3());
   for (size_t t = 0; t < nt; ++t) {
     const auto& tri = m.triangles[t];
     const Vec3 &a = m.vertices[tri[0]], &b = m.vertices[tri[1]], &c = m.vertices[tri[2]];
     const Vec3 n = normalized(cross(b - a, c - a));
-    impl->face_normal[t] = n;
+    face_normal[t] = n;
     for (int k = 0; k < 3; ++k) {
       const Vec3& p = m.vertices[tri[k]];
       const Vec3 u = m.vertices[tri[(k + 1) % 3]] - p, v = m.vertices[tri[(k + 2) % 3]] - p;
-      impl->vertex_normal[tri[k]] += n * std::atan2(norm(cross(u, v)), dot(u, v));
+      vertex_normal[tri[k]] += n * std::atan2(norm(cross(u, v)), dot(u, v));
     }
   }
-  // Edge pseudonormals: the two faces of each edge, found by sorting the half-edges.
+  // The faces of each edge, found by sorting the half-edges.
   struct HalfEdge {
     uint64_t key;
     uint32_t slot;  // 3 t + k
@@ -80,14 +82,69 @@ std::unique_ptr<PartLevelSets> PartLevelSets::create(const TriangleMesh& input, 
     }
   tbb::parallel_sort(half.begin(), half.end(),
                      [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
-  impl->edge_normal.resize(3 * nt);
-  for (size_t i = 0; i + 1 < half.size(); i += 2) {  // closed and manifold: exactly pairs
-    const uint32_t s = half[i].slot, r = half[i + 1].slot;
-    const Vec3 n = normalized(impl->face_normal[s / 3] + impl->face_normal[r / 3]);
-    impl->edge_normal[s] = impl->edge_normal[r] = n;
+  edge_normal.assign(3 * nt, Vec3());
+  std::vector<char> no_side(m.vertices.size(), 0);
+  for (size_t i = 0; i < half.size();) {
+    size_t j = i + 1;
+    while (j < half.size() && half[j].key == half[i].key) ++j;
+    const uint32_t s = half[i].slot, r = half[j - 1].slot;
+    auto from = [&](uint32_t slot) { return m.triangles[slot / 3][slot % 3]; };
+    if (j - i == 2 && from(s) != from(r)) {
+      const Vec3 n = normalized(face_normal[s / 3] + face_normal[r / 3]);
+      edge_normal[s] = edge_normal[r] = n;
+    } else {
+      no_side[uint32_t(half[i].key >> 32)] = no_side[uint32_t(half[i].key)] = 1;
+    }
+    i = j;
+  }
+  for (size_t v = 0; v < no_side.size(); ++v)
+    if (no_side[v]) vertex_normal[v] = Vec3();
+}
+
+}  // namespace
+
+std::unique_ptr<PartLevelSets> PartLevelSets::create(const TriangleMesh& input, SdfGrid model) {
+  auto impl = std::make_unique<Impl>();
+  impl->mesh = weld_exact(input);
+  const MeshTopology topo = analyze_topology(impl->mesh);
+  if (!signable(topo) || model.empty()) return nullptr;
+  TriangleMesh& m = impl->mesh;
+  if (topo.signed_volume < 0)
+    for (auto& t : m.triangles) std::swap(t[1], t[2]);
+  pseudonormals(m, impl->face_normal, impl->vertex_normal, impl->edge_normal);
+  impl->box = bounds(m);
+  impl->model = std::move(model);
+  return std::unique_ptr<PartLevelSets>(new PartLevelSets(std::move(impl)));
+}
+
+std::unique_ptr<PartLevelSets> PartLevelSets::create_for_surface(TriangleMesh surface,
+                                                                 SdfGrid model) {
+  if (surface.triangles.empty() || model.empty()) return nullptr;
+  auto impl = std::make_unique<Impl>();
+  impl->mesh = std::move(surface);
+  remove_unreferenced_vertices(impl->mesh);
+  TriangleMesh& m = impl->mesh;
+  pseudonormals(m, impl->face_normal, impl->vertex_normal, impl->edge_normal);
+  // Only a sheet the model grid's crossing runs along alone, facing the way it is wound, is
+  // the surface; beside overlapping scans, inner sheets and flaps the nearest sheet's side is
+  // no sign (two scans a millimetre apart would leave a void between them), so there every
+  // feature of the face loses its pseudonormal and the voxel takes the model grid's value.
+  const SurfaceTrust trust = surface_sides(TriangleIndex(m), model);
+  for (size_t t = 0; t < m.triangles.size(); ++t) {
+    if (trust.side[t] == 1) continue;
+    impl->face_normal[t] = Vec3();
+    for (int k = 0; k < 3; ++k) impl->vertex_normal[m.triangles[t][k]] = Vec3();
+  }
+  // (An edge keeps its pseudonormal only between two faces that keep theirs.)
+  for (size_t slot = 0; slot < impl->edge_normal.size(); ++slot) {
+    const auto& tri = m.triangles[slot / 3];
+    if (impl->vertex_normal[tri[slot % 3]] == Vec3() ||
+        impl->vertex_normal[tri[(slot + 1) % 3]] == Vec3())
+      impl->edge_normal[slot] = Vec3();
   }
   impl->box = bounds(m);
   impl->model = std::move(model);
+  impl->from_surface = true;
   return std::unique_ptr<PartLevelSets>(new PartLevelSets(std::move(impl)));
 }
 
@@ -249,6 +306,84 @@ std::vector<std::pair<Coord, bool>> resample_outside(FloatGrid& grid, const Floa
   return out;
 }
 
+/// Does the trilinear sign of @p phi change within the 8³ block at @p origin (index space of
+/// @p xform), or between it and the next block along an axis? Sampled every other voxel, 0 to 8:
+/// a change between two uniform blocks would be a crossing between two tiles. A block whose
+/// centre's |phi| (a distance, or the band where the distance is more) exceeds the reach to its
+/// far corners has none.
+template <typename Sampler>
+bool crossed(const Sampler& phi, const openvdb::math::Transform& xform, const Coord& origin) {
+  const double centre = std::abs(phi.wsSample(xform.indexToWorld(origin.offsetBy(4, 4, 4))));
+  if (centre > 4 * std::sqrt(3.0) * xform.voxelSize()[0] * 1.01) return false;
+  int in = 0;
+  for (int a = 0; a <= 8; a += 2)
+    for (int b = 0; b <= 8; b += 2)
+      for (int c = 0; c <= 8; c += 2)
+        in += phi.wsSample(xform.indexToWorld(origin.offsetBy(a, b, c))) < 0;
+  return in != 0 && in != 125;
+}
+
+/// Makes both voxels of every sign change between face neighbours active and within the bands
+/// (a tile beside one becomes a leaf): volumeToMesh meshes a crossing only at an active voxel,
+/// and where the signs of a surface's sheets and of the model grid meet off the band one can
+/// fall between two voxels at the band's edge — a hole in the part.
+void activate_crossings(FloatGrid& grid) {
+  std::vector<LeafT*> leaves;
+  grid.tree().getNodes(leaves);
+  // A voxel signed against all six of its neighbours is the nearest sheet's side disagreeing
+  // with the model grid's around it: it would be a one-voxel void or speck. It takes theirs.
+  {
+    std::vector<std::vector<std::pair<Coord, float>>> flips(leaves.size());
+    tbb::parallel_for(size_t(0), leaves.size(), [&](size_t i) {
+      const auto acc = grid.getConstAccessor();
+      for (auto it = leaves[i]->cbeginValueOn(); it; ++it) {
+        const Coord c = it.getCoord();
+        const bool in = *it < 0;
+        float nearest = std::numeric_limits<float>::max();
+        bool alone = true;
+        for (int axis = 0; axis < 3 && alone; ++axis)
+          for (int d = -1; d <= 1 && alone; d += 2) {
+            Coord n = c;
+            n[axis] += d;
+            const float v = acc.getValue(n);
+            alone = (v < 0) != in;
+            nearest = std::min(nearest, std::abs(v));
+          }
+        if (alone) flips[i].emplace_back(c, in ? nearest : -nearest);
+      }
+    });
+    auto acc = grid.getAccessor();
+    for (const auto& list : flips)
+      for (const auto& [c, v] : list) acc.touchLeaf(c)->setValueOn(LeafT::coordToOffset(c), v);
+  }
+  std::vector<std::vector<Coord>> found(leaves.size());
+  tbb::parallel_for(size_t(0), leaves.size(), [&](size_t i) {
+    const auto acc = grid.getConstAccessor();
+    for (auto it = leaves[i]->cbeginValueAll(); it; ++it) {
+      const Coord c = it.getCoord();
+      const bool in = *it < 0;
+      for (int axis = 0; axis < 3; ++axis)
+        for (int d = -1; d <= 1; d += 2) {
+          Coord n = c;
+          n[axis] += d;
+          if ((acc.getValue(n) < 0) == in) continue;
+          if (!it.isValueOn()) found[i].push_back(c);
+          if (!acc.isValueOn(n)) found[i].push_back(n);
+        }
+    }
+  });
+  // (Inside the bands too: every later edit turns a value at the band's edge off again.)
+  const float within = 0.9f * grid.background();
+  auto acc = grid.getAccessor();
+  for (const auto& coords : found)
+    for (const Coord& c : coords) {
+      LeafT* leaf = acc.touchLeaf(c);
+      const openvdb::Index i = LeafT::coordToOffset(c);
+      const float v = leaf->getValue(i);
+      leaf->setValueOn(i, std::clamp(v, -within, within));
+    }
+}
+
 }  // namespace
 
 SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, double interior_band_mm,
@@ -330,10 +465,13 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
             continue;
           }
           bool inside;
+          float u = std::abs(*it);
           if (coarse < -2 * hm)
             inside = true;
           else if (coarse > 2 * hm)
             inside = false;
+          else if (im.from_surface && u >= std::min(in_mm, ex_mm))
+            inside = coarse < 0;  // (an open sheet's side is no sign that far off it)
           else {
             const Vec3 p(w.x(), w.y(), w.z());
             const uint32_t t = tris[size_t(index.getValue(it.getCoord()))];
@@ -342,9 +480,11 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
             const Vec3 q =
                 closest_on_triangle(p, im.mesh.vertices[tri[0]], im.mesh.vertices[tri[1]],
                                     im.mesh.vertices[tri[2]], feature);
-            inside = dot(p - q, im.pseudonormal(t, feature)) < 0;
+            // No pseudonormal (a surface's rim, seam or untrusted face): the model grid's value.
+            const Vec3& n = im.pseudonormal(t, feature);
+            inside = n == Vec3() ? coarse < 0 : dot(p - q, n) < 0;
+            if (n == Vec3()) u = float(std::abs(coarse));
           }
-          const float u = std::abs(*it);
           if (u >= (inside ? in_mm : ex_mm)) {
             leaves[i]->setValueOff(it.pos(), inside ? -ex_mm : ex_mm);
           } else {
@@ -377,6 +517,15 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
         for (int z = b0.z(); z <= b1.z(); z += 8) {
           const Coord o(x, y, z);
           if (acc.probeConstLeaf(o)) continue;
+          if (im.from_surface && crossed(phi, *xform, o)) {
+            // The model grid's crossing farther from the surface than the band (next to a
+            // sheet the surface leaves out): its values, so that it is meshed.
+            LeafT* leaf = acc.touchLeaf(o);
+            for (auto it = leaf->beginValueAll(); it; ++it)
+              it.setValueOn(
+                  std::clamp(float(phi.wsSample(xform->indexToWorld(it.getCoord()))), -bg, bg));
+            continue;
+          }
           if (phi.wsSample(xform->indexToWorld(o.offsetBy(4, 4, 4))) < 0)
             acc.addTile(1, o, -bg, false);
         }
@@ -387,6 +536,7 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
     auto acc = grid->getAccessor();
     for (const auto& [origin, inside] : beyond) acc.addTile(1, origin, inside ? -bg : bg, false);
   }
+  if (im.from_surface) activate_crossings(*grid);
   return wrap_grid(grid, ex * h, in * h);
 }
 

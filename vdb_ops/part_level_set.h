@@ -7,8 +7,11 @@
 /// pseudonormal (Bærentzen & Aanæs 2005), exact for a closed, manifold, consistently oriented
 /// mesh; farther out, from the model-wide level set, which is right there and also classifies
 /// the insides of self-intersecting shells. Meshes that are not closed and oriented (open scans,
-/// non-manifold assemblies) have no pseudonormal sign: create() refuses them and their parts are
-/// clipped from the model-wide grid instead.
+/// non-manifold assemblies) have no pseudonormal sign: create() refuses them; their parts are
+/// rebuilt instead from the surface their winding-number level set's distances were taken to
+/// (create_for_surface: the input's triangles along the crossing and the caps over holes, each
+/// wound outward), signed the same way where that surface is a consistently wound sheet and
+/// by the model-wide grid along its rims and seams.
 #pragma once
 
 #include <memory>
@@ -30,6 +33,10 @@ class PartLevelSets {
   /// @return nullptr when @p mesh, welded, is not closed, manifold, consistently oriented and
   ///         free of degenerate faces
   static std::unique_ptr<PartLevelSets> create(const TriangleMesh& mesh, SdfGrid model);
+  /// @param surface  faces wound outward, sharing vertices where they meet (mesh_to_sdf's
+  ///                 surface); @param model  the level set made with it
+  /// @return nullptr for an empty surface or grid
+  static std::unique_ptr<PartLevelSets> create_for_surface(TriangleMesh surface, SdfGrid model);
   ~PartLevelSets();
 
   /// The model's level set at voxel @p h over the box of the convex cell @p keep (clipped to

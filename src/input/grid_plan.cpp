@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 
+#include <tbb/task_arena.h>
+
 #include "src/errors.h"
 #include "vdb_ops/part_level_set.h"
 
@@ -11,16 +13,51 @@ namespace chopper {
 GridPlan plan_grids(const LoadedModel& model, const ResolutionParams& params,
                     double interior_band_mm, double hollow_wall) {
   GridPlan g;
-  g.resolution = choose_resolution(model.box, vdbops::surface_area(model.mesh), params);
-  const double h = g.resolution.voxel_size;
   // Two resolutions for models far larger than the printer whose parts can be rebuilt from the
   // triangles (closed, oriented input): the model-wide grid serves the search and needs no more
   // than 400 voxels along the model; each part is rebuilt at its own voxel. Everything else is
   // clipped from one grid at the output voxel (where that grid is no finer than the search
   // needs, it is the cheaper path: no second pass over the triangles per part).
-  const double coarse_voxel = std::max(h, model.box.max_side() / 400.0);
-  g.part_grids = vdbops::PartLevelSets::signable(model.topology) && coarse_voxel > h;
-  g.model_voxel = g.part_grids ? coarse_voxel : h;
+  // An open input's parts are rebuilt from the surface its winding-number level set was
+  // redistanced to (a closed one that is not oriented has none) only for a --voxel-size that
+  // one model-wide grid could not hold: beside overlapping sheets, rims and caps those parts
+  // keep the coarse grid's surface, and features thinner than two of its voxels are lost (a
+  // tower scan at 1 m, 0.4 mm: input → parts p95 0.074 mm against 0.009 from one 0.4 mm grid,
+  // for 1.2 GB instead of 3.0). An automatic voxel is enlarged instead, as before.
+  const double coarsest = model.box.max_side() / 400.0;
+  const bool signable = vdbops::PartLevelSets::signable(model.topology);
+  const bool open = !model.topology.closed();
+  const double area = vdbops::surface_area(model.mesh);
+  const MemoryEstimate model_wide = model_wide_estimate(area, params);
+  const double budget =
+      params.max_memory_bytes > 0 ? params.max_memory_bytes : default_memory_budget();
+  auto part_grids_at = [&](double h) {
+    if (!(std::max(h, coarsest) > h)) return false;
+    return signable || (open && params.requested_voxel > 0 && model_wide(h) > budget);
+  };
+  // The memory guard covers what is held at once: one grid for the model, or the coarse one
+  // and a grid per part being built (no part holds more surface than a box of the printer's
+  // diagonal does).
+  const double part_area = std::min(area, largest_area_within(model.mesh, params.printer_diagonal));
+  const double workers = tbb::this_task_arena::max_concurrency();
+  const MemoryEstimate at_once = [&](double h) {
+    if (!part_grids_at(h)) return model_wide(h);
+    return model_wide(std::max(h, coarsest)) + workers * model_wide_estimate(part_area, params)(h);
+  };
+  g.resolution = choose_resolution(model.box, area, params, at_once);
+  const double h = g.resolution.voxel_size;
+  g.part_grids = part_grids_at(h);
+  g.model_voxel = g.part_grids ? std::max(h, coarsest) : h;
+  if (g.part_grids && !signable) {
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "--voxel-size %g: one level set of this open input would need %.2g GB, over "
+                  "the --max-memory budget; its parts are rebuilt one at a time at %g mm from a "
+                  "%.3g mm model-wide grid, whose surface they keep beside overlapping sheets, "
+                  "rims and caps (and features thinner than two of its voxels are lost)",
+                  h, model_wide(h) / 1e9, h, g.model_voxel);
+    g.warning = text;
+  }
   g.exterior_band_voxels = params.exterior_band_voxels;
   if (hollow_wall > 0 && hollow_wall < h) {
     char text[200];

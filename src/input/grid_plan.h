@@ -20,6 +20,7 @@ struct GridPlan {
   double part_interior_band_mm = 0;   ///< of each part's grid (and the model-wide one without
                                       ///< part grids): 3 voxels beyond a hollow part's wall
   double exterior_band_voxels = 3;
+  std::string warning;  ///< what an open input's part grids cost in surface (empty: none)
 };
 
 /// @param interior_band_mm  --interior-band; @param hollow_wall  --hollow (0 = solid)

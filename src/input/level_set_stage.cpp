@@ -15,12 +15,18 @@ ModelLevelSet build_level_set(const LoadedModel& model, const GridPlan& plan,
   mp.progress = progress;
   vdbops::MeshToSdfStats stats;
   ModelLevelSet out;
-  out.sdf = vdbops::mesh_to_sdf(model.mesh, mp, &stats);
+  // An open input's parts are rebuilt from the surface its distances were taken to.
+  vdbops::TriangleMesh surface;
+  const bool from_surface = plan.part_grids && mp.winding_number_sign;
+  out.sdf = vdbops::mesh_to_sdf(model.mesh, mp, &stats, from_surface ? &surface : nullptr);
   out.method = stats.method;
   if (out.sdf.empty())
     throw InputError(model.path + ": the model encloses no volume at voxel size " +
                      std::to_string(plan.model_voxel) + " mm (too thin or flat)");
-  if (plan.part_grids) out.part_level_sets = vdbops::PartLevelSets::create(model.mesh, out.sdf);
+  if (from_surface)
+    out.part_level_sets = vdbops::PartLevelSets::create_for_surface(std::move(surface), out.sdf);
+  else if (plan.part_grids)
+    out.part_level_sets = vdbops::PartLevelSets::create(model.mesh, out.sdf);
   return out;
 }
 

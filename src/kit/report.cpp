@@ -120,13 +120,15 @@ std::string report_json(const RunReport& r) {
                    {"exterior_band_mm", r.exterior_band_mm},
                    {"interior_band_mm", r.interior_band_mm},
                    {"threads", r.threads}};
-  j["level_set"] = {
-      {"method", r.sdf_method},
-      {"voxel_size_mm", r.model_voxel_size},
-      {"part_grids", r.part_grids ? "per part, from the triangles" : "clipped from this grid"},
-      {"volume_mm3", r.model_volume_mm3},
-      {"area_mm2", r.model_area_mm2},
-      {"active_voxels", r.active_voxels}};
+  j["level_set"] = {{"method", r.sdf_method},
+                    {"voxel_size_mm", r.model_voxel_size},
+                    {"part_grids", !r.part_grids ? "clipped from this grid"
+                                   : r.sdf_method == "winding-number"
+                                       ? "per part, from the surface along the crossing"
+                                       : "per part, from the triangles"},
+                    {"volume_mm3", r.model_volume_mm3},
+                    {"area_mm2", r.model_area_mm2},
+                    {"active_voxels", r.active_voxels}};
   j["surface"] = {{"tolerance_mm", r.surface_tolerance}, {"outer_surface", r.surface_source}};
   nlohmann::json timings = nlohmann::json::object();
   double total = 0;

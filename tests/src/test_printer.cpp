@@ -115,3 +115,68 @@ TEST_CASE("placement: a part the fit test fits tilted is placed tilted", "[core]
   CHECK(placed.print_size.y <= 210);
   CHECK(placed.print_size.z <= 210);
 }
+
+#include <tbb/task_arena.h>
+
+#include "src/input/grid_plan.h"
+#include "test_common.h"
+#include "vdb_ops/mesh_topology.h"
+
+TEST_CASE("grid plan: part grids, and the memory guard counts the largest part", "[core]") {
+  // A 1 m closed sphere on a 150 mm printer: a coarse model-wide grid and a grid per part.
+  LoadedModel closed;
+  closed.mesh = test::icosphere(500, 5);
+  closed.topology = vdbops::analyze_topology(closed.mesh);
+  closed.box = vdbops::bounds(closed.mesh);
+  ResolutionParams rp;
+  rp.min_printer_side = 150;
+  rp.printer_diagonal = std::sqrt(3.0) * 150;
+  rp.max_memory_bytes = 8e9;
+  GridPlan g = plan_grids(closed, rp, 0, 0);
+  CHECK(g.resolution.voxel_size == Approx(1.0));
+  CHECK(g.part_grids);
+  CHECK(g.model_voxel == Approx(2.5));
+  // Its largest part holds a fraction of the surface: a box of the printer's diagonal.
+  const double area = vdbops::surface_area(closed.mesh);
+  const double part = largest_area_within(closed.mesh, rp.printer_diagonal);
+  CHECK(part < 0.35 * area);
+  CHECK(part > 0.02 * area);
+  CHECK(largest_area_within(closed.mesh, 0) == Approx(area));
+
+  // The same sphere open (a cap cut off): one model-wide grid while it fits the budget...
+  LoadedModel open = closed;
+  open.mesh = test::punch_hole(closed.mesh, {0, 0, 500}, 100);
+  open.topology = vdbops::analyze_topology(open.mesh);
+  REQUIRE_FALSE(open.topology.closed());
+  rp.requested_voxel = 0.5;
+  g = plan_grids(open, rp, 0, 0);
+  CHECK_FALSE(g.part_grids);
+  CHECK(g.model_voxel == Approx(0.5));
+  // ...and for that --voxel-size a grid per part where only that fits: the coarse grid and one
+  // part's grid per worker (two here).
+  const double model_wide = g.resolution.estimated_bytes;
+  const double parts_at_once =
+      model_wide_estimate(area, rp)(2.5) + 2 * model_wide_estimate(part, rp)(0.5);
+  REQUIRE(parts_at_once < 0.8 * model_wide);
+  tbb::task_arena two(2);
+  rp.max_memory_bytes = 0.5 * (parts_at_once + model_wide);
+  two.execute([&] { g = plan_grids(open, rp, 0, 0); });
+  CHECK(g.part_grids);
+  CHECK(g.resolution.voxel_size == Approx(0.5));
+  CHECK(g.model_voxel == Approx(2.5));
+  CHECK(g.resolution.estimated_bytes == Approx(parts_at_once).epsilon(0.01));
+  CHECK_THAT(g.warning, Catch::Contains("rebuilt one at a time"));
+  // An automatic voxel is enlarged instead (the parts would keep the coarse grid's surface).
+  rp.requested_voxel = 0;
+  const double budget = rp.max_memory_bytes;
+  rp.max_memory_bytes = 0.5 * model_wide_estimate(area, rp)(1.0);
+  two.execute([&] { g = plan_grids(open, rp, 0, 0); });
+  CHECK_FALSE(g.part_grids);
+  CHECK(g.resolution.voxel_size > 1.3);
+  CHECK(g.warning.empty());
+  rp.requested_voxel = 0.5;
+  rp.max_memory_bytes = budget;
+  // Below what even the parts need the voxel is refused, with the one that would fit.
+  rp.max_memory_bytes = 0.9 * parts_at_once;
+  two.execute([&] { CHECK_THROWS_WITH(plan_grids(open, rp, 0, 0), Catch::Contains("would fit")); });
+}

@@ -132,18 +132,7 @@ TEST_CASE("mesh_to_sdf: overlapping open range scans keep the solid they wrap", 
   // Like merged range scans: six open patches, each the part of a sphere seen from one axis
   // direction, overlapping at their rims and a little off each other (scanner noise).
   const double r = 20, h = 0.5;
-  TriangleMesh scans;
-  const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  for (int k = 0; k < 6; ++k) {
-    const TriangleMesh sphere = test::icosphere(r + 0.05 * k, 4);
-    TriangleMesh patch;
-    patch.vertices = sphere.vertices;
-    for (const auto& t : sphere.triangles) {
-      const Vec3 c = (sphere.vertices[t[0]] + sphere.vertices[t[1]] + sphere.vertices[t[2]]) / 3.0;
-      if (dot(c, axes[k]) > 0.3 * norm(c)) patch.triangles.push_back(t);
-    }
-    append(scans, patch);
-  }
+  const TriangleMesh scans = test::overlapping_scans(r, 0.05);
   REQUIRE_FALSE(analyze_topology(scans).closed());
   const SdfGrid sdf = winding_sdf(scans, h, 6);
   const double ball = 4.0 / 3.0 * kPi * std::pow(r + 0.15, 3);

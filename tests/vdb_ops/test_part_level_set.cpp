@@ -158,3 +158,69 @@ TEST_CASE("part level sets: exact from the triangles only in the given boxes, re
   // Both cover the same band: about as many active voxels.
   CHECK(mixed.active_voxels() == Approx(all.active_voxels()).epsilon(0.05));
 }
+
+namespace {
+
+/// The winding-number level set of an open @p mesh at @p h, and the surface its distances were
+/// taken to.
+std::unique_ptr<PartLevelSets> open_part_level_sets(const TriangleMesh& mesh, double h) {
+  MeshToSdfParams p;
+  p.voxel_size = h;
+  p.winding_number_sign = true;
+  TriangleMesh surface;
+  SdfGrid model = mesh_to_sdf(mesh, p, nullptr, &surface);
+  return PartLevelSets::create_for_surface(std::move(surface), std::move(model));
+}
+
+}  // namespace
+
+TEST_CASE("part level sets: an open sphere rebuilt finely from its winding-number surface",
+          "[vdb_ops][part_level_set]") {
+  const double r = 20;
+  const TriangleMesh holed = test::punch_hole(test::icosphere(r, 5), {0, 0, r}, 6);
+  REQUIRE_FALSE(analyze_topology(holed).closed());
+  const auto parts = open_part_level_sets(holed, 2.0);
+  REQUIRE(parts);
+  MeshToSdfParams fp;
+  fp.voxel_size = 0.5;
+  fp.winding_number_sign = true;
+  const SdfGrid fine = mesh_to_sdf(holed, fp);
+  const SdfGrid whole = parts->around({}, 0.5, 0);
+  CHECK(whole.voxel_size() == Approx(0.5));
+  CHECK(whole.volume() == Approx(fine.volume()).epsilon(0.01));
+  // Away from the hole the sheet is the surface: distances to it, not the coarse grid's.
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g;
+  int near = 0, exact = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const Vec3 dir = normalized(Vec3(g(rng), g(rng), g(rng)));
+    if (dir.z > 0.5) continue;  // the hole and its cap
+    const double d = 0.9 * (std::uniform_real_distribution<double>(-1, 1)(rng));
+    ++near;
+    exact += std::abs(whole.sample(dir * (r + d)) - d) < 0.06;
+  }
+  REQUIRE(near > 2000);
+  CHECK(exact > 0.97 * near);
+  // Half of it remeshes closed, one shell.
+  const std::vector<HalfSpace> keep{HalfSpace{Plane{{1, 0, 0}, 1.3}, 1}};
+  const MeshTopology t =
+      analyze_topology(sdf_to_mesh(clip_by_planes(parts->around(keep, 0.5, 0), keep), {}));
+  CHECK(t.closed_manifold_oriented());
+  CHECK(t.shells == 1);
+}
+
+TEST_CASE("part level sets: overlapping open scans rebuilt finely leave no void between them",
+          "[vdb_ops][part_level_set]") {
+  // Six open patches of a sphere, overlapping at their rims a little off each other (merged
+  // range scans). Signed by the nearest sheet, the gap between two of them would be outside:
+  // a void shell inside the part. Where sheets overlap the model grid's values stay.
+  const double r = 20;
+  const TriangleMesh scans = test::overlapping_scans(r, 0.15);
+  const auto parts = open_part_level_sets(scans, 1.0);
+  REQUIRE(parts);
+  const TriangleMesh m = sdf_to_mesh(parts->around({}, 0.25, 0), {});
+  const MeshTopology t = analyze_topology(m);
+  CHECK(t.closed_manifold_oriented());
+  CHECK(t.shells == 1);
+  CHECK(t.signed_volume == Approx(4.0 / 3.0 * M_PI * std::pow(r + 0.4, 3)).epsilon(0.03));
+}
