@@ -21,9 +21,10 @@ GridPlan plan_grids(const LoadedModel& model, const ResolutionParams& params,
   // An open input's parts are rebuilt from the surface its winding-number level set was
   // redistanced to (a closed one that is not oriented has none) only for a --voxel-size that
   // one model-wide grid could not hold: beside overlapping sheets, rims and caps those parts
-  // keep the coarse grid's surface, and features thinner than two of its voxels are lost (a
-  // tower scan at 1 m, 0.4 mm: input → parts p95 0.074 mm against 0.009 from one 0.4 mm grid,
-  // for 1.2 GB instead of 3.0). An automatic voxel is enlarged instead, as before.
+  // keep the model grid's surface and lose features thinner than two of its voxels, so that
+  // grid is as fine as the budget allows (a tower scan at 1 m, 0.4 mm, 1.2 GB budget: a 1.04 mm
+  // model grid, input → parts p95 0.0090 mm against 0.0086 from one 0.4 mm grid and 0.074 from
+  // a 2.5 mm one; 1.5 GB peak against 3.0). An automatic voxel is enlarged instead, as before.
   const double coarsest = model.box.max_side() / 400.0;
   const bool signable = vdbops::PartLevelSets::signable(model.topology);
   const bool open = !model.topology.closed();
@@ -40,14 +41,27 @@ GridPlan plan_grids(const LoadedModel& model, const ResolutionParams& params,
   // diagonal does).
   const double part_area = std::min(area, largest_area_within(model.mesh, params.printer_diagonal));
   const double workers = tbb::this_task_arena::max_concurrency();
+  auto parts_at_once = [&](double h) {
+    return workers * model_wide_estimate(part_area, params)(h);
+  };
+  // The model-wide grid of part grids: a closed input's serves the search only; an open input's
+  // parts keep its surface beside rims, caps and overlaps, so it is as fine as the budget
+  // leaves room for beside the parts (and no coarser than the closed input's).
+  auto model_voxel_at = [&](double h) {
+    const double coarse = std::max(h, coarsest);
+    if (signable) return coarse;
+    double c = 1.1 * h;
+    while (c < coarse && model_wide(c) + parts_at_once(h) > budget) c *= 1.1;
+    return std::min(c, coarse);
+  };
   const MemoryEstimate at_once = [&](double h) {
     if (!part_grids_at(h)) return model_wide(h);
-    return model_wide(std::max(h, coarsest)) + workers * model_wide_estimate(part_area, params)(h);
+    return model_wide(model_voxel_at(h)) + parts_at_once(h);
   };
   g.resolution = choose_resolution(model.box, area, params, at_once);
   const double h = g.resolution.voxel_size;
   g.part_grids = part_grids_at(h);
-  g.model_voxel = g.part_grids ? std::max(h, coarsest) : h;
+  g.model_voxel = g.part_grids ? model_voxel_at(h) : h;
   if (g.part_grids && !signable) {
     char text[400];
     std::snprintf(text, sizeof text,

@@ -153,23 +153,28 @@ TEST_CASE("grid plan: part grids, and the memory guard counts the largest part",
   CHECK_FALSE(g.part_grids);
   CHECK(g.model_voxel == Approx(0.5));
   // ...and for that --voxel-size a grid per part where only that fits: the coarse grid and one
-  // part's grid per worker (two here).
+  // part's grid per worker (two here), the coarse grid as fine as the budget leaves room for.
   const double model_wide = g.resolution.estimated_bytes;
-  const double parts_at_once =
-      model_wide_estimate(area, rp)(2.5) + 2 * model_wide_estimate(part, rp)(0.5);
+  const double open_area = vdbops::surface_area(open.mesh);
+  const double parts =
+      2 * model_wide_estimate(largest_area_within(open.mesh, rp.printer_diagonal), rp)(0.5);
+  const double parts_at_once = model_wide_estimate(open_area, rp)(2.5) + parts;
   REQUIRE(parts_at_once < 0.8 * model_wide);
   tbb::task_arena two(2);
   rp.max_memory_bytes = 0.5 * (parts_at_once + model_wide);
   two.execute([&] { g = plan_grids(open, rp, 0, 0); });
   CHECK(g.part_grids);
   CHECK(g.resolution.voxel_size == Approx(0.5));
-  CHECK(g.model_voxel == Approx(2.5));
-  CHECK(g.resolution.estimated_bytes == Approx(parts_at_once).epsilon(0.01));
+  CHECK(g.model_voxel > 0.55);
+  CHECK(g.model_voxel < 2.5);
+  CHECK(model_wide_estimate(open_area, rp)(g.model_voxel) + parts <= rp.max_memory_bytes);
+  CHECK(model_wide_estimate(open_area, rp)(g.model_voxel / 1.1) + parts > rp.max_memory_bytes);
+  CHECK(g.resolution.estimated_bytes <= rp.max_memory_bytes);
   CHECK_THAT(g.warning, Catch::Contains("rebuilt one at a time"));
   // An automatic voxel is enlarged instead (the parts would keep the coarse grid's surface).
   rp.requested_voxel = 0;
   const double budget = rp.max_memory_bytes;
-  rp.max_memory_bytes = 0.5 * model_wide_estimate(area, rp)(1.0);
+  rp.max_memory_bytes = 0.5 * model_wide_estimate(open_area, rp)(1.0);
   two.execute([&] { g = plan_grids(open, rp, 0, 0); });
   CHECK_FALSE(g.part_grids);
   CHECK(g.resolution.voxel_size > 1.3);
