@@ -781,3 +781,74 @@ TEST_CASE("kit: a thin-walled tube is joined by a tongue and groove, closed part
   const std::string html((std::istreambuf_iterator<char>(guide)), {});
   CHECK(html.find("tongue") != std::string::npos);
 }
+
+TEST_CASE(
+    "kit: an open tube at a voxel one model-wide grid cannot hold is rebuilt part by part, "
+    "closed and on its sheet",
+    "[e2e]") {
+  test::TempDir dir;
+  // A 600 mm open tube (no end caps: --keep-holes leaves them to the winding number), 30 mm
+  // across, on a 100 mm printer. At 0.5 mm one grid needs ~46 MB: under a 50 MB budget the
+  // parts get grids of their own beside a coarser model grid; under 40 MB not even that fits.
+  vdbops::TriangleMesh tube;
+  const int around = 64, along = 60;
+  for (int j = 0; j <= along; ++j)
+    for (int i = 0; i < around; ++i) {
+      const double a = 2 * M_PI * i / around;
+      tube.vertices.emplace_back(15 * std::cos(a), 15 * std::sin(a), 600.0 * j / along);
+    }
+  for (int j = 0; j < along; ++j)
+    for (int i = 0; i < around; ++i) {
+      const uint32_t a = j * around + i, b = j * around + (i + 1) % around;
+      tube.triangles.push_back({a, b, b + around});
+      tube.triangles.push_back({a, b + around, a + around});
+    }
+  chopper::write_stl(dir / "tube.stl", tube);
+  const std::string args = (dir / "tube.stl") +
+                           " --keep-holes -p 100x100x100 --voxel-size 0.5 --beam-width 1"
+                           " --plane-spacing 20 -q";
+  const auto r = test::run_chopper(args + " --max-memory 50M -o " + (dir / "o"));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto report = read_json(dir / "o/report.json");
+  CHECK(report["level_set"]["method"] == "winding-number");
+  CHECK(report["level_set"]["part_grids"] == "per part, from the surface along the crossing");
+  CHECK(report["level_set"]["voxel_size_mm"].get<double>() > 0.5);
+  bool warned = false;
+  for (const auto& w : report["warnings"])
+    warned |= w.get<std::string>().find("rebuilt one at a time at 0.5 mm") != std::string::npos;
+  CHECK(warned);
+  const vdbops::TriangleIndex input(tube);
+  double volume = 0, worst = 0;
+  size_t outer = 0;
+  REQUIRE(report["parts"].size() >= 6);
+  for (const auto& p : report["parts"]) {
+    CHECK(p["fits_printer"] == true);
+    CHECK(p["voxel_size_mm"].get<double>() == Approx(0.5));
+    const auto mesh =
+        chopper::read_mesh(dir / ("o/" + p["assembled_file"].get<std::string>())).mesh;
+    CHECK(vdbops::analyze_topology(mesh).closed_manifold_oriented());
+    volume += vdbops::signed_volume(mesh);
+    // The outer wall, clear of the ends and the cuts: on the input's sheet (snapped where
+    // trusted).
+    for (const vdbops::Vec3& v : mesh.vertices) {
+      bool near_cut = false;
+      for (const auto& c : report["tree"]["cuts"]) {
+        const vdbops::Vec3 n(c["normal"][0], c["normal"][1], c["normal"][2]);
+        near_cut |= std::abs(vdbops::dot(n, v) - c["offset_mm"].get<double>()) < 1;
+      }
+      if (!near_cut && std::hypot(v.x, v.y) > 14 && v.z > 10 && v.z < 590) {
+        ++outer;
+        worst = std::max(worst, input.closest(v).distance);
+      }
+    }
+  }
+  CHECK(outer > 1000);
+  CHECK(worst < 0.05);
+  CHECK(volume == Approx(M_PI * 15 * 15 * 600).epsilon(0.02));
+  // Below what the parts need: refused with the voxel that would fit, nothing written.
+  const auto refused = test::run_chopper(args + " --max-memory 40M -o " + (dir / "o2"));
+  CHECK(refused.exit_code == 2);
+  CHECK_THAT(refused.output, Catch::Contains("would fit"));
+  CHECK_FALSE(std::filesystem::exists(dir / "o2"));
+}
