@@ -426,7 +426,7 @@ std::vector<openvdb::Vec4I> fill_from_remesh(FloatGrid& grid, const FloatGrid& s
   return selected;
 }
 
-/// The surface a level set's distances were taken to, for MeshToSdfStats::surface: @p world's
+/// The surface a level set's distances were taken to (mesh_to_sdf's @p surface): @p world's
 /// triangles marked by @p on (crossing_triangles; none when empty) and @p quads of @p points
 /// (index space), each wound outward by @p signs (a quad that faces neither way as
 /// volumeToMesh wound it).

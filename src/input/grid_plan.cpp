@@ -54,9 +54,12 @@ GridPlan plan_grids(const LoadedModel& model, const ResolutionParams& params,
     while (c < coarse && model_wide(c) + parts_at_once(h) > budget) c *= 1.1;
     return std::min(c, coarse);
   };
+  // (A closed input's part grids are never held to more than one grid at h: with many workers
+  // the bound, which overestimates a part several times, could refuse what always ran.)
   const MemoryEstimate at_once = [&](double h) {
     if (!part_grids_at(h)) return model_wide(h);
-    return model_wide(model_voxel_at(h)) + parts_at_once(h);
+    const double parts = model_wide(model_voxel_at(h)) + parts_at_once(h);
+    return signable ? std::min(parts, model_wide(h)) : parts;
   };
   g.resolution = choose_resolution(model.box, area, params, at_once);
   const double h = g.resolution.voxel_size;
