@@ -135,7 +135,8 @@ std::unique_ptr<PartLevelSets> PartLevelSets::create_for_surface(TriangleMesh su
     impl->face_normal[t] = Vec3();
     for (int k = 0; k < 3; ++k) impl->vertex_normal[m.triangles[t][k]] = Vec3();
   }
-  // (An edge keeps its pseudonormal only between two faces that keep theirs.)
+  // (An edge with an end that lost its pseudonormal loses its own: every edge of such a face
+  // and of its neighbours at that corner.)
   for (size_t slot = 0; slot < impl->edge_normal.size(); ++slot) {
     const auto& tri = m.triangles[slot / 3];
     if (impl->vertex_normal[tri[slot % 3]] == Vec3() ||
@@ -323,11 +324,12 @@ bool crossed(const Sampler& phi, const openvdb::math::Transform& xform, const Co
   return in != 0 && in != 125;
 }
 
-/// Makes both voxels of every sign change between face neighbours active and within the bands
-/// (a tile beside one becomes a leaf): volumeToMesh meshes a crossing only at an active voxel,
-/// and where the signs of a surface's sheets and of the model grid meet off the band one can
-/// fall between two voxels at the band's edge — a hole in the part.
-void activate_crossings(FloatGrid& grid) {
+/// Where a surface's sheets and the model grid sign a part's voxels, makes every sign change
+/// meshable: a voxel signed against all six of its neighbours takes their sign, then both
+/// voxels of every sign change between face neighbours are made active and within the bands
+/// (a tile beside one becomes a leaf). volumeToMesh meshes a crossing only at an active voxel,
+/// and one between two voxels at the band's edge would be a hole in the part.
+void mend_crossings(FloatGrid& grid) {
   std::vector<LeafT*> leaves;
   grid.tree().getNodes(leaves);
   // A voxel signed against all six of its neighbours is the nearest sheet's side disagreeing
@@ -536,7 +538,7 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
     auto acc = grid->getAccessor();
     for (const auto& [origin, inside] : beyond) acc.addTile(1, origin, inside ? -bg : bg, false);
   }
-  if (im.from_surface) activate_crossings(*grid);
+  if (im.from_surface) mend_crossings(*grid);
   return wrap_grid(grid, ex * h, in * h);
 }
 

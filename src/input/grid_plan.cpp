@@ -30,8 +30,7 @@ GridPlan plan_grids(const LoadedModel& model, const ResolutionParams& params,
   const bool open = !model.topology.closed();
   const double area = vdbops::surface_area(model.mesh);
   const MemoryEstimate model_wide = model_wide_estimate(area, params);
-  const double budget =
-      params.max_memory_bytes > 0 ? params.max_memory_bytes : default_memory_budget();
+  const double budget = memory_budget(params);
   auto part_grids_at = [&](double h) {
     if (!(std::max(h, coarsest) > h)) return false;
     return signable || (open && params.requested_voxel > 0 && model_wide(h) > budget);
@@ -50,8 +49,9 @@ GridPlan plan_grids(const LoadedModel& model, const ResolutionParams& params,
   auto model_voxel_at = [&](double h) {
     const double coarse = std::max(h, coarsest);
     if (signable) return coarse;
+    const double room = budget - parts_at_once(h);
     double c = 1.1 * h;
-    while (c < coarse && model_wide(c) + parts_at_once(h) > budget) c *= 1.1;
+    while (c < coarse && model_wide(c) > room) c *= 1.1;
     return std::min(c, coarse);
   };
   // (A closed input's part grids are never held to more than one grid at h: with many workers

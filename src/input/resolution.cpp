@@ -28,6 +28,10 @@ double default_memory_budget() {
   return pages > 0 && page > 0 ? 0.5 * double(pages) * double(page) : 4e9;
 }
 
+double memory_budget(const ResolutionParams& params) {
+  return params.max_memory_bytes > 0 ? params.max_memory_bytes : default_memory_budget();
+}
+
 MemoryEstimate model_wide_estimate(double surface_area, const ResolutionParams& params) {
   return [surface_area, params](double h) { return estimate_bytes(surface_area, params, h); };
 }
@@ -36,8 +40,7 @@ Resolution choose_resolution(const vdbops::Box3& box, double surface_area,
                              const ResolutionParams& params, const MemoryEstimate& estimate) {
   const MemoryEstimate bytes = estimate ? estimate : model_wide_estimate(surface_area, params);
   Resolution r;
-  const double budget =
-      params.max_memory_bytes > 0 ? params.max_memory_bytes : default_memory_budget();
+  const double budget = memory_budget(params);
   if (params.requested_voxel > 0) {
     r.voxel_size = params.requested_voxel;
     r.estimated_bytes = bytes(r.voxel_size);
@@ -86,7 +89,7 @@ double largest_area_within(const vdbops::TriangleMesh& mesh, double side) {
       ijk[ax] = std::clamp(int((m[ax] - box.lo[ax]) / cell_side), 0, n[ax] - 1);
     cell[at(ijk[0], ijk[1], ijk[2])] += 0.5 * vdbops::norm(vdbops::cross(b - a, c - a));
   }
-  // Window sums by prefix sums along each axis in turn.
+  // Sums over kSpan consecutive cells along each axis in turn: then each cell holds its block's.
   for (int axis = 0; axis < 3; ++axis) {
     std::vector<double> out(cell.size(), 0.0);
     for (int i = 0; i < n[0]; ++i)

@@ -51,4 +51,7 @@ double largest_area_within(const vdbops::TriangleMesh& mesh, double side);
 /// Half the physical memory: the default --max-memory.
 double default_memory_budget();
 
+/// --max-memory, or the default when not given.
+double memory_budget(const ResolutionParams& params);
+
 }  // namespace chopper
