@@ -1,5 +1,7 @@
 #include "mesh_to_sdf.h"
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <stdexcept>
@@ -565,7 +567,18 @@ FloatGrid::Ptr redistance_keeping_signs(const FloatGrid& signs, FloatGrid& near_
   if (missing_crossings(signs, *grid).empty()) {
     grid = united(grid, /*candidate=*/true);
     if (missing_crossings(*grid, *grid).empty()) {
+      // (A cap near a filled leaf is among both: once, or its edges would read as seams.)
       filled.insert(filled.end(), cap_quads.begin(), cap_quads.end());
+      auto key = [](const openvdb::Vec4I& q) {
+        return std::array<uint32_t, 4>{q[0], q[1], q[2], q[3]};
+      };
+      std::sort(filled.begin(), filled.end(),
+                [&](const openvdb::Vec4I& a, const openvdb::Vec4I& b) { return key(a) < key(b); });
+      filled.erase(std::unique(filled.begin(), filled.end(),
+                               [&](const openvdb::Vec4I& a, const openvdb::Vec4I& b) {
+                                 return key(a) == key(b);
+                               }),
+                   filled.end());
       keep_surface(on_crossing, filled);
       return grid;
     }

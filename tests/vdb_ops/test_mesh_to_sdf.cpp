@@ -199,8 +199,13 @@ TEST_CASE("mesh_to_sdf: an open sheet's crossings left without distances get the
   p.voxel_size = 0.5;
   p.winding_number_sign = true;
   MeshToSdfStats stats;
-  const SdfGrid sdf = mesh_to_sdf(sheet, p, &stats);
+  TriangleMesh surface;
+  const SdfGrid sdf = mesh_to_sdf(sheet, p, &stats, &surface);
   CHECK(stats.redistanced_to == "triangles + remesh");
+  // The surface the distances were taken to: the sheet, the caps and the filled-in quads, each
+  // face once (a cap near a filled leaf is among both).
+  CHECK(surface.triangles.size() > sheet.triangles.size() / 2);
+  CHECK(analyze_topology(surface).duplicate_faces == 0);
   REQUIRE(sdf.volume() > 0);
   for (const Vec3& q : {Vec3{-10, 5, 0}, Vec3{4, -12, 0}, Vec3{12, 12, 0}})
     CHECK(std::abs(sdf.sample({q.x, q.y, height(q.x + 30, q.y + 30)})) < 0.5);
