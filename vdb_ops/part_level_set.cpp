@@ -12,6 +12,7 @@
 #include "closest_point.h"
 #include "detail/openvdb_grid.h"
 #include "surface_sides.h"
+#include "winding_number.h"
 
 namespace vdbops {
 namespace {
@@ -35,7 +36,14 @@ struct PartLevelSets::Impl {
   std::vector<Vec3> edge_normal;    // 3 per triangle: edge k runs from corner k to k + 1
   Box3 box;                         // of the mesh
   SdfGrid model;
-  bool from_surface = false;  // create_for_surface: signs can disagree off the surface
+  bool from_surface = false;               // create_for_surface: signs can disagree off the surface
+  std::unique_ptr<WindingNumber> winding;  // of the input, with from_surface
+  Box3 input_box;                          // nothing beyond it is inside (as mesh_to_sdf)
+
+  /// |w| of the input at @p p: 0 off the input's box, where mesh_to_sdf cut a cap flat.
+  double winding_at(const Vec3& p) const {
+    return input_box.contains(p) ? std::abs((*winding)(p)) : 0.0;
+  }
 
   /// Pseudonormal of the feature of triangle t the point lies nearest to.
   const Vec3& pseudonormal(uint32_t t, int feature) const {
@@ -118,8 +126,9 @@ std::unique_ptr<PartLevelSets> PartLevelSets::create(const TriangleMesh& input, 
 }
 
 std::unique_ptr<PartLevelSets> PartLevelSets::create_for_surface(TriangleMesh surface,
-                                                                 SdfGrid model) {
-  if (surface.triangles.empty() || model.empty()) return nullptr;
+                                                                 SdfGrid model,
+                                                                 const TriangleMesh& input) {
+  if (surface.triangles.empty() || model.empty() || input.triangles.empty()) return nullptr;
   auto impl = std::make_unique<Impl>();
   impl->mesh = std::move(surface);
   remove_unreferenced_vertices(impl->mesh);
@@ -143,6 +152,10 @@ std::unique_ptr<PartLevelSets> PartLevelSets::create_for_surface(TriangleMesh su
         impl->vertex_normal[tri[(slot + 1) % 3]] == Vec3())
       impl->edge_normal[slot] = Vec3();
   }
+  // (Oriented and split as mesh_to_sdf's signing was, so that both read the same w.)
+  impl->winding = std::make_unique<WindingNumber>(orient_consistently(weld_exact(input)), 2.0,
+                                                  8 * model.voxel_size());
+  impl->input_box = bounds(input);
   impl->box = bounds(m);
   impl->model = std::move(model);
   impl->from_surface = true;
@@ -468,24 +481,29 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
           }
           bool inside;
           float u = std::abs(*it);
+          const Vec3 p(w.x(), w.y(), w.z());
           if (coarse < -2 * hm)
             inside = true;
           else if (coarse > 2 * hm)
             inside = false;
           else if (im.from_surface && u >= std::min(in_mm, ex_mm))
-            inside = coarse < 0;  // (an open sheet's side is no sign that far off it)
+            inside = im.winding_at(p) >= 0.5;  // (no sheet's side is a sign so far off)
           else {
-            const Vec3 p(w.x(), w.y(), w.z());
             const uint32_t t = tris[size_t(index.getValue(it.getCoord()))];
             const auto& tri = im.mesh.triangles[t];
             int feature = 0;
             const Vec3 q =
                 closest_on_triangle(p, im.mesh.vertices[tri[0]], im.mesh.vertices[tri[1]],
                                     im.mesh.vertices[tri[2]], feature);
-            // No pseudonormal (a surface's rim, seam or untrusted face): the model grid's value.
             const Vec3& n = im.pseudonormal(t, feature);
-            inside = n == Vec3() ? coarse < 0 : dot(p - q, n) < 0;
-            if (n == Vec3()) u = float(std::abs(coarse));
+            if (n == Vec3()) {
+              // No pseudonormal (a surface's rim, seam or untrusted face): the winding number's
+              // side, at this voxel (the model grid's would round rims and overlaps to its
+              // voxel).
+              inside = im.winding_at(p) >= 0.5;
+            } else {
+              inside = dot(p - q, n) < 0;
+            }
           }
           if (u >= (inside ? in_mm : ex_mm)) {
             leaves[i]->setValueOff(it.pos(), inside ? -ex_mm : ex_mm);

@@ -11,7 +11,7 @@
 /// rebuilt instead from the surface their winding-number level set's distances were taken to
 /// (create_for_surface: the input's triangles along the crossing and the caps over holes, each
 /// wound outward), signed the same way where that surface is a consistently wound sheet and
-/// by the model-wide grid along its rims and seams.
+/// by the input's winding number along its rims and seams and beside other sheets.
 #pragma once
 
 #include <memory>
@@ -35,8 +35,12 @@ class PartLevelSets {
   static std::unique_ptr<PartLevelSets> create(const TriangleMesh& mesh, SdfGrid model);
   /// @param surface  faces wound outward, sharing vertices where they meet (mesh_to_sdf's
   ///                 surface); @param model  the level set made with it
+  /// @param input    the mesh that level set was made from: where the surface has no side
+  ///                 (rims, seams, overlapping sheets) its winding number signs the part's
+  ///                 voxels near the surface, at their own resolution
   /// @return nullptr for an empty surface or grid
-  static std::unique_ptr<PartLevelSets> create_for_surface(TriangleMesh surface, SdfGrid model);
+  static std::unique_ptr<PartLevelSets> create_for_surface(TriangleMesh surface, SdfGrid model,
+                                                           const TriangleMesh& input);
   ~PartLevelSets();
 
   /// The model's level set at voxel @p h over the box of the convex cell @p keep (clipped to

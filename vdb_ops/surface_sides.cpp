@@ -10,24 +10,13 @@
 #include "mesh_topology.h"
 
 namespace vdbops {
-SurfaceTrust surface_sides(const TriangleIndex& input, const SdfGrid& sdf) {
+namespace {
+
+/// The sides of the triangles marked in @p test (trust.rim_corners already set).
+void probe_sides(const TriangleIndex& input, const SdfGrid& sdf, const std::vector<char>& test,
+                 SurfaceTrust& trust) {
   const TriangleMesh& mesh = input.mesh();
   const size_t nt = mesh.triangles.size();
-  SurfaceTrust trust;
-  trust.side.assign(nt, 0);
-  trust.rim_corners.assign(nt, 0);
-  if (sdf.empty()) return trust;
-  // Rim corners: ends of edges without exactly two faces, the vertices welded by position.
-  const std::vector<uint32_t> rep = weld_map(mesh);
-  TriangleMesh welded;
-  welded.triangles.reserve(nt);
-  for (const auto& t : mesh.triangles)
-    welded.triangles.push_back({rep[t[0]], rep[t[1]], rep[t[2]]});
-  std::vector<char> rough(mesh.vertices.size(), 0);
-  for (const auto& [a, b] : rough_edges(welded)) rough[a] = rough[b] = 1;
-  for (size_t t = 0; t < nt; ++t)
-    for (int k = 0; k < 3; ++k)
-      if (rough[rep[mesh.triangles[t][k]]]) trust.rim_corners[t] |= uint8_t(1 << k);
   const double h = sdf.voxel_size(), off = 0.75 * h;
 
   // Probe pairs, sampled in parallel a block of triangles at a time (a scan's million
@@ -41,6 +30,7 @@ SurfaceTrust surface_sides(const TriangleIndex& input, const SdfGrid& sdf) {
     first.assign(t1 - t0 + 1, 0);
     for (size_t t = t0; t < t1; ++t) {
       first[t - t0] = probes.size();
+      if (!test[t]) continue;
       const auto& tri = mesh.triangles[t];
       const Vec3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
       const Vec3 n = cross(b - a, c - a);
@@ -103,6 +93,47 @@ SurfaceTrust surface_sides(const TriangleIndex& input, const SdfGrid& sdf) {
   });
   trust.trusted =
       size_t(std::count_if(trust.side.begin(), trust.side.end(), [](signed char c) { return c; }));
+}
+
+}  // namespace
+
+SurfaceTrust surface_sides(const TriangleIndex& input, const SdfGrid& sdf) {
+  const TriangleMesh& mesh = input.mesh();
+  const size_t nt = mesh.triangles.size();
+  SurfaceTrust trust;
+  trust.side.assign(nt, 0);
+  trust.rim_corners.assign(nt, 0);
+  if (sdf.empty()) return trust;
+  // Rim corners: ends of edges without exactly two faces, the vertices welded by position.
+  const std::vector<uint32_t> rep = weld_map(mesh);
+  TriangleMesh welded;
+  welded.triangles.reserve(nt);
+  for (const auto& t : mesh.triangles)
+    welded.triangles.push_back({rep[t[0]], rep[t[1]], rep[t[2]]});
+  std::vector<char> rough(mesh.vertices.size(), 0);
+  for (const auto& [a, b] : rough_edges(welded)) rough[a] = rough[b] = 1;
+  for (size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k)
+      if (rough[rep[mesh.triangles[t][k]]]) trust.rim_corners[t] |= uint8_t(1 << k);
+  probe_sides(input, sdf, std::vector<char>(nt, 1), trust);
+  return trust;
+}
+
+SurfaceTrust surface_sides_within(const TriangleIndex& input, const SdfGrid& sdf,
+                                  const SurfaceTrust& whole, const Box3& within) {
+  const TriangleMesh& mesh = input.mesh();
+  const size_t nt = mesh.triangles.size();
+  SurfaceTrust trust;
+  trust.side.assign(nt, 0);
+  trust.rim_corners = whole.rim_corners;
+  if (sdf.empty()) return trust;
+  std::vector<char> test(nt, 0);
+  tbb::parallel_for(size_t(0), nt, [&](size_t t) {
+    Box3 b;
+    for (uint32_t v : mesh.triangles[t]) b.add(mesh.vertices[v]);
+    test[t] = b.overlaps(within);
+  });
+  probe_sides(input, sdf, test, trust);
   return trust;
 }
 

@@ -40,4 +40,10 @@ struct SurfaceTrust {
 /// degenerate face.
 SurfaceTrust surface_sides(const TriangleIndex& input, const SdfGrid& sdf);
 
+/// surface_sides against a finer level set of the same input that covers only @p within (a
+/// part's own grid): the triangles overlapping that box are tested against @p sdf, at its
+/// voxel, the others get no side; the rims are @p whole's (surface_sides of the input).
+SurfaceTrust surface_sides_within(const TriangleIndex& input, const SdfGrid& sdf,
+                                  const SurfaceTrust& whole, const Box3& within);
+
 }  // namespace vdbops

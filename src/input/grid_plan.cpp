@@ -19,13 +19,16 @@ GridPlan plan_grids(const LoadedModel& model, const ResolutionParams& params,
   // clipped from one grid at the output voxel (where that grid is no finer than the search
   // needs, it is the cheaper path: no second pass over the triangles per part).
   // An open input's parts are rebuilt from the surface its winding-number level set was
-  // redistanced to (a closed one that is not oriented has none) only for a --voxel-size that
-  // one model-wide grid could not hold: beside overlapping sheets, rims and caps those parts
-  // keep the model grid's surface and lose features thinner than two of its voxels, so that
-  // grid is as fine as the budget allows (a tower scan at 1 m, 0.4 mm, 1.2 GB budget: a 1.04 mm
-  // model grid, input → parts p95 0.0090 mm against 0.0086 from one 0.4 mm grid and 0.074 from
-  // a 2.5 mm one; 1.5 GB peak against 3.0). An automatic voxel is enlarged instead, as before.
+  // redistanced to (a closed one that is not oriented has none), signed by the input's winding
+  // number beside rims and overlapping sheets, for a --voxel-size finer than the automatic one
+  // or than one model-wide grid could hold. They lose what that surface leaves out: features
+  // thinner than two of the model grid's voxels. So that grid is made at the automatic voxel,
+  // or finer still when one grid would not fit, as fine as the budget allows (at 0.4 mm with a
+  // 0.94 mm model grid, against one 0.4 mm grid: the same input → parts p95 on a face and a
+  // tower scan, 0.019 against 0.020 mm on a range scan, 10-35 % less memory, equal time or
+  // less). An automatic voxel is enlarged instead, as before.
   const double coarsest = model.box.max_side() / 400.0;
+  const double automatic = automatic_voxel(model.box, params);
   const bool signable = vdbops::PartLevelSets::signable(model.topology);
   const bool open = !model.topology.closed();
   const double area = vdbops::surface_area(model.mesh);
@@ -33,7 +36,8 @@ GridPlan plan_grids(const LoadedModel& model, const ResolutionParams& params,
   const double budget = memory_budget(params);
   auto part_grids_at = [&](double h) {
     if (!(std::max(h, coarsest) > h)) return false;
-    return signable || (open && params.requested_voxel > 0 && model_wide(h) > budget);
+    return signable ||
+           (open && params.requested_voxel > 0 && (h < automatic || model_wide(h) > budget));
   };
   // The memory guard covers what is held at once: one grid for the model, or the coarse one
   // and a grid per part being built (no part holds more surface than a box of the printer's
@@ -44,15 +48,16 @@ GridPlan plan_grids(const LoadedModel& model, const ResolutionParams& params,
     return workers * model_wide_estimate(part_area, params)(h);
   };
   // The model-wide grid of part grids: a closed input's serves the search only; an open input's
-  // parts keep its surface beside rims, caps and overlaps, so it is as fine as the budget
-  // leaves room for beside the parts (and no coarser than the closed input's).
+  // parts are rebuilt from the surface along its crossing, so it is the automatic voxel, or the
+  // finest the budget leaves room for beside the parts when that is coarser (and no coarser
+  // than the closed input's).
   auto model_voxel_at = [&](double h) {
     const double coarse = std::max(h, coarsest);
     if (signable) return coarse;
     const double room = budget - parts_at_once(h);
     double c = 1.1 * h;
     while (c < coarse && model_wide(c) > room) c *= 1.1;
-    return std::min(c, coarse);
+    return std::min(std::max(c, automatic), coarse);
   };
   // (A closed input's part grids are never held to more than one grid at h: with many workers
   // the bound, which overestimates a part several times, could refuse what always ran.)
@@ -66,13 +71,17 @@ GridPlan plan_grids(const LoadedModel& model, const ResolutionParams& params,
   g.part_grids = part_grids_at(h);
   g.model_voxel = g.part_grids ? model_voxel_at(h) : h;
   if (g.part_grids && !signable) {
+    char over[160] = "";
+    if (model_wide(h) > budget)
+      std::snprintf(over, sizeof over,
+                    " (one level set of it would need %.2g GB, over the --max-memory budget)",
+                    model_wide(h) / 1e9);
     char text[400];
     std::snprintf(text, sizeof text,
-                  "--voxel-size %g: one level set of this open input would need %.2g GB, over "
-                  "the --max-memory budget; its parts are rebuilt one at a time at %g mm from a "
-                  "%.3g mm model-wide grid, whose surface they keep beside overlapping sheets, "
-                  "rims and caps (and features thinner than two of its voxels are lost)",
-                  h, model_wide(h) / 1e9, h, g.model_voxel);
+                  "--voxel-size %g: the parts of this open input are rebuilt one at a time%s "
+                  "from the surface of a %.3g mm model-wide grid; features of it thinner than "
+                  "%.2g mm are lost",
+                  h, over, g.model_voxel, 2 * g.model_voxel);
     g.warning = text;
   }
   g.exterior_band_voxels = params.exterior_band_voxels;

@@ -24,7 +24,8 @@ ModelLevelSet build_level_set(const LoadedModel& model, const GridPlan& plan,
     throw InputError(model.path + ": the model encloses no volume at voxel size " +
                      std::to_string(plan.model_voxel) + " mm (too thin or flat)");
   if (from_surface)
-    out.part_level_sets = vdbops::PartLevelSets::create_for_surface(std::move(surface), out.sdf);
+    out.part_level_sets =
+        vdbops::PartLevelSets::create_for_surface(std::move(surface), out.sdf, model.mesh);
   else if (plan.part_grids)
     out.part_level_sets = vdbops::PartLevelSets::create(model.mesh, out.sdf);
   return out;

@@ -36,6 +36,12 @@ MemoryEstimate model_wide_estimate(double surface_area, const ResolutionParams& 
   return [surface_area, params](double h) { return estimate_bytes(surface_area, params, h); };
 }
 
+double automatic_voxel(const vdbops::Box3& box, const ResolutionParams& params) {
+  double h = box.max_side() / 400.0;
+  if (params.min_printer_side > 0) h = std::min(h, params.min_printer_side / 150.0);
+  return std::max(0.3, h);
+}
+
 Resolution choose_resolution(const vdbops::Box3& box, double surface_area,
                              const ResolutionParams& params, const MemoryEstimate& estimate) {
   const MemoryEstimate bytes = estimate ? estimate : model_wide_estimate(surface_area, params);
@@ -55,9 +61,7 @@ Resolution choose_resolution(const vdbops::Box3& box, double surface_area,
       throw InputError(msg.str());
     }
   } else {
-    double h = box.max_side() / 400.0;
-    if (params.min_printer_side > 0) h = std::min(h, params.min_printer_side / 150.0);
-    h = std::max(0.3, h);
+    double h = automatic_voxel(box, params);
     while (bytes(h) > budget) h *= 1.1;
     r.voxel_size = h;
     r.estimated_bytes = bytes(h);

@@ -38,6 +38,9 @@ using MemoryEstimate = std::function<double(double h)>;
 /// The estimate for one model-wide grid at h.
 MemoryEstimate model_wide_estimate(double surface_area, const ResolutionParams& params);
 
+/// The rule's voxel for a model of this box, before the memory guard (mm).
+double automatic_voxel(const vdbops::Box3& box, const ResolutionParams& params);
+
 /// @param surface_area  mm² of the input triangles (overestimates for overlapping shells)
 /// @param estimate  what the run holds at a voxel (model_wide_estimate when empty)
 /// @throws InputError when a requested voxel size does not fit the budget.

@@ -376,7 +376,16 @@ BuiltParts build_parts(const std::vector<std::shared_ptr<const Part>>& leaves,
     }
     // (A part clipped from the model-wide grid shares it: its own grid is the clip, made later.)
     f.grid_bytes = g.grids ? near.memory_bytes() : 0;
+    // An open input is trusted where the part's own grid, finer than the model's, runs along
+    // it: a strip a voxel wide beside each rim, not a model voxel.
     const SurfaceRefinement* refine = &recipe.surface;
+    std::optional<SurfaceRefinement> own;
+    if (g.grids && recipe.surface.trust && !near.empty()) {
+      own = recipe.surface;
+      own->trust = std::make_shared<const vdbops::SurfaceTrust>(vdbops::surface_sides_within(
+          *own->input, near, *recipe.surface.trust, near.active_bounds()));
+      refine = &*own;
+    }
     auto build = [&](const std::vector<vdbops::HalfSpace>& bounds) {
       auto remesh = [&](double far_adaptivity) {
         return remesh_part(near, bounds, shell ? &*shell : nullptr, edits, recipe.adaptivity,

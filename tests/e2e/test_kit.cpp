@@ -816,7 +816,8 @@ TEST_CASE(
   CHECK(report["level_set"]["voxel_size_mm"].get<double>() > 0.5);
   bool warned = false;
   for (const auto& w : report["warnings"])
-    warned |= w.get<std::string>().find("rebuilt one at a time at 0.5 mm") != std::string::npos;
+    warned |= w.get<std::string>().find("rebuilt one at a time (one level set of it") !=
+              std::string::npos;
   CHECK(warned);
   const vdbops::TriangleIndex input(tube);
   double volume = 0, worst = 0;

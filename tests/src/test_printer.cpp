@@ -143,34 +143,42 @@ TEST_CASE("grid plan: part grids, and the memory guard counts the largest part",
   CHECK(part > 0.02 * area);
   CHECK(largest_area_within(closed.mesh, 0) == Approx(area));
 
-  // The same sphere open (a cap cut off): one model-wide grid while it fits the budget...
+  // The same sphere open (a cap cut off): at the automatic voxel, one model-wide grid...
   LoadedModel open = closed;
   open.mesh = test::punch_hole(closed.mesh, {0, 0, 500}, 100);
   open.topology = vdbops::analyze_topology(open.mesh);
   REQUIRE_FALSE(open.topology.closed());
-  rp.requested_voxel = 0.5;
+  rp.requested_voxel = 1.0;
   g = plan_grids(open, rp, 0, 0);
   CHECK_FALSE(g.part_grids);
-  CHECK(g.model_voxel == Approx(0.5));
-  // ...and for that --voxel-size a grid per part where only that fits: the coarse grid and one
-  // part's grid per worker (two here), the coarse grid as fine as the budget leaves room for.
-  const double model_wide = g.resolution.estimated_bytes;
+  CHECK(g.model_voxel == Approx(1.0));
+  CHECK(g.warning.empty());
+  // ...at a finer --voxel-size, a grid per part beside a model grid at the automatic voxel...
+  rp.requested_voxel = 0.5;
+  g = plan_grids(open, rp, 0, 0);
+  CHECK(g.part_grids);
+  CHECK(g.resolution.voxel_size == Approx(0.5));
+  CHECK(g.model_voxel == Approx(1.0));
+  CHECK_THAT(g.warning, Catch::Contains("rebuilt one at a time from the surface of a 1 mm"));
+  // ...and under a budget that grid does not fit beside the parts (the coarse grid and one
+  // part's grid per worker, two here), the finest model grid that does.
   const double open_area = vdbops::surface_area(open.mesh);
+  const double model_wide = model_wide_estimate(open_area, rp)(0.5);
   const double parts =
       2 * model_wide_estimate(largest_area_within(open.mesh, rp.printer_diagonal), rp)(0.5);
   const double parts_at_once = model_wide_estimate(open_area, rp)(2.5) + parts;
   REQUIRE(parts_at_once < 0.8 * model_wide);
   tbb::task_arena two(2);
-  rp.max_memory_bytes = 0.5 * (parts_at_once + model_wide);
+  rp.max_memory_bytes = model_wide_estimate(open_area, rp)(1.6) + parts;
   two.execute([&] { g = plan_grids(open, rp, 0, 0); });
   CHECK(g.part_grids);
   CHECK(g.resolution.voxel_size == Approx(0.5));
-  CHECK(g.model_voxel > 0.55);
+  CHECK(g.model_voxel > 1.0);
   CHECK(g.model_voxel < 2.5);
   CHECK(model_wide_estimate(open_area, rp)(g.model_voxel) + parts <= rp.max_memory_bytes);
   CHECK(model_wide_estimate(open_area, rp)(g.model_voxel / 1.1) + parts > rp.max_memory_bytes);
   CHECK(g.resolution.estimated_bytes <= rp.max_memory_bytes);
-  CHECK_THAT(g.warning, Catch::Contains("rebuilt one at a time"));
+  CHECK_THAT(g.warning, Catch::Contains("over the --max-memory budget"));
   // An automatic voxel is enlarged instead (the parts would keep the coarse grid's surface).
   rp.requested_voxel = 0;
   const double budget = rp.max_memory_bytes;

@@ -161,6 +161,14 @@ TEST_CASE("part level sets: exact from the triangles only in the given boxes, re
 
 namespace {
 
+/// The winding-number level set of an open @p mesh at @p h.
+SdfGrid winding_level_set(const TriangleMesh& mesh, double h) {
+  MeshToSdfParams p;
+  p.voxel_size = h;
+  p.winding_number_sign = true;
+  return mesh_to_sdf(mesh, p);
+}
+
 /// The winding-number level set of an open @p mesh at @p h, and the surface its distances were
 /// taken to.
 std::unique_ptr<PartLevelSets> open_part_level_sets(const TriangleMesh& mesh, double h) {
@@ -169,7 +177,7 @@ std::unique_ptr<PartLevelSets> open_part_level_sets(const TriangleMesh& mesh, do
   p.winding_number_sign = true;
   TriangleMesh surface;
   SdfGrid model = mesh_to_sdf(mesh, p, nullptr, &surface);
-  return PartLevelSets::create_for_surface(std::move(surface), std::move(model));
+  return PartLevelSets::create_for_surface(std::move(surface), std::move(model), mesh);
 }
 
 }  // namespace
@@ -181,10 +189,7 @@ TEST_CASE("part level sets: an open sphere rebuilt finely from its winding-numbe
   REQUIRE_FALSE(analyze_topology(holed).closed());
   const auto parts = open_part_level_sets(holed, 2.0);
   REQUIRE(parts);
-  MeshToSdfParams fp;
-  fp.voxel_size = 0.5;
-  fp.winding_number_sign = true;
-  const SdfGrid fine = mesh_to_sdf(holed, fp);
+  const SdfGrid fine = winding_level_set(holed, 0.5);
   const SdfGrid whole = parts->around({}, 0.5, 0);
   CHECK(whole.voxel_size() == Approx(0.5));
   CHECK(whole.volume() == Approx(fine.volume()).epsilon(0.01));
@@ -223,4 +228,38 @@ TEST_CASE("part level sets: overlapping open scans rebuilt finely leave no void 
   CHECK(t.closed_manifold_oriented());
   CHECK(t.shells == 1);
   CHECK(t.signed_volume == Approx(4.0 / 3.0 * M_PI * std::pow(r + 0.4, 3)).epsilon(0.03));
+}
+
+TEST_CASE("part level sets: an open sheet's rim rebuilt finely takes the winding number's side",
+          "[vdb_ops][part_level_set]") {
+  // Beside a hole's rim the sheet has no side to sign by; the coarse grid's side there is
+  // rounded to its 2 mm voxel. The rebuilt part should agree with one fine grid of the model.
+  const double r = 20;
+  const Vec3 pole{0, 0, r};
+  const TriangleMesh holed = test::punch_hole(test::icosphere(r, 5), pole, 6);
+  const auto parts = open_part_level_sets(holed, 2.0);
+  REQUIRE(parts);
+  const SdfGrid fine = winding_level_set(holed, 0.5);
+  const SdfGrid coarse = winding_level_set(holed, 2.0);
+  const SdfGrid rebuilt = parts->around({}, 0.5, 0);
+  const double theta = 2 * std::asin(6 / (2 * r));  // the rim's polar angle
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  int tested = 0, rebuilt_agrees = 0, coarse_agrees = 0;
+  for (int i = 0; i < 6000; ++i) {
+    const double phi = M_PI * unit(rng);
+    const Vec3 rim(r * std::sin(theta) * std::cos(phi), r * std::sin(theta) * std::sin(phi),
+                   r * std::cos(theta));
+    const Vec3 p = rim + Vec3(unit(rng), unit(rng), unit(rng)) * 1.5;
+    const double truth = fine.sample(p);
+    // Near the surface, where the sides are told apart (on it there is no side to compare).
+    if (std::abs(truth) < 0.1 || std::abs(truth) > 1.0) continue;
+    ++tested;
+    rebuilt_agrees += (rebuilt.sample(p) < 0) == (truth < 0);
+    coarse_agrees += (coarse.sample(p) < 0) == (truth < 0);
+  }
+  REQUIRE(tested > 3000);
+  INFO(rebuilt_agrees << " (rebuilt) and " << coarse_agrees << " (coarse) of " << tested);
+  CHECK(rebuilt_agrees > 0.98 * tested);
+  CHECK(rebuilt_agrees > coarse_agrees);
 }

@@ -84,6 +84,40 @@ TEST_CASE(
 }
 
 TEST_CASE(
+    "surface sides within a part's finer grid: trusted nearer the rim, nothing beyond the part",
+    "[vdb_ops][surface_sides]") {
+  const Vec3 hole{0, 0, 20};
+  const TriangleMesh holed = test::punch_hole(test::icosphere(20, 5), hole, 6);
+  const TriangleIndex index(holed);
+  const SurfaceTrust whole = surface_sides(index, winding_level_set(holed, 2.0));
+  const Box3 within{{0, -25, -25}, {25, 25, 25}};  // the part x >= 0, at a quarter millimetre
+  const SurfaceTrust part =
+      surface_sides_within(index, winding_level_set(holed, 0.25), whole, within);
+  CHECK(part.rim_corners == whole.rim_corners);
+  size_t strip = 0, strip_whole = 0, strip_part = 0;
+  for (size_t t = 0; t < holed.triangles.size(); ++t) {
+    Box3 b;
+    for (uint32_t v : holed.triangles[t]) b.add(holed.vertices[v]);
+    if (!b.overlaps(within)) {
+      CHECK(part.side[t] == 0);
+      continue;
+    }
+    if (part.side[t] != 0) CHECK(part.side[t] == 1);
+    // The strip up to 2.5 mm from the rim: where probes within a coarse voxel of it are left
+    // out, and no coarse crossing runs along the sheet that close to the cap.
+    const double from_hole = norm(centroid(holed, t) - hole);
+    if (from_hole > 8.5) continue;
+    ++strip;
+    strip_whole += whole.side[t] != 0;
+    strip_part += part.side[t] != 0;
+  }
+  REQUIRE(strip > 50);
+  INFO(strip_part << " (part) and " << strip_whole << " (whole) of " << strip << " in the strip");
+  CHECK(strip_part > 0.9 * strip);
+  CHECK(strip_part > strip_whole);
+}
+
+TEST_CASE(
     "surface sides: an open scan's part snapped where trusted lies on the input there and "
     "keeps the cap over its hole, closed and manifold",
     "[vdb_ops][surface_sides][snap_to_surface]") {
