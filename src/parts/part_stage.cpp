@@ -76,6 +76,12 @@ bool on_edit(const std::vector<vdbops::ShapeEdit>& edits, const vdbops::Vec3& v,
 /// files and 0-8 % more time.)
 constexpr double kSplitSag = 0.025;
 
+/// × voxel: how far the decimation may move an open input's surface where it is the level
+/// set's (off every input triangle: caps, overlapping sheets, rims), a resampling at about a
+/// voxel anyway. (The merged range scans: files 83 → 45 MB, 9 % more time, input → parts and
+/// parts → input p95 the same to 0.3 %; a range scan 31.5 → 24.4 MB. 0.05: 58 and 26.6 MB.)
+constexpr double kLevelSetDrift = 0.1;
+
 /// A tongue's two parts are built at the joint's 0.4 mm voxel for its groove walls; away from
 /// the tongue and groove (four voxels beyond the edits' boxes) they are meshed at this
 /// adaptivity (OpenVDB merges voxels whose normals differ by less than acos(1 − A), here 5.7°):
@@ -164,6 +170,9 @@ void refine_surface(RemeshedPart& out, const std::vector<vdbops::HalfSpace>& bou
   if (refine.tolerance > 0) {
     BoundedSimplifyParams bp;
     bp.tolerance = refine.tolerance;
+    // An open input's caps, overlaps and rims are the level set's surface, a resampling at h:
+    // held to a fraction of h, not to the input's tolerance.
+    if (refine.trust) bp.level_set_tolerance = kLevelSetDrift * h;
     bp.plane_tolerance = plane_tol;
     bp.frozen = frozen;
     bp.input = refine.input.get();

@@ -79,7 +79,13 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
   explicit ModDriftT(MeshT& mesh) : Base(mesh, false) { mesh.add_property(drift_); }
   ~ModDriftT() override { Base::mesh().remove_property(drift_); }
 
-  void set_tolerance(double t) { tolerance_ = t; }
+  /// @param loose  per vertex: its collapse is held to @p loose_tolerance instead (or null)
+  void set_tolerance(double t, const std::vector<char>* loose = nullptr,
+                     double loose_tolerance = 0) {
+    tolerance_ = t;
+    loose_ = loose;
+    loose_tolerance_ = loose_tolerance;
+  }
   void set_max_normal_change_deg(double deg) { min_cos_ = std::cos(deg * M_PI / 180); }
   void set_exact_collapses(const ExactCollapses* e) { exact_ = e; }
   void set_checked_edge(double mm) { checked_edge_ = mm; }
@@ -98,7 +104,7 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
     if (valence_[size_t(ci.v0.idx())] + valence_[size_t(ci.v1.idx())] > kMaxValence + 4)
       return float(Base::ILLEGAL_COLLAPSE);
     const double d = drift_after(ci);
-    return d <= tolerance_ ? float(d) : float(Base::ILLEGAL_COLLAPSE);
+    return d <= limit(ci) ? float(d) : float(Base::ILLEGAL_COLLAPSE);
   }
 
   void preprocess_collapse(const CollapseInfo& ci) override {
@@ -204,14 +210,20 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
 
   /// The new fan's drift bound (0 for an exact collapse), or infinity when the collapse is not
   /// allowed.
+  /// The drift the collapse of ci.v0 may reach.
+  double limit(const CollapseInfo& ci) const {
+    return loose_ && (*loose_)[size_t(ci.v0.idx())] ? loose_tolerance_ : tolerance_;
+  }
+
   double drift_after(const CollapseInfo& ci) {
     const MeshT& m = Base::mesh();
     const bool is_exact = exact(ci);
+    const double tolerance = limit(ci);
     if (!is_exact && exact_ && exact_->exact_only[size_t(ci.v0.idx())]) return 1e300;
     double bound = 0, nearest = is_exact ? 0 : 1e300;
     if (!is_exact) {
       for (const auto f : m.vf_range(ci.v0)) bound = std::max(bound, double(m.property(drift_, f)));
-      if (bound > tolerance_) return 1e300;  // past it already: no need for the geometry
+      if (bound > tolerance) return 1e300;  // past it already: no need for the geometry
     }
     const vdbops::Vec3 p0 = vec(ci.p0), p1 = vec(ci.p1);
     double longest_new = 0;
@@ -267,7 +279,7 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
         height = nn > 0 ? std::abs(vdbops::dot(x - c[0], n)) / nn : d;
       }
       cross = std::max(cross, height);
-      if (bound + cross > tolerance_) return 1e300;
+      if (bound + cross > tolerance) return 1e300;
     }
     return bound + cross;
   }
@@ -288,6 +300,8 @@ class ModDriftT : public OpenMesh::Decimater::ModBaseT<MeshT> {
   std::vector<typename MeshT::VertexHandle> targets_;
   OpenMesh::FPropHandleT<float> drift_;
   double tolerance_ = 0;
+  const std::vector<char>* loose_ = nullptr;
+  double loose_tolerance_ = 0;
   double min_cos_ = 0.5;
   double pending_ = 0;
   std::vector<typename MeshT::FaceHandle> fan_;
@@ -472,6 +486,17 @@ vdbops::TriangleMesh simplify_block(const vdbops::TriangleMesh& mesh,
       exact.start[v + 1] = uint32_t(exact.items.size());
     }
   }
+  // Vertices on no input triangle are the level set's own surface: held to its tolerance.
+  std::vector<char> loose;
+  const bool two_tolerances = params.input && params.level_set_tolerance > params.tolerance;
+  if (two_tolerances) {
+    loose.resize(mesh.vertices.size());
+    for (size_t v = 0; v < mesh.vertices.size(); ++v)
+      loose[v] = exact.start[v] == exact.start[v + 1];
+  }
+  auto tolerance_of = [&](size_t v) {
+    return two_tolerances && loose[v] ? params.level_set_tolerance : params.tolerance;
+  };
   for (const auto v : m.vertices()) {
     uint64_t planes = 0;
     bool off_plane = false;
@@ -487,7 +512,7 @@ vdbops::TriangleMesh simplify_block(const vdbops::TriangleMesh& mesh,
       exact.exact_only[i] = 1;  // connector and label geometry: only where it stays the same
     else if (planes != 0 && off_plane)
       m.status(v).set_feature(true);
-    else if (planes == 0 && height_above_ring(m, v) > 0.75 * params.tolerance) {
+    else if (planes == 0 && height_above_ring(m, v) > 0.75 * tolerance_of(i)) {
       // No drift-bounded collapse (or hardly any) takes it within the tolerance; on the input,
       // an exact one may.
       if (exact.empty() || exact.start[i] == exact.start[i + 1])
@@ -508,7 +533,8 @@ vdbops::TriangleMesh simplify_block(const vdbops::TriangleMesh& mesh,
   LazyDecimater decimater(m);
   ModDriftT<OMesh>::Handle drift;
   decimater.add(drift);
-  decimater.module(drift).set_tolerance(params.tolerance);
+  decimater.module(drift).set_tolerance(params.tolerance, two_tolerances ? &loose : nullptr,
+                                        params.level_set_tolerance);
   decimater.module(drift).set_max_normal_change_deg(params.max_normal_change_deg);
   decimater.module(drift).set_exact_collapses(&exact);
   decimater.module(drift).set_checked_edge(params.checked_edge);

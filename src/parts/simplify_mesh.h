@@ -24,7 +24,11 @@ struct SimplifyParams {
 vdbops::TriangleMesh simplify_mesh(const vdbops::TriangleMesh& mesh, const SimplifyParams& params);
 
 struct BoundedSimplifyParams {
-  double tolerance = 0.01;            ///< mm: no removed vertex farther than this from the result
+  double tolerance = 0.01;  ///< mm: no removed vertex farther than this from the result
+  /// mm: the same for a vertex on no triangle of the input (the level set's own surface, itself
+  /// a resampling: an open input's caps, overlapping sheets and rims); 0 = tolerance. Needs
+  /// input.
+  double level_set_tolerance = 0;
   double plane_tolerance = 1e-5;      ///< mm: a vertex this close to a cut plane is on it
   double max_normal_change_deg = 60;  ///< a collapse may not turn any face further
   /// Vertices removed only where the surface stays the same (a flat fan, within its plane):

@@ -178,6 +178,44 @@ TEST_CASE("bounded simplification: a sphere stays within the tolerance, its cut 
   CHECK(gone > 0);
 }
 
+TEST_CASE("bounded simplification: the level set's own surface is held to its own tolerance",
+          "[parts][simplify]") {
+  // A sphere whose upper half lies on the input (snapped) and whose lower half does not (an
+  // open input's cap): the input's 0.01 mm above, 0.1 mm below.
+  const TriangleMesh sphere = test::icosphere(25, 6);
+  TriangleMesh upper;
+  upper.vertices = sphere.vertices;
+  for (const auto& t : sphere.triangles)
+    if (sphere.vertices[t[0]].z > 0 && sphere.vertices[t[1]].z > 0 && sphere.vertices[t[2]].z > 0)
+      upper.triangles.push_back(t);
+  const TriangleIndex input(upper);
+  BoundedSimplifyParams p;
+  p.tolerance = 0.01;
+  p.input = &input;
+  const TriangleMesh one = simplify_within(sphere, {}, p);
+  p.level_set_tolerance = 0.1;
+  const TriangleMesh two = simplify_within(sphere, {}, p);
+  CHECK(analyze_topology(two).closed_manifold_oriented());
+  auto faces_below = [](const TriangleMesh& m) {
+    size_t n = 0;
+    for (const auto& t : m.triangles) n += m.vertices[t[0]].z < -2;
+    return n;
+  };
+  INFO("below: " << faces_below(one) << " -> " << faces_below(two));
+  CHECK(faces_below(two) * 3 < faces_below(one));
+  // Above, off the seam between the two, the input's tolerance still holds; below, the other.
+  const TriangleIndex result(two);
+  double above = 0, below = 0;
+  for (const Vec3& v : sphere.vertices) {
+    const double d = result.closest(v).distance;
+    if (v.z > 3) above = std::max(above, d);
+    if (v.z < 0) below = std::max(below, d);
+  }
+  CHECK(above <= 0.0101);
+  CHECK(below <= 0.101);
+  CHECK(below > 0.02);
+}
+
 TEST_CASE("bounded simplification: a dense mesh on a faceted input comes back to about its facets",
           "[parts][simplify]") {
   // An 80-facet polyhedron, each facet cut flat into 256 triangles: every vertex on the input,

@@ -6,7 +6,7 @@ mean / p95 / max mm, cut faces and connectors excluded), STL bytes and triangles
 files, the parts stage and total seconds, peak memory, and where the outer surface came from.
 
     python3 tools/bench/surface.py --baseline OLD/chopper-vdb [--baseline OLDER/chopper-vdb]
-                                   [--exe build/chopper-vdb]
+                                   [--exe build/chopper-vdb] [--after-args "OPTIONS"]
                                    [--quick | --scans] [--only NAME_SUBSTRING]
 
 Scans and soups read high by construction: the input itself has holes and inner faces.
@@ -30,10 +30,10 @@ SCANS = (("scan/bunny_zipper_holes.ply @375mm", "scan/bunny_zipper_holes.ply", "
           "scan/bunny_rangescans_merged.ply", "250x210x210", 600))
 
 
-def measure(exe, path, printer, scale, fid):
+def measure(exe, path, printer, scale, fid, extra=()):
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "o")
-        cmd = [exe, path, "--printer", printer, "--scale", repr(scale), "-q", "-o", out]
+        cmd = [exe, path, "--printer", printer, "--scale", repr(scale), "-q", "-o", out, *extra]
         t0 = time.time()
         p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         _, _, rusage = os.wait4(p.pid, 0)
@@ -77,6 +77,9 @@ def main():
     ap.add_argument("--quick", action="store_true", help=f"only {', '.join(QUICK)}")
     ap.add_argument("--only", default=None)
     ap.add_argument("--scans", action="store_true", help="the real scans instead (open inputs)")
+    ap.add_argument("--after-args", default="",
+                    help="options for this build's runs only, e.g. \"--voxel-size 0.4\" (the "
+                    "baselines run at default options)")
     a = ap.parse_args()
     jobs = benchmark_jobs()
     if a.scans:
@@ -98,7 +101,8 @@ def main():
         scale = size / longest if size else 1.0
         runs = [(os.path.basename(os.path.dirname(os.path.abspath(b))), b) for b in a.baseline]
         for label, exe in runs + [("after", a.exe)]:
-            r = measure(exe, path, printer, scale, fid)
+            extra = a.after_args.split() if exe == a.exe else []
+            r = measure(exe, path, printer, scale, fid, extra)
             if "error" in r:
                 print(f"| {name} | {label} | FAILED: {r['error']} |||||||||")
                 continue
