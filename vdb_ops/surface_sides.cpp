@@ -12,6 +12,11 @@
 namespace vdbops {
 namespace {
 
+/// × voxel: probes this near a hole's rim are left out (the cap takes over there). Half a
+/// voxel, not one: a range scan's input → parts p95 0.126 → 0.110 mm, the other open scans the
+/// same (session 31).
+constexpr double kRimGap = 0.5;
+
 /// The sides of the triangles marked in @p test (trust.rim_corners already set).
 void probe_sides(const TriangleIndex& input, const SdfGrid& sdf, const std::vector<char>& test,
                  SurfaceTrust& trust) {
@@ -45,12 +50,12 @@ void probe_sides(const TriangleIndex& input, const SdfGrid& sdf, const std::vect
       auto probe = [&](const Vec3& q) {
         // Beside a hole's rim the cap takes over: no crossing to expect there.
         for (int v = 0; v < 3; ++v)
-          if ((rim >> v & 1) && norm(q - mesh.vertices[tri[v]]) < h) return;
+          if ((rim >> v & 1) && norm(q - mesh.vertices[tri[v]]) < kRimGap * h) return;
         for (int e = 0; e < 3; ++e)
           if ((rim >> e & 1) && (rim >> ((e + 1) % 3) & 1)) {
             const Vec3 &u = mesh.vertices[tri[e]], &w = mesh.vertices[tri[(e + 1) % 3]];
             const double s = std::clamp(dot(q - u, w - u) / dot(w - u, w - u), 0.0, 1.0);
-            if (norm(q - (u + (w - u) * s)) < h) return;
+            if (norm(q - (u + (w - u) * s)) < kRimGap * h) return;
           }
         probes.push_back(q + d);
         probes.push_back(q - d);

@@ -33,11 +33,11 @@ struct SurfaceTrust {
 
 /// Per triangle of @p input's mesh: trusted, with the side the level set's outside is on, when
 /// @p sdf (the mesh's level set) crosses zero across the whole triangle with its outside on one
-/// side — probes a voxel apart over it, ¾ voxel off each side, leaving out those within a voxel
-/// of its rim corners — and no other sheet of the input lies within ¾ voxel of it (overlapping
-/// scans: their sheets disagree by their noise, and a surface snapped to whichever is nearest
-/// would zigzag between them). Not trusted: some probe without the crossing, no probe left, a
-/// degenerate face.
+/// side — probes a voxel apart over it, ¾ voxel off each side, leaving out those within half a
+/// voxel of its rim corners and edges — and no other sheet of the input lies within ¾ voxel of it
+/// (overlapping scans: their sheets disagree by their noise, and a surface snapped to whichever is
+/// nearest would zigzag between them). Not trusted: some probe without the crossing, no probe left,
+/// a degenerate face.
 SurfaceTrust surface_sides(const TriangleIndex& input, const SdfGrid& sdf);
 
 /// surface_sides against a finer level set of the same input that covers only @p within (a

@@ -22,11 +22,11 @@ GridPlan plan_grids(const LoadedModel& model, const ResolutionParams& params,
   // redistanced to (a closed one that is not oriented has none), signed by the input's winding
   // number beside rims and overlapping sheets, for a --voxel-size finer than the automatic one
   // or than one model-wide grid could hold. They lose what that surface leaves out: features
-  // thinner than two of the model grid's voxels. So that grid is made at the automatic voxel,
-  // or finer still when one grid would not fit, as fine as the budget allows (at 0.4 mm with a
-  // 0.94 mm model grid, against one 0.4 mm grid: the same input → parts p95 on a face and a
-  // tower scan, 0.019 against 0.020 mm on a range scan, 10-35 % less memory, equal time or
-  // less). An automatic voxel is enlarged instead, as before.
+  // thinner than two of the model grid's voxels. That grid is made at the automatic voxel
+  // (coarser where the budget needs it beside the parts): at 0.4 mm with a 0.94 mm model grid,
+  // against one 0.4 mm grid, the same input → parts p95 on a face and a tower scan, 0.019
+  // against 0.020 mm on a range scan, 10-35 % less memory, equal time or less. An automatic
+  // voxel is enlarged instead, as before.
   const double coarsest = model.box.max_side() / 400.0;
   const double automatic = automatic_voxel(model.box, params);
   const bool signable = vdbops::PartLevelSets::signable(model.topology);
