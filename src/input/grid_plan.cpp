@@ -41,11 +41,13 @@ GridPlan plan_grids(const LoadedModel& model, const ResolutionParams& params,
   };
   // The memory guard covers what is held at once: one grid for the model, or the coarse one
   // and a grid per part being built (no part holds more surface than a box of the printer's
-  // diagonal does).
+  // diagonal does); for an open input also the winding number its parts are signed by (corners
+  // and a tree of moments: about 125 bytes a triangle).
   const double part_area = std::min(area, largest_area_within(model.mesh, params.printer_diagonal));
   const double workers = tbb::this_task_arena::max_concurrency();
+  const double winding_bytes = signable ? 0 : 125.0 * double(model.mesh.triangles.size());
   auto parts_at_once = [&](double h) {
-    return workers * model_wide_estimate(part_area, params)(h);
+    return workers * model_wide_estimate(part_area, params)(h) + winding_bytes;
   };
   // The model-wide grid of part grids: a closed input's serves the search only; an open input's
   // parts are rebuilt from the surface along its crossing, so it is the automatic voxel, or the

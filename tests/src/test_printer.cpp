@@ -160,12 +160,13 @@ TEST_CASE("grid plan: part grids, and the memory guard counts the largest part",
   CHECK(g.resolution.voxel_size == Approx(0.5));
   CHECK(g.model_voxel == Approx(1.0));
   CHECK_THAT(g.warning, Catch::Contains("rebuilt one at a time from the surface of a 1 mm"));
-  // ...and under a budget that grid does not fit beside the parts (the coarse grid and one
-  // part's grid per worker, two here), the finest model grid that does.
+  // ...and under a budget that grid does not fit beside the parts (the coarse grid, one part's
+  // grid per worker, two here, and the input's winding number), the finest model grid that does.
   const double open_area = vdbops::surface_area(open.mesh);
   const double model_wide = model_wide_estimate(open_area, rp)(0.5);
   const double parts =
-      2 * model_wide_estimate(largest_area_within(open.mesh, rp.printer_diagonal), rp)(0.5);
+      2 * model_wide_estimate(largest_area_within(open.mesh, rp.printer_diagonal), rp)(0.5) +
+      125.0 * double(open.mesh.triangles.size());
   const double parts_at_once = model_wide_estimate(open_area, rp)(2.5) + parts;
   REQUIRE(parts_at_once < 0.8 * model_wide);
   tbb::task_arena two(2);
