@@ -36,9 +36,10 @@ struct PartLevelSets::Impl {
   std::vector<Vec3> edge_normal;    // 3 per triangle: edge k runs from corner k to k + 1
   Box3 box;                         // of the mesh
   SdfGrid model;
-  bool from_surface = false;               // create_for_surface: signs can disagree off the surface
-  std::unique_ptr<WindingNumber> winding;  // of the input, with from_surface
-  Box3 input_box;                          // nothing beyond it is inside (as mesh_to_sdf)
+  // Of the input, made by create_for_surface (null from create): signs can then disagree off
+  // the surface, where its sheets have no side.
+  std::unique_ptr<WindingNumber> winding;
+  Box3 input_box;  // nothing beyond it is inside (as mesh_to_sdf)
 
   /// |w| of the input at @p p: 0 off the input's box, where mesh_to_sdf cut a cap flat.
   double winding_at(const Vec3& p) const {
@@ -137,7 +138,7 @@ std::unique_ptr<PartLevelSets> PartLevelSets::create_for_surface(TriangleMesh su
   // Only a sheet the model grid's crossing runs along alone, facing the way it is wound, is
   // the surface; beside overlapping scans, inner sheets and flaps the nearest sheet's side is
   // no sign (two scans a millimetre apart would leave a void between them), so there every
-  // feature of the face loses its pseudonormal and the voxel takes the model grid's value.
+  // feature of the face loses its pseudonormal and the voxel takes the input's winding number.
   const SurfaceTrust trust = surface_sides(TriangleIndex(m), model);
   for (size_t t = 0; t < m.triangles.size(); ++t) {
     if (trust.side[t] == 1) continue;
@@ -158,7 +159,6 @@ std::unique_ptr<PartLevelSets> PartLevelSets::create_for_surface(TriangleMesh su
   impl->input_box = bounds(input);
   impl->box = bounds(m);
   impl->model = std::move(model);
-  impl->from_surface = true;
   return std::unique_ptr<PartLevelSets>(new PartLevelSets(std::move(impl)));
 }
 
@@ -337,16 +337,16 @@ bool crossed(const Sampler& phi, const openvdb::math::Transform& xform, const Co
   return in != 0 && in != 125;
 }
 
-/// Where a surface's sheets and the model grid sign a part's voxels, makes every sign change
-/// meshable: a voxel signed against all six of its neighbours takes their sign, then both
-/// voxels of every sign change between face neighbours are made active and within the bands
-/// (a tile beside one becomes a leaf). volumeToMesh meshes a crossing only at an active voxel,
-/// and one between two voxels at the band's edge would be a hole in the part.
+/// Where a surface's sheets, the winding number and the model grid sign a part's voxels, makes
+/// every sign change meshable: a voxel signed against all six of its neighbours takes their
+/// sign, then both voxels of every sign change between face neighbours are made active and
+/// within the bands (a tile beside one becomes a leaf). volumeToMesh meshes a crossing only at an
+/// active voxel, and one between two voxels at the band's edge would be a hole in the part.
 void mend_crossings(FloatGrid& grid) {
   std::vector<LeafT*> leaves;
   grid.tree().getNodes(leaves);
-  // A voxel signed against all six of its neighbours is the nearest sheet's side disagreeing
-  // with the model grid's around it: it would be a one-voxel void or speck. It takes theirs.
+  // A voxel signed against all six of its neighbours is one sign disagreeing with the others
+  // around it: it would be a one-voxel void or speck. It takes theirs.
   {
     std::vector<std::vector<std::pair<Coord, float>>> flips(leaves.size());
     tbb::parallel_for(size_t(0), leaves.size(), [&](size_t i) {
@@ -486,7 +486,7 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
             inside = true;
           else if (coarse > 2 * hm)
             inside = false;
-          else if (im.from_surface && u >= std::min(in_mm, ex_mm))
+          else if (im.winding && u >= std::min(in_mm, ex_mm))
             inside = im.winding_at(p) >= 0.5;  // (no sheet's side is a sign so far off)
           else {
             const uint32_t t = tris[size_t(index.getValue(it.getCoord()))];
@@ -537,7 +537,7 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
         for (int z = b0.z(); z <= b1.z(); z += 8) {
           const Coord o(x, y, z);
           if (acc.probeConstLeaf(o)) continue;
-          if (im.from_surface && crossed(phi, *xform, o)) {
+          if (im.winding && crossed(phi, *xform, o)) {
             // The model grid's crossing farther from the surface than the band (next to a
             // sheet the surface leaves out): its values, so that it is meshed.
             LeafT* leaf = acc.touchLeaf(o);
@@ -556,7 +556,7 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
     auto acc = grid->getAccessor();
     for (const auto& [origin, inside] : beyond) acc.addTile(1, origin, inside ? -bg : bg, false);
   }
-  if (im.from_surface) mend_crossings(*grid);
+  if (im.winding) mend_crossings(*grid);
   return wrap_grid(grid, ex * h, in * h);
 }
 
