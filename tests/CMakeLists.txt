@@ -14,6 +14,7 @@ add_executable(chopper_tests
   vdb_ops/test_sdf_to_mesh.cpp
   vdb_ops/test_hollow.cpp
   vdb_ops/test_part_level_set.cpp
+  vdb_ops/test_triangle_band.cpp
   vdb_ops/test_clip_by_planes.cpp
   vdb_ops/test_dense_copy.cpp
   vdb_ops/test_snap_to_surface.cpp
@@ -38,6 +39,8 @@ add_executable(chopper_tests
 target_include_directories(chopper_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(chopper_tests PRIVATE ${CHOPPER_TEST_DEFINITIONS})
 target_link_libraries(chopper_tests PRIVATE chopper::core Catch2::Catch2 chopper_warnings)
+# (The internals test reads OpenVDB grids: vdb_ops/detail headers.)
+target_link_libraries(chopper_tests PRIVATE OpenVDB::openvdb)
 add_dependencies(chopper_tests chopper-vdb)
 # Sanitizer builds read the leak suppressions for third-party libraries.
 set(CHOPPER_TEST_ENV "")

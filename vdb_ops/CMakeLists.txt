@@ -19,6 +19,7 @@ add_library(chopper_vdb_ops STATIC
   polygon_triangulation.cpp
   snap_to_surface.cpp
   surface_sides.cpp
+  triangle_band.cpp
 )
 add_library(chopper::vdb_ops ALIAS chopper_vdb_ops)
 target_include_directories(chopper_vdb_ops PUBLIC ${PROJECT_SOURCE_DIR})

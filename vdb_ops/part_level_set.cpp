@@ -5,12 +5,12 @@
 #include <limits>
 
 #include <openvdb/tools/Interpolation.h>
-#include <openvdb/tools/MeshToVolume.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
 #include "closest_point.h"
 #include "detail/openvdb_grid.h"
+#include "detail/triangle_band.h"
 #include "surface_sides.h"
 #include "winding_number.h"
 
@@ -337,6 +337,52 @@ bool crossed(const Sampler& phi, const openvdb::math::Transform& xform, const Co
   return in != 0 && in != 125;
 }
 
+/// The 8³ blocks of @p xform (origins, sorted) that a sign change of @p coarse's trilinear
+/// samples within @p reach can fall in: those overlapping a coarse cell with corners of both
+/// signs. (Such a cell has an edge whose ends differ, and in a narrow band one of them is
+/// active: each active voxel's six edges are looked at, not every block's 125 samples.)
+std::vector<Coord> crossing_blocks(const FloatGrid& coarse, const openvdb::math::Transform& xform,
+                                   const Box3& reach) {
+  std::vector<const LeafT*> leaves;
+  coarse.tree().getNodes(leaves);
+  std::vector<std::vector<Coord>> found(leaves.size());
+  tbb::parallel_for(size_t(0), leaves.size(), [&](size_t l) {
+    openvdb::CoordBBox lb = leaves[l]->getNodeBoundingBox();
+    lb.expand(2);
+    const openvdb::Vec3d lo = coarse.indexToWorld(lb.min()), hi = coarse.indexToWorld(lb.max());
+    if (!reach.overlaps({Vec3(lo.x(), lo.y(), lo.z()), Vec3(hi.x(), hi.y(), hi.z())})) return;
+    const auto acc = coarse.getConstAccessor();
+    std::vector<Coord>& out = found[l];
+    for (auto it = leaves[l]->cbeginValueOn(); it; ++it) {
+      const Coord c = it.getCoord();
+      const bool in = *it < 0;
+      bool changes = false;
+      for (int axis = 0; axis < 3 && !changes; ++axis)
+        for (int d = -1; d <= 1 && !changes; d += 2) {
+          Coord n = c;
+          n[axis] += d;
+          changes = (acc.getValue(n) < 0) != in;
+        }
+      if (!changes) continue;
+      // (Every cell with this voxel at a corner or at the far end of one of its edges.)
+      const openvdb::Vec3d a = xform.worldToIndex(coarse.indexToWorld(c.offsetBy(-2))),
+                           b = xform.worldToIndex(coarse.indexToWorld(c.offsetBy(2)));
+      const Coord f0 = Coord::floor(a).offsetBy(-1) & ~(LeafT::DIM - 1),
+                  f1 = Coord::floor(b).offsetBy(1) & ~(LeafT::DIM - 1);
+      for (int x = f0.x(); x <= f1.x(); x += LeafT::DIM)
+        for (int y = f0.y(); y <= f1.y(); y += LeafT::DIM)
+          for (int z = f0.z(); z <= f1.z(); z += LeafT::DIM) out.emplace_back(x, y, z);
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  });
+  std::vector<Coord> all;
+  for (const auto& f : found) all.insert(all.end(), f.begin(), f.end());
+  tbb::parallel_sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  return all;
+}
+
 /// Where a surface's sheets, the winding number and the model grid sign a part's voxels, makes
 /// every sign change meshable: a voxel signed against all six of its neighbours takes their
 /// sign, then both voxels of every sign change between face neighbours are made active and
@@ -423,7 +469,7 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
   // The triangles that can be within the band of the cell's box.
   std::vector<uint32_t> tris;
   std::vector<int32_t> local(im.mesh.vertices.size(), -1);
-  std::vector<openvdb::Vec3s> points;
+  std::vector<Vec3> points;  // in the index space of xform
   std::vector<openvdb::Vec3I> faces;
   const auto xform = make_transform(h, cell.center());
   for (size_t t = 0; t < im.mesh.triangles.size(); ++t) {
@@ -441,7 +487,7 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
         l = int32_t(points.size());
         const Vec3& p = im.mesh.vertices[tri[k]];
         const openvdb::Vec3d q = xform->worldToIndex(openvdb::Vec3d(p.x, p.y, p.z));
-        points.emplace_back(float(q.x()), float(q.y()), float(q.z()));
+        points.emplace_back(q.x(), q.y(), q.z());
       }
       f[k] = uint32_t(l);
     }
@@ -455,11 +501,9 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
     grid = FloatGrid::create(float(ex * h));  // the cell is all inside or all outside
     grid->setTransform(xform);
   } else {
-    openvdb::Int32Grid nearest(0);
-    openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(points,
-                                                                                       faces);
-    grid = openvdb::tools::meshToVolume<FloatGrid>(
-        adapter, *xform, band, band, openvdb::tools::UNSIGNED_DISTANCE_FIELD, &nearest);
+    const TriangleBand unsigned_band = triangle_band(points, faces, xform, band);
+    grid = unsigned_band.distance;
+    const openvdb::Int32Grid& nearest = *unsigned_band.nearest;
     // Sign every band voxel and trim it to the final bands; the leaves' other voxels lie beyond
     // the band, where the model grid's sign is right.
     std::vector<LeafT*> leaves;
@@ -531,13 +575,16 @@ SdfGrid PartLevelSets::around(const std::vector<HalfSpace>& keep, double h, doub
     const FloatGrid::ConstAccessor model_acc = model.getConstAccessor();
     openvdb::tools::GridSampler<FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> phi(
         model_acc, model.transform());
+    const std::vector<Coord> crossings =
+        im.winding ? crossing_blocks(model, *xform, reach) : std::vector<Coord>();
     auto acc = grid->getAccessor();
     for (int x = b0.x(); x <= b1.x(); x += 8)
       for (int y = b0.y(); y <= b1.y(); y += 8)
         for (int z = b0.z(); z <= b1.z(); z += 8) {
           const Coord o(x, y, z);
           if (acc.probeConstLeaf(o)) continue;
-          if (im.winding && crossed(phi, *xform, o)) {
+          if (std::binary_search(crossings.begin(), crossings.end(), o) &&
+              crossed(phi, *xform, o)) {
             // The model grid's crossing farther from the surface than the band (next to a
             // sheet the surface leaves out): its values, so that it is meshed.
             LeafT* leaf = acc.touchLeaf(o);

@@ -1,0 +1,27 @@
+/// @file detail/triangle_band.h
+/// @brief The unsigned distance to a triangle set in a narrow band, with each band voxel's
+/// nearest triangle: what meshToVolume's UNSIGNED_DISTANCE_FIELD gives, made leaf by leaf
+/// from the triangles whose grown boxes reach it. Included only by vdb_ops/*.cpp.
+#pragma once
+
+#include <vector>
+
+#include <openvdb/openvdb.h>
+
+#include "../geometry.h"
+
+namespace vdbops {
+
+struct TriangleBand {
+  openvdb::FloatGrid::Ptr distance;  ///< world units; active within the band, else background
+  openvdb::Int32Grid::Ptr nearest;   ///< the active voxels' nearest triangle (index in faces)
+};
+
+/// @p points are in the index space of @p xform; @p band is in voxels (the distance's
+/// background is band × voxel). A voxel's nearest triangle is the lowest-numbered of those at
+/// its distance: the same grid with any thread count.
+TriangleBand triangle_band(const std::vector<Vec3>& points,
+                           const std::vector<openvdb::Vec3I>& faces,
+                           const openvdb::math::Transform::Ptr& xform, double band);
+
+}  // namespace vdbops
