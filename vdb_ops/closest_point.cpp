@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include <tbb/parallel_for.h>
+
 namespace vdbops {
 namespace {
 
@@ -147,6 +149,29 @@ bool TriangleIndex::beyond(uint32_t t, const Vec3& p, double d) const {
   const double r = (d + radii_[t]) * (1 + 1e-9) + 1e-12;
   const Vec3 off = p - centres_[t];
   return dot(off, off) > r * r;
+}
+
+std::vector<Box3> TriangleIndex::cells_near(const Box3& box, double cell, double reach) const {
+  if (box.empty() || !(cell > 0)) return {};
+  int n[3];
+  for (int a = 0; a < 3; ++a) n[a] = std::max(1, int(std::ceil((box.hi[a] - box.lo[a]) / cell)));
+  const size_t count = size_t(n[0]) * n[1] * n[2];
+  const Vec3 half(0.5 * cell, 0.5 * cell, 0.5 * cell);
+  auto centre = [&](size_t i) {
+    const size_t x = i / (size_t(n[1]) * n[2]), y = i / n[2] % n[1], z = i % n[2];
+    return box.lo + Vec3(double(x), double(y), double(z)) * cell + half;
+  };
+  // (A triangle within reach of a cube is within reach plus the half-diagonal of its centre.)
+  const double within = norm(half) + reach;
+  std::vector<char> near(count);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 64), [&](const auto& range) {
+    for (size_t i = range.begin(); i < range.end(); ++i)
+      near[i] = closest(centre(i), within).distance <= within;
+  });
+  std::vector<Box3> out;
+  for (size_t i = 0; i < count; ++i)
+    if (near[i]) out.push_back({centre(i) - half, centre(i) + half});
+  return out;
 }
 
 TriangleIndex::Hit TriangleIndex::closest(const Vec3& p, double reach) const {

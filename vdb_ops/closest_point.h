@@ -31,6 +31,10 @@ class TriangleIndex {
   /// The closest point of the set to @p p, if one lies within @p reach.
   Hit closest(const Vec3& p, double reach = std::numeric_limits<double>::infinity()) const;
 
+  /// The cells of a lattice of cubes of side @p cell from @p box's low corner over @p box that
+  /// a triangle comes within @p reach of, in lattice order (parallel).
+  std::vector<Box3> cells_near(const Box3& box, double cell, double reach) const;
+
   /// The triangles within @p eps of @p p, in ascending order (appended to @p out, cleared first).
   void touching(const Vec3& p, double eps, std::vector<uint32_t>& out) const;
 

@@ -98,6 +98,13 @@ constexpr double kJointFarAdaptivity = 0.005;
 /// that cannot be clipped meshed twice.)
 constexpr double kClipFarAdaptivity = 0.5;
 
+/// An open input's caps (the level set's surface over its holes and open backs, where no input
+/// triangle is within three voxels) are meshed at this adaptivity, the rest as usual: fewer
+/// triangles to snap and decimate where there is no input to be faithful to. (A range scan at
+/// 300 mm, whose back is all cap: parts stage 5.9 → 4.5 s, files 24 → 23 MB, input → parts the
+/// same; the merged scans, mostly covered: 16.7 → 15.9 s.)
+constexpr double kCapAdaptivity = 0.3;
+
 /// mm: an input vertex or crease point that the snapped surface misses by more gets a vertex:
 /// ridges and tips the level set rounded off, which no chord of the snapped surface runs near.
 constexpr double kCoverMiss = 0.05;
@@ -218,6 +225,14 @@ RemeshedPart remesh_part(const vdbops::SdfGrid& model, const std::vector<vdbops:
   std::vector<vdbops::Box3> fine;
   const double grow = 4 * model.voxel_size();
   for (const vdbops::ShapeEdit& e : connectors) fine.push_back(e.box.grown(grow));
+  if (refine.trust && !hollow) {
+    // (A hollow's cavity is kept as meshed, as ever.)
+    const double h = model.voxel_size();
+    const std::vector<vdbops::Box3> near =
+        refine.input->cells_near(part.active_bounds(), 8 * h, 3 * h);
+    fine.insert(fine.end(), near.begin(), near.end());
+    far_adaptivity = std::max(far_adaptivity, kCapAdaptivity);
+  }
   RemeshedPart out{
       vdbops::sdf_to_mesh(part, mp, far_adaptivity, fine), {}, {}, hollowed, false, {}};
   if (out.mesh.triangles.empty()) return out;  // a sliver below the output resolution

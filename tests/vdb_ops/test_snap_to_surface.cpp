@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -76,6 +77,38 @@ TEST_CASE("closest points: the index agrees with a search of every triangle",
     else
       CHECK(!std::isfinite(near.distance));
   }
+}
+
+TEST_CASE("closest points: the lattice cells an open bowl comes near, and only those",
+          "[vdb_ops][closest_point]") {
+  // The lower half of a sphere: cells over its open top are farther from it than the reach.
+  const TriangleMesh sphere = test::icosphere(20, 4);
+  TriangleMesh bowl = sphere;
+  bowl.triangles.clear();
+  for (const auto& t : sphere.triangles)
+    if (sphere.vertices[t[0]].z < 0 && sphere.vertices[t[1]].z < 0 && sphere.vertices[t[2]].z < 0)
+      bowl.triangles.push_back(t);
+  const TriangleIndex index(bowl);
+  const Box3 box{Vec3(-22, -22, -22), Vec3(22, 22, 22)};
+  const double cell = 4, reach = 1.5;
+  const std::vector<Box3> near = index.cells_near(box, cell, reach);
+  // Every cell of the lattice, by a search of every triangle from its centre.
+  size_t expected = 0, cap_cells = 0;
+  for (double x = box.lo.x; x < box.hi.x; x += cell)
+    for (double y = box.lo.y; y < box.hi.y; y += cell)
+      for (double z = box.lo.z; z < box.hi.z; z += cell) {
+        const Vec3 c(x + 0.5 * cell, y + 0.5 * cell, z + 0.5 * cell);
+        const bool is_near = brute_distance(bowl, c) <= 0.5 * std::sqrt(3.0) * cell + reach;
+        expected += is_near;
+        const bool listed = std::any_of(near.begin(), near.end(), [&](const Box3& b) {
+          return b.contains(c) && std::abs(b.hi.x - b.lo.x - cell) < 1e-9;
+        });
+        CHECK(listed == is_near);
+        // (The disc over the opening, at the level of the rim and inward of it.)
+        cap_cells += !is_near && z > 0 && std::hypot(x, y) < 12;
+      }
+  CHECK(near.size() == expected);
+  CHECK(cap_cells > 0);
 }
 
 TEST_CASE("closest points: slivers across the model are found where they run, and only there",
