@@ -15,6 +15,7 @@
 #include <tbb/parallel_for.h>
 
 #include "detail/openvdb_grid.h"
+#include "detail/triangle_band.h"
 #include "mesh_topology.h"
 #include "winding_number.h"
 
@@ -332,13 +333,35 @@ std::vector<int8_t> crossing_triangles(const FloatGrid& signs, const IndexSpaceM
   return on;
 }
 
+/// The unsigned distance to triangles @p faces of @p points (index space of @p xform) within
+/// @p band voxels.
+FloatGrid::Ptr unsigned_distances(const std::vector<openvdb::Vec3s>& points,
+                                  const std::vector<openvdb::Vec3I>& faces,
+                                  const openvdb::math::Transform& xform, double band) {
+  std::vector<Vec3> at(points.size());
+  for (size_t i = 0; i < points.size(); ++i)
+    at[i] = Vec3(points[i].x(), points[i].y(), points[i].z());
+  return triangle_band(at, faces, xform.copy(), band, /*with_nearest=*/false).distance;
+}
+
+/// ... to @p polygons: a quad is its two triangles across the diagonal from corner 0, as
+/// meshToVolume takes it.
+FloatGrid::Ptr unsigned_distances(const std::vector<openvdb::Vec3s>& points,
+                                  const std::vector<openvdb::Vec4I>& polygons,
+                                  const openvdb::math::Transform& xform, double band) {
+  std::vector<openvdb::Vec3I> faces;
+  faces.reserve(polygons.size());
+  for (const auto& q : polygons) {
+    faces.emplace_back(q[0], q[1], q[2]);
+    if (q[3] != openvdb::util::INVALID_IDX) faces.emplace_back(q[0], q[2], q[3]);
+  }
+  return unsigned_distances(points, faces, xform, band);
+}
+
 /// Distances to @p polygons (index space) within the bands, signed by @p signs.
 FloatGrid::Ptr signed_distances(const FloatGrid& signs, const std::vector<openvdb::Vec3s>& points,
                                 const std::vector<openvdb::Vec4I>& polygons, float ex, float in) {
-  const openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec4I> adapter(
-      points, polygons);
-  FloatGrid::Ptr grid = openvdb::tools::meshToVolume<FloatGrid>(
-      adapter, signs.transform(), std::max(ex, in), 0.0f, openvdb::tools::UNSIGNED_DISTANCE_FIELD);
+  FloatGrid::Ptr grid = unsigned_distances(points, polygons, signs.transform(), std::max(ex, in));
   const float h = float(signs.voxelSize()[0]), out_w = ex * h, in_w = in * h;
   // Every value takes its sign from @p signs; a scanline flood fill (signedFloodFill) would
   // trust each node's corner voxel to speak for the empty space beside it. Inside stays
@@ -618,8 +641,7 @@ SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params, Mes
     openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(
         im.points, im.triangles);
     // Two voxels of unsigned distance are enough to place the zero crossing.
-    FloatGrid::Ptr unsigned_band = openvdb::tools::meshToVolume<FloatGrid>(
-        adapter, *xform, 2.0f, 2.0f, openvdb::tools::UNSIGNED_DISTANCE_FIELD);
+    FloatGrid::Ptr unsigned_band = unsigned_distances(im.points, im.triangles, *xform, 2.0);
     // Points every half leaf along the open edges mark where holes need capping.
     std::vector<Vec3> open_points;
     for (const auto& e : open_edges(oriented)) {

@@ -16,6 +16,7 @@ using openvdb::Coord;
 using FloatLeaf = openvdb::FloatGrid::TreeType::LeafNodeType;
 using IndexLeaf = openvdb::Int32Grid::TreeType::LeafNodeType;
 constexpr int kDim = int(FloatLeaf::DIM);
+constexpr size_t kMaxSlabs = 64;
 
 /// A leaf a triangle's band may reach: the leaf's origin packed in 63 bits (21 per axis, in
 /// leaves), then the triangle.
@@ -44,35 +45,26 @@ int floor_div(int v, int d) {
   return v >= 0 ? v / d : -((-v + d - 1) / d);
 }
 
-}  // namespace
-
-TriangleBand triangle_band(const std::vector<Vec3>& points,
-                           const std::vector<openvdb::Vec3I>& faces,
-                           const openvdb::math::Transform::Ptr& xform, double band) {
-  const double h = xform->voxelSize()[0];
-  TriangleBand out;
-  out.distance = openvdb::FloatGrid::create(float(band * h));
-  out.distance->setTransform(xform);
-  out.nearest = openvdb::Int32Grid::create(0);
-  out.nearest->setTransform(xform);
+/// The leaves with x index in [sx0, sx1] (in leaves) of triangle_band's grids, added to @p out.
+template <typename LeafBox>
+void make_slab(const std::vector<Vec3>& points, const std::vector<openvdb::Vec3I>& faces,
+               const LeafBox& leaf_box, int sx0, int sx1, double band, double h, float background,
+               bool with_nearest, TriangleBand& out) {
   const double band2 = band * band;
   // (A leaf whose centre is more than the band plus its half-diagonal from a triangle has no
   // voxel in that triangle's band.)
   const double leaf_reach = band + 0.5 * (kDim - 1) * std::sqrt(3.0) + 1e-6;
-
   // Every (leaf, triangle) pair within reach, in order.
   tbb::enumerable_thread_specific<std::vector<Reach>> found;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, faces.size(), 256), [&](const auto& range) {
     std::vector<Reach>& local = found.local();
     for (size_t t = range.begin(); t < range.end(); ++t) {
-      const Vec3 &a = points[faces[t][0]], &b = points[faces[t][1]], &c = points[faces[t][2]];
       int lo[3], hi[3];
-      for (int k = 0; k < 3; ++k) {
-        lo[k] = floor_div(int(std::floor(std::min({a[k], b[k], c[k]}) - band)), kDim);
-        hi[k] = floor_div(int(std::ceil(std::max({a[k], b[k], c[k]}) + band)), kDim);
-      }
+      leaf_box(t, lo, hi);
+      if (hi[0] < sx0 || lo[0] > sx1) continue;
+      const Vec3 &a = points[faces[t][0]], &b = points[faces[t][1]], &c = points[faces[t][2]];
       const bool one = lo[0] == hi[0] && lo[1] == hi[1] && lo[2] == hi[2];
-      for (int x = lo[0]; x <= hi[0]; ++x)
+      for (int x = std::max(lo[0], sx0); x <= std::min(hi[0], sx1); ++x)
         for (int y = lo[1]; y <= hi[1]; ++y)
           for (int z = lo[2]; z <= hi[2]; ++z) {
             if (!one) {
@@ -86,9 +78,14 @@ TriangleBand triangle_band(const std::vector<Vec3>& points,
           }
     }
   });
+  size_t count = 0;
+  for (const auto& local : found) count += local.size();
   std::vector<Reach> pairs;
-  for (const auto& local : found) pairs.insert(pairs.end(), local.begin(), local.end());
-  found.clear();
+  pairs.reserve(count);
+  for (auto& local : found) {
+    pairs.insert(pairs.end(), local.begin(), local.end());
+    std::vector<Reach>().swap(local);
+  }
   tbb::parallel_sort(pairs.begin(), pairs.end());
   std::vector<size_t> group;  // the first pair of each leaf, and the end
   for (size_t i = 0; i < pairs.size(); ++i)
@@ -99,7 +96,6 @@ TriangleBand triangle_band(const std::vector<Vec3>& points,
   const size_t leaves = group.size() - 1;
   std::vector<FloatLeaf*> distance_leaves(leaves, nullptr);
   std::vector<IndexLeaf*> nearest_leaves(leaves, nullptr);
-  const float background = out.distance->background();
   tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves, 4), [&](const auto& range) {
     double best[FloatLeaf::SIZE];
     int32_t which[FloatLeaf::SIZE];
@@ -139,11 +135,11 @@ TriangleBand triangle_band(const std::vector<Vec3>& points,
       if (std::all_of(std::begin(which), std::end(which), [](int32_t w) { return w < 0; }))
         continue;
       auto* dl = new FloatLeaf(origin, background, false);
-      auto* nl = new IndexLeaf(origin, 0, false);
+      auto* nl = with_nearest ? new IndexLeaf(origin, 0, false) : nullptr;
       for (openvdb::Index i = 0; i < FloatLeaf::SIZE; ++i)
         if (which[i] >= 0) {
           dl->setValueOn(i, float(std::sqrt(best[i]) * h));
-          nl->setValueOn(i, which[i]);
+          if (nl) nl->setValueOn(i, which[i]);
         }
       distance_leaves[g] = dl;
       nearest_leaves[g] = nl;
@@ -152,8 +148,52 @@ TriangleBand triangle_band(const std::vector<Vec3>& points,
   for (size_t g = 0; g < leaves; ++g)
     if (distance_leaves[g]) {
       out.distance->tree().addLeaf(distance_leaves[g]);
-      out.nearest->tree().addLeaf(nearest_leaves[g]);
+      if (with_nearest) out.nearest->tree().addLeaf(nearest_leaves[g]);
     }
+}
+
+}  // namespace
+
+TriangleBand triangle_band(const std::vector<Vec3>& points,
+                           const std::vector<openvdb::Vec3I>& faces,
+                           const openvdb::math::Transform::Ptr& xform, double band,
+                           bool with_nearest, size_t slab_pairs) {
+  const double h = xform->voxelSize()[0];
+  TriangleBand out;
+  out.distance = openvdb::FloatGrid::create(float(band * h));
+  out.distance->setTransform(xform);
+  if (with_nearest) {
+    out.nearest = openvdb::Int32Grid::create(0);
+    out.nearest->setTransform(xform);
+  }
+  // Each triangle's leaves: the leaf-index box of its box grown by the band.
+  auto leaf_box = [&](size_t t, int lo[3], int hi[3]) {
+    const Vec3 &a = points[faces[t][0]], &b = points[faces[t][1]], &c = points[faces[t][2]];
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = floor_div(int(std::floor(std::min({a[k], b[k], c[k]}) - band)), kDim);
+      hi[k] = floor_div(int(std::ceil(std::max({a[k], b[k], c[k]}) + band)), kDim);
+    }
+  };
+  // Slabs of equal width, as many as the pairs' bound asks for (up to kMaxSlabs: each slab
+  // looks at every triangle's box).
+  int x0 = INT32_MAX, x1 = INT32_MIN;
+  size_t bound = 0;
+  for (size_t t = 0; t < faces.size(); ++t) {
+    int lo[3], hi[3];
+    leaf_box(t, lo, hi);
+    x0 = std::min(x0, lo[0]);
+    x1 = std::max(x1, hi[0]);
+    bound += size_t(hi[0] - lo[0] + 1) * size_t(hi[1] - lo[1] + 1) * size_t(hi[2] - lo[2] + 1);
+  }
+  if (faces.empty()) return out;
+  const int slabs = int(std::min<size_t>(
+      {size_t(x1 - x0 + 1), bound / std::max<size_t>(slab_pairs, 1) + 1, kMaxSlabs}));
+  const float background = out.distance->background();
+  for (int slab = 0; slab < slabs; ++slab) {
+    const int sx0 = x0 + int(int64_t(x1 - x0 + 1) * slab / slabs),
+              sx1 = x0 + int(int64_t(x1 - x0 + 1) * (slab + 1) / slabs) - 1;
+    make_slab(points, faces, leaf_box, sx0, sx1, band, h, background, with_nearest, out);
+  }
   return out;
 }
 

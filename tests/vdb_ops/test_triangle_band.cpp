@@ -67,6 +67,15 @@ TEST_CASE(
                  Vec3(x, y, z));
         wrong_nearest += std::abs(dn - d) > 1e-9;
       }
+  // Made in many slabs (a model's size of pairs), the same grids.
+  const TriangleBand slabs = triangle_band(points, faces, xform, band, true, 2000);
+  size_t differ = 0;
+  for (auto it = b.distance->cbeginValueOn(); it; ++it)
+    differ += !slabs.distance->tree().isValueOn(it.getCoord()) ||
+              slabs.distance->tree().getValue(it.getCoord()) != *it ||
+              slabs.nearest->tree().getValue(it.getCoord()) != near.getValue(it.getCoord());
+  CHECK(slabs.distance->activeVoxelCount() == b.distance->activeVoxelCount());
+  CHECK(differ == 0);
   CHECK(inside_band > 10000);
   CHECK(size_t(b.distance->activeVoxelCount()) == inside_band);
   CHECK(wrong_active == 0);

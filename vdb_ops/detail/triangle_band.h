@@ -14,14 +14,17 @@ namespace vdbops {
 
 struct TriangleBand {
   openvdb::FloatGrid::Ptr distance;  ///< world units; active within the band, else background
-  openvdb::Int32Grid::Ptr nearest;   ///< the active voxels' nearest triangle (index in faces)
+  /// the active voxels' nearest triangle (index in faces); null unless asked for
+  openvdb::Int32Grid::Ptr nearest;
 };
 
 /// @p points are in the index space of @p xform; @p band is in voxels (the distance's
 /// background is band × voxel). A voxel's nearest triangle is the lowest-numbered of those at
-/// its distance: the same grid with any thread count.
+/// its distance: the same grid with any thread count. The leaves are made in slabs across x of
+/// about @p slab_pairs (leaf, triangle) pairs each (a whole model's would take hundreds of MB).
 TriangleBand triangle_band(const std::vector<Vec3>& points,
                            const std::vector<openvdb::Vec3I>& faces,
-                           const openvdb::math::Transform::Ptr& xform, double band);
+                           const openvdb::math::Transform::Ptr& xform, double band,
+                           bool with_nearest = true, size_t slab_pairs = size_t(1) << 19);
 
 }  // namespace vdbops
