@@ -614,7 +614,7 @@ FloatGrid::Ptr redistance_keeping_signs(const FloatGrid& signs, FloatGrid& near_
 }  // namespace
 
 SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params, MeshToSdfStats* stats,
-                    TriangleMesh* surface) {
+                    TriangleMesh* surface, std::shared_ptr<const WindingNumber>* winding) {
   if (!(params.voxel_size > 0) || !std::isfinite(params.voxel_size))
     throw std::invalid_argument("voxel size must be positive");
   if (mesh.triangles.empty()) throw std::invalid_argument("mesh has no triangles");
@@ -636,7 +636,8 @@ SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params, Mes
   } else {
     local.method = "winding-number";
     const TriangleMesh oriented = orient_consistently(weld_exact(mesh));
-    const WindingNumber wn(oriented, 2.0, 8 * h);
+    const auto wn = std::make_shared<const WindingNumber>(oriented, 2.0, 8 * h);
+    if (winding) *winding = wn;
     const IndexSpaceMesh im = to_index_space(oriented, *xform);
     openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(
         im.points, im.triangles);
@@ -658,7 +659,7 @@ SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params, Mes
     openvdb::CoordBBox mesh_box;
     for (const auto& p : im.points) mesh_box.expand(Coord::round(p));
     local.winding_queries =
-        WindingSigner(*unsigned_band, wn, params, open_points, *enclosed, mesh_box).run();
+        WindingSigner(*unsigned_band, *wn, params, open_points, *enclosed, mesh_box).run();
     unsigned_band->setGridClass(openvdb::GRID_LEVEL_SET);
     const auto t1 = std::chrono::steady_clock::now();
     local.sign_seconds = std::chrono::duration<double>(t1 - t0).count();

@@ -10,10 +10,12 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "sdf_grid.h"
 #include "triangle_mesh.h"
+#include "winding_number.h"
 
 namespace vdbops {
 
@@ -42,8 +44,12 @@ struct MeshToSdfStats {
 ///                 taken to (the triangles along the crossing and the caps, as redistanced_to
 ///                 says), every face wound outward — what PartLevelSets::create_for_surface
 ///                 rebuilds parts from. Left empty on the meshToLevelSet path.
+/// @param winding  when given, on the winding-number path: the winding number the signs came
+///                 from (the mesh oriented and split as create_for_surface needs it), so that
+///                 it is built once.
 /// @throws std::invalid_argument for a non-positive voxel size or an empty mesh.
 SdfGrid mesh_to_sdf(const TriangleMesh& mesh, const MeshToSdfParams& params,
-                    MeshToSdfStats* stats = nullptr, TriangleMesh* surface = nullptr);
+                    MeshToSdfStats* stats = nullptr, TriangleMesh* surface = nullptr,
+                    std::shared_ptr<const WindingNumber>* winding = nullptr);
 
 }  // namespace vdbops

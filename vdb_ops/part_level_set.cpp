@@ -38,7 +38,7 @@ struct PartLevelSets::Impl {
   SdfGrid model;
   // Of the input, made by create_for_surface (null from create): signs can then disagree off
   // the surface, where its sheets have no side.
-  std::unique_ptr<WindingNumber> winding;
+  std::shared_ptr<const WindingNumber> winding;
   Box3 input_box;  // nothing beyond it is inside (as mesh_to_sdf)
 
   /// |w| of the input at @p p: 0 off the input's box, where mesh_to_sdf cut a cap flat.
@@ -126,9 +126,9 @@ std::unique_ptr<PartLevelSets> PartLevelSets::create(const TriangleMesh& input, 
   return std::unique_ptr<PartLevelSets>(new PartLevelSets(std::move(impl)));
 }
 
-std::unique_ptr<PartLevelSets> PartLevelSets::create_for_surface(TriangleMesh surface,
-                                                                 SdfGrid model,
-                                                                 const TriangleMesh& input) {
+std::unique_ptr<PartLevelSets> PartLevelSets::create_for_surface(
+    TriangleMesh surface, SdfGrid model, const TriangleMesh& input,
+    std::shared_ptr<const WindingNumber> winding) {
   if (surface.triangles.empty() || model.empty() || input.triangles.empty()) return nullptr;
   auto impl = std::make_unique<Impl>();
   impl->mesh = std::move(surface);
@@ -154,8 +154,10 @@ std::unique_ptr<PartLevelSets> PartLevelSets::create_for_surface(TriangleMesh su
       impl->edge_normal[slot] = Vec3();
   }
   // (Oriented and split as mesh_to_sdf's signing was, so that both read the same w.)
-  impl->winding = std::make_unique<WindingNumber>(orient_consistently(weld_exact(input)), 2.0,
-                                                  8 * model.voxel_size());
+  impl->winding = winding
+                      ? std::move(winding)
+                      : std::make_shared<const WindingNumber>(
+                            orient_consistently(weld_exact(input)), 2.0, 8 * model.voxel_size());
   impl->input_box = bounds(input);
   impl->box = bounds(m);
   impl->model = std::move(model);

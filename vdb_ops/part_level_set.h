@@ -20,6 +20,7 @@
 #include "mesh_topology.h"
 #include "sdf_grid.h"
 #include "triangle_mesh.h"
+#include "winding_number.h"
 
 namespace vdbops {
 
@@ -39,8 +40,10 @@ class PartLevelSets {
   ///                 (rims, seams, overlapping sheets) its winding number signs the part's
   ///                 voxels near the surface, at their own resolution
   /// @return nullptr for an empty surface or grid
-  static std::unique_ptr<PartLevelSets> create_for_surface(TriangleMesh surface, SdfGrid model,
-                                                           const TriangleMesh& input);
+  /// @param winding  the input's winding number as mesh_to_sdf made it (null: made here)
+  static std::unique_ptr<PartLevelSets> create_for_surface(
+      TriangleMesh surface, SdfGrid model, const TriangleMesh& input,
+      std::shared_ptr<const WindingNumber> winding = nullptr);
   ~PartLevelSets();
 
   /// The model's level set at voxel @p h over the box of the convex cell @p keep (clipped to
