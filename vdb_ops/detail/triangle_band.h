@@ -1,7 +1,8 @@
 /// @file detail/triangle_band.h
 /// @brief The unsigned distance to a triangle set in a narrow band, with each band voxel's
-/// nearest triangle: what meshToVolume's UNSIGNED_DISTANCE_FIELD gives, made leaf by leaf
-/// from the triangles whose grown boxes reach it. Included only by vdb_ops/*.cpp.
+/// nearest triangle: what meshToVolume's UNSIGNED_DISTANCE_FIELD gives, but exact at every band
+/// voxel (meshToVolume's run long far out in the band), made leaf by leaf from the triangles
+/// whose grown boxes reach it. Included only by vdb_ops/*.cpp (and its test).
 #pragma once
 
 #include <vector>
